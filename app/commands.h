@@ -1,0 +1,20 @@
+// The subcommands of `augscope`. Each one is a single function pair in its own cmd_<name>.cpp:
+// setup registers the subcommand's options on `sub` (storing them in a struct the returned runner
+// captures) and returns the runner, which reads top to bottom: parse, validate, compute, write.
+// A runner returns the process exit code; bad input is thrown as augment::InputError and becomes
+// exit code 2 with a one-line message in main.cpp.
+#pragma once
+
+#include <functional>
+
+namespace CLI {
+class App;
+}
+
+namespace app {
+
+using Runner = std::function<int()>;
+
+Runner setupInfo(CLI::App& sub);
+
+}  // namespace app

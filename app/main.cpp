@@ -1,0 +1,51 @@
+// augscope: the command table. Everything a subcommand does lives in its cmd_<name>.cpp.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <string>
+
+#include "augment/input_error.h"
+#include "augscope_version.h"
+#include "commands.h"
+
+namespace {
+
+struct CommandEntry {
+  const char* name;
+  const char* help;
+  app::Runner (*setup)(CLI::App&);
+};
+
+constexpr CommandEntry kCommands[] = {
+    {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"augscope: see and debug optimization-based augmentation of rope manipulation data"};
+  cli.set_version_flag("--version", AUGSCOPE_VERSION);
+  cli.require_subcommand(1);
+  std::map<std::string, app::Runner> runners;
+  for (const CommandEntry& command : kCommands) {
+    runners[command.name] = command.setup(*cli.add_subcommand(command.name, command.help));
+  }
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+  try {
+    for (const CommandEntry& command : kCommands) {
+      if (cli.got_subcommand(command.name)) return runners[command.name]();
+    }
+  } catch (const augment::InputError& e) {
+    std::fprintf(stderr, "augscope: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "augscope: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 1;
+}

@@ -1,0 +1,112 @@
+// RobotModel: a URDF robot reduced to the two kinematic chains from its base (the URDF's root link)
+// to the two tool links (orocos KDL), with joint limits. Forward kinematics gives tool positions in
+// the world frame; inverse kinematics moves each tool to a target position (position only: the rope
+// point it holds), within joint limits, seeded from given joints.
+//
+// Conventions:
+// - Joint vectors hold every movable joint of both chains, left chain first, each in order from
+//   the base to the tool (jointNames()). The two chains must not share a movable joint, so each
+//   arm is solved on its own.
+// - X_WB (RobotSpec) places the URDF root link in the world; targets and outputs are world frame.
+// - Movable joints outside the chains (none in the bundled robot) are drawn at 0 (clamped into
+//   their limits).
+// - Thread safety: a loaded model is immutable; every const method may run concurrently.
+//
+// IK (solveIk), per arm: damped least squares on the position rows of the KDL Jacobian,
+//   dq = W Jᵀ (J W Jᵀ + λ I)⁻¹ e + (I − J⁺J) k (q_seed − q),   λ = |e|² + λ₀,
+// with e the tool's position error (clamped to IkOptions::max_step), W a 0/1 diagonal that freezes
+// joints sitting on a limit and pushed further out, J⁺ the damped pseudo-inverse, and q clamped to
+// its limits after each step. It stops when |e| < tolerance, when the step stalls, or after
+// max_iterations. Arms that failed are retried from homeJoints() and then from deterministic
+// pseudo-random configurations (IkOptions::restarts), keeping the best attempt.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene.h"
+
+namespace augment {
+
+struct JointInfo {
+  std::string name;
+  double lower = 0, upper = 0;  // radians
+};
+
+struct IkOptions {
+  int max_iterations = 60;       // per arm and attempt
+  int restarts = 0;              // extra attempts for an arm that failed (first from home)
+  double null_space_gain = 0.1;  // pull toward the seed per iteration (fraction of q_seed − q)
+  double max_step = 0.15;        // metres: the task-space error is clamped to this per iteration
+  double damping = 1e-4;         // λ₀ (m²)
+};
+
+struct IkResult {
+  std::vector<double> joints;         // all joints, in RobotModel::jointNames() order
+  std::array<double, 2> error{0, 0};  // metres from each tool to its target
+  int iterations = 0;                 // total over both arms and all attempts
+  bool success = false;               // both errors below the tolerance
+};
+
+struct VisualGeometry {
+  std::string link;
+  std::filesystem::path mesh;  // resolved absolute path (empty for primitives)
+  enum class Kind { kMesh, kBox, kCylinder, kSphere } kind = Kind::kBox;
+  // box: xyz; cylinder: (radius, length, 0) along z; sphere: (r, 0, 0); mesh: the URDF scale
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // geometry in link frame
+  Eigen::Vector3f color{0.7f, 0.7f, 0.72f};                // URDF material rgb, if given
+};
+
+class RobotModel {
+ public:
+  // Throws InputError naming the URDF for a missing file, parse errors, missing tool links, no
+  // chain to a tool link, movable joints without finite limits, chains sharing a movable joint.
+  static RobotModel load(const RobotSpec& spec);
+
+  const std::vector<JointInfo>& joints() const;  // all movable joints of both chains
+  std::vector<std::string> jointNames() const;
+  int jointIndex(const std::string& name) const;  // -1 if not a chain joint
+  int jointCount() const;
+  // Chain arm (0 left, 1 right) owns joints [armOffset(arm), armOffset(arm) + armJointCount(arm)).
+  int armOffset(int arm) const;
+  int armJointCount(int arm) const;
+  const std::filesystem::path& urdfPath() const;
+  const Eigen::Isometry3d& X_WB() const;
+
+  // Zero joints clamped into the limits (the bundled URDF's zero is its ready pose).
+  std::vector<double> homeJoints() const;
+  bool withinLimits(const std::vector<double>& joints, double slack = 1e-9) const;
+
+  // Tool positions in the world frame for the given joints (jointCount() values).
+  std::array<Eigen::Vector3d, 2> toolPositions(const std::vector<double>& joints) const;
+  // World pose of a tool link (position and orientation).
+  Eigen::Isometry3d toolPose(int arm, const std::vector<double>& joints) const;
+  // World poses of every visual geometry of every link, for rendering.
+  std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> visuals(
+      const std::vector<double>& joints) const;
+
+  // Position-only IK of both tools from `seed` (jointCount() values; clamped into the limits).
+  // Unreachable targets give success = false with the residual errors of the best attempt.
+  IkResult solveIk(const std::array<Eigen::Vector3d, 2>& targets_W, const std::vector<double>& seed,
+                   double tolerance, const IkOptions& options = {}) const;
+  // For recordings without a seed: from homeJoints() with 8 restarts.
+  IkResult solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targets_W,
+                           double tolerance) const;
+
+  RobotModel(RobotModel&&) noexcept;
+  RobotModel& operator=(RobotModel&&) noexcept;
+  ~RobotModel();
+
+ private:
+  RobotModel();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace augment

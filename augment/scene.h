@@ -1,0 +1,142 @@
+// Scene: everything about a task setup that stays fixed while examples are augmented: the stationary
+// environment (meshes in the world frame; metres, z up), the workspace bounds [s-, s+], the
+// transform bounds [T-, T+] for target sampling, objective weights, solver settings and acceptance
+// thresholds, SDF grid settings, the robot and its grasps, camera presets and colors.
+// The file format is documented in scenes/README.md; loadScene() validates every key.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh.h"
+
+namespace augment {
+
+struct EnvironmentMesh {
+  std::string name;
+  std::filesystem::path path;  // as resolved against the scene file's folder
+  Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
+  Eigen::Vector3f color{0.55f, 0.36f, 0.2f};
+  TriangleMesh mesh;  // in the world frame (X_WM applied)
+  double load_seconds = 0;
+};
+
+// Limits of the target transform, per axis: translation in metres, rotation vector in radians about
+// the rope's centroid with world-aligned axes.
+struct TransformBounds {
+  Eigen::Vector3d translation_min = Eigen::Vector3d::Constant(-0.25);
+  Eigen::Vector3d translation_max = Eigen::Vector3d::Constant(0.25);
+  Eigen::Vector3d rotation_min = Eigen::Vector3d::Constant(-0.5);
+  Eigen::Vector3d rotation_max = Eigen::Vector3d::Constant(0.5);
+};
+
+// The paper's beta_1..beta_4.
+struct ObjectiveWeights {
+  double bbox = 0.05;
+  double valid = 1.0;
+  double occupancy = 1.0;
+  double delta_min_distance = 0.1;
+};
+
+struct SolverSettings {
+  int outer_steps = 5;
+  int inner_steps = 25;
+  int inner_steps_last = 50;
+  double step_size = 0.3;
+  double step_decay = 0.95;
+  double inner_stop = 3e-4;  // an inner loop ends when its step is shorter than this
+  double outer_stop = 1e-3;  // the outer loop ends when T moves less than this
+  double gradient_clip_translation = 0.1;
+  double gradient_clip_rotation = 0.3;
+  // Gaussian-noise baseline: standard deviations of the independent noise.
+  double gaussian_sigma_position = 0.03;  // metres, on rope, gripper and action coordinates
+  double gaussian_sigma_joint = 0.05;     // radians
+};
+
+struct OccupancySettings {
+  double contact_margin = 0.005;         // O(p) = [SDF(p) < rope radius + margin]
+  double penetration_tolerance = 0.003;  // deeper than this inside is a new penetration
+  int points_per_segment = 5;            // densification of the rope for occupancy
+};
+
+struct ValidSettings {
+  double max_tilt = 0.35;  // rad; rotation about horizontal axes beyond this costs
+  std::filesystem::path model;  // optional learned model (empty: the tilt rule)
+  double threshold = 0.1;       // learned model cost is max(threshold, f(T))
+};
+
+struct AcceptanceThresholds {
+  int max_occupancy_flips = 8;
+  double max_bbox_violation = 0.02;
+  double max_delta_min_distance = 0.055;
+  double max_ik_error = 0.005;  // metres between tool link and held rope point
+};
+
+struct SdfSettings {
+  double resolution = 0.01;
+  Eigen::Vector3d min{-0.6, 0.0, -0.1};
+  Eigen::Vector3d max{0.6, 1.9, 0.8};
+};
+
+struct Gripper {
+  std::string link;  // tool link name in the URDF
+  int rope_index = 0;
+};
+
+struct RobotSpec {
+  std::filesystem::path urdf;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // robot base in world
+  std::array<Gripper, 2> grippers;                         // [0] left, [1] right
+};
+
+struct RopeSpec {
+  int points = 25;
+  double length = 0.8;
+  double radius = 0.01;
+};
+
+struct CameraPreset {
+  std::string name;
+  Eigen::Vector3d eye, target, up{0, 0, 1};
+  double fov_y_deg = 45;
+  int width = 1280, height = 720;
+};
+
+struct SceneColors {
+  Eigen::Vector3f background{1, 1, 1};
+  Eigen::Vector3f rope_first{0.0f, 0.0f, 0.6f};    // #000099
+  Eigen::Vector3f rope_last{0.333f, 0.333f, 1.0f};  // #5555ff
+  Eigen::Vector3f gripper{0.2f, 0.8f, 0.2f};
+  Eigen::Vector3f robot{0.7f, 0.7f, 0.72f};
+};
+
+struct Scene {
+  std::filesystem::path file;  // the scene file itself
+  std::string name;
+  std::vector<EnvironmentMesh> environment;
+  Aabb workspace;
+  TransformBounds transform_bounds;
+  ObjectiveWeights weights;
+  SolverSettings solver;
+  OccupancySettings occupancy;
+  ValidSettings valid;
+  AcceptanceThresholds acceptance;
+  SdfSettings sdf;
+  RobotSpec robot;
+  RopeSpec rope;
+  std::vector<CameraPreset> cameras;
+  SceneColors colors;
+  std::filesystem::path examples_dir;  // optional folder of recordings for this scene
+
+  const CameraPreset* camera(const std::string& name) const;
+  std::vector<const TriangleMesh*> meshes() const;
+};
+
+// Reads and validates a scene file; throws InputError naming the file, the key path and the problem.
+Scene loadScene(const std::filesystem::path& path);
+
+}  // namespace augment

@@ -1,0 +1,142 @@
+// SignedDistanceField: the environment's signed distance on a regular voxel grid, negative inside.
+// Values are stored at voxel centres: centre (i,j,k) = origin + resolution * (i,j,k). Queries use
+// trilinear interpolation, and the gradient is the exact gradient of that interpolant.
+//
+// The grid of SdfSettings{resolution h, min, max} has cells of size h tiling [min, max]; the values
+// sit at the cell centres, so origin = min + h/2 and dims = round((max - min) / h). The
+// interpolated region is the box spanned by the centres, [min + h/2, max - h/2] ("the centre box").
+//
+// Outside the centre box, value(p) = value(q) + |p - q| with q the point of the centre box nearest
+// p (p clamped per axis), and the gradient is the gradient of that expression: the interpolant's
+// gradient at q with the clamped axes' components zeroed, plus (p - q) / |p - q|. Value and
+// gradient are continuous across the box's faces, and far points read as free space, farther the
+// farther out.
+//
+// How values are built (buildSdf): (1) inside/outside at every voxel centre by winding numbers
+// counted along +z rays per grid column, with a symbolic perturbation of the column so that rays
+// through shared edges and vertices count once; a voxel is inside when its winding number is >= 1,
+// which makes overlapping shells a union. (2) Exact Euclidean distance transforms of that
+// voxelization (Felzenszwalb-Huttenlocher), outside to the nearest inside centre and inside to the
+// nearest outside centre, minus h/2. (3) Exact point-triangle distances for voxels within 2h of a
+// triangle. Outside voxels take the exact value. Inside voxels take max(exact, EDT - (sqrt(3)/2)
+// h): a triangle buried inside another shell (an overlap) is not on the union's surface, and that
+// lower bound keeps it from producing near-zero values deep inside. A mesh that is not watertight
+// (checkWatertight) cannot give winding numbers; then the sign is the majority vote of crossing
+// parity along +x, +y and +z rays (SdfBuildStats::open_meshes counts such meshes). Known limit: an
+// exterior gap narrower than a voxel is invisible to the voxelization, so depths inside next to it
+// are underestimated.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh.h"
+#include "scene.h"
+
+namespace augment {
+
+struct SignedDistanceField {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // centre of voxel (0,0,0)
+  double resolution = 0.01;
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();  // each >= 2 for a built field
+  std::vector<float> values;  // x fastest: index = i + dims.x * (j + dims.y * k)
+
+  // Signed distance at p (metres); fills *gradient when non-null (the interpolant's gradient; its
+  // norm is about 1 away from medial surfaces). Outside the centre box: see the file comment.
+  // A non-finite p gives NaN. No allocation; safe to call concurrently.
+  double value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
+  float at(int i, int j, int k) const { return values[i + dims.x() * (j + dims.y() * k)]; }
+  Eigen::Vector3d centre(int i, int j, int k) const {
+    return origin + resolution * Eigen::Vector3d(i, j, k);
+  }
+};
+
+struct SdfBuildStats {
+  double seconds = 0;           // build or cache-load time
+  bool from_cache = false;      // loaded from cache_file
+  bool cache_rejected = false;  // a cache file existed but was corrupt, truncated or stale
+  bool cache_written = false;   // a fresh build was written to cache_file
+  int open_meshes = 0;          // meshes that are not watertight (sign by 3-ray parity vote)
+  std::filesystem::path cache_file;
+};
+
+// Builds the SDF of the union of the meshes (world frame) over the settings' extent.
+// Throws InputError for a non-positive resolution or an extent narrower than two voxels.
+SignedDistanceField buildSdf(const std::vector<const TriangleMesh*>& meshes,
+                             const SdfSettings& settings, SdfBuildStats* stats = nullptr);
+
+// 64-bit FNV-1a hash of the meshes' vertex and triangle data, the settings and the SDF algorithm
+// version; the cache key.
+uint64_t sdfKey(const std::vector<const TriangleMesh*>& meshes, const SdfSettings& settings);
+
+// Loads the SDF of the scene's environment meshes from cache_dir/sdf-<key>.bin, or builds it and
+// writes that file (temporary file + rename). A corrupt, truncated or mismatching cache file is
+// ignored and rebuilt. An empty cache_dir disables caching. Failing to write the cache is not an
+// error (stats->cache_written stays false).
+SignedDistanceField sceneSdf(const Scene& scene, const std::filesystem::path& cache_dir,
+                             SdfBuildStats* stats = nullptr);
+
+// Same, for explicit meshes and settings.
+SignedDistanceField cachedSdf(const std::vector<const TriangleMesh*>& meshes,
+                              const SdfSettings& settings, const std::filesystem::path& cache_dir,
+                              SdfBuildStats* stats = nullptr);
+
+// Default cache folder: $AUGSCOPE_CACHE, else $XDG_CACHE_HOME/augscope, else ~/.cache/augscope.
+std::filesystem::path defaultSdfCacheDir();
+
+// Squared distance from p to the triangle (a, b, c), exact up to rounding; also for degenerate
+// triangles.
+double pointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+inline double SignedDistanceField::value(const Eigen::Vector3d& p,
+                                         Eigen::Vector3d* gradient) const {
+  const double inv = 1.0 / resolution;
+  double t[3];     // fractional position in the cell
+  int i0[3];       // lower corner of the cell
+  double off[3];   // p - clamp(p), metres
+  bool inside[3];  // p within the centre box along this axis
+  double off2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double u = (p[a] - origin[a]) * inv;
+    const double hi = dims[a] - 1;
+    const double c = u > 0 ? (u < hi ? u : hi) : 0;  // NaN clamps to 0; off below stays NaN
+    int i = static_cast<int>(c);
+    if (i > dims[a] - 2) i = dims[a] - 2;
+    i0[a] = i;
+    t[a] = c - i;
+    off[a] = (u - c) * resolution;
+    inside[a] = u == c;
+    off2 += off[a] * off[a];
+  }
+  const int sx = 1, sy = dims[0], sz = dims[0] * dims[1];
+  const float* v = values.data() + i0[0] + sy * i0[1] + sz * i0[2];
+  const double v000 = v[0], v100 = v[sx], v010 = v[sy], v110 = v[sx + sy];
+  const double v001 = v[sz], v101 = v[sx + sz], v011 = v[sy + sz], v111 = v[sx + sy + sz];
+  const double tx = t[0], ty = t[1], tz = t[2];
+  // Interpolate along x, then y, then z.
+  const double c00 = v000 + tx * (v100 - v000), c10 = v010 + tx * (v110 - v010);
+  const double c01 = v001 + tx * (v101 - v001), c11 = v011 + tx * (v111 - v011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  double d = c0 + tz * (c1 - c0);
+  const double out = std::sqrt(off2);  // 0 inside the centre box, NaN for a NaN p
+  d += out;
+  if (gradient != nullptr) {
+    const double gz = c1 - c0;
+    const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
+    const double dx0 = (1 - ty) * (v100 - v000) + ty * (v110 - v010);
+    const double dx1 = (1 - ty) * (v101 - v001) + ty * (v111 - v011);
+    const double gx = (1 - tz) * dx0 + tz * dx1;
+    Eigen::Vector3d g(inside[0] ? gx * inv : 0.0, inside[1] ? gy * inv : 0.0,
+                      inside[2] ? gz * inv : 0.0);
+    if (out > 0) g += Eigen::Vector3d(off[0], off[1], off[2]) / out;
+    *gradient = g;
+  }
+  return d;
+}
+
+}  // namespace augment

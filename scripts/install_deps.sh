@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages augscope needs. Idempotent: packages already
+# present are skipped, so a second run does nothing and needs no network.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git ca-certificates
+  libeigen3-dev          # Eigen: SE(3) math, linear algebra
+  libfcl-dev             # FCL: exact point-to-mesh distance (SDF narrow band)
+  libpcl-dev             # PCL: PCD point-cloud I/O, kd-trees
+  libosmesa6-dev         # OSMesa: offscreen OpenGL 3.3 core on llvmpipe
+  libopencv-dev          # OpenCV: PNG/TIFF/video writing, overlays, HighGUI window
+  libassimp-dev          # assimp: OBJ/STL/PLY/DAE mesh loading
+  liburdfdom-dev         # urdfdom: URDF parsing
+  liborocos-kdl-dev      # orocos KDL: forward/inverse kinematics
+  nlohmann-json3-dev     # nlohmann-json: scene, recording and output JSON
+  libcli11-dev           # CLI11: command line
+  libgtest-dev libgmock-dev  # GoogleTest
+  libbenchmark-dev       # Google Benchmark
+  ffmpeg                 # H.264/MPEG-4 encoders behind OpenCV's VideoWriter
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install_deps: installing ${#missing[@]} packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install_deps: must run as root to install packages" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get -o DPkg::Lock::Timeout=600 update -q
+apt-get -o DPkg::Lock::Timeout=600 install -y -q --no-install-recommends "${missing[@]}"
