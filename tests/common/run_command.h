@@ -1,0 +1,85 @@
+// runAugscope: runs the built `augscope` binary (path from $AUGSCOPE_BINARY, set by ctest) with the
+// given arguments, without a shell, and captures its exit code, stdout and stderr.
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace testing_common {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+inline std::filesystem::path augscopeBinary() {
+  if (const char* env = std::getenv("AUGSCOPE_BINARY")) return env;
+  return "augscope";
+}
+
+inline std::filesystem::path sourceDir() {
+  if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
+  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `program args...`; stdout/stderr go through temporary files (no pipes to deadlock on).
+inline CommandResult runProgram(const std::filesystem::path& program, const std::vector<std::string>& args) {
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
+  const std::filesystem::path out = tmp / ("augscope_out_" + tag), err = tmp / ("augscope_err_" + tag);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> argv_s{program.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  CommandResult r;
+  pid_t pid = 0;
+  if (posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ) == 0) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+inline CommandResult runAugscope(const std::vector<std::string>& args) {
+  return runProgram(augscopeBinary(), args);
+}
+
+// A fresh empty folder under the temp dir, removed by the caller.
+inline std::filesystem::path freshDir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("augscope_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace testing_common
