@@ -37,7 +37,8 @@ std::string vec(const Eigen::Vector3d& v) {
 
 // Paths outside the scene's folder tree are allowed, but worth a note.
 std::string outsideNote(const std::filesystem::path& scene_file, const std::filesystem::path& p) {
-  const auto root = std::filesystem::absolute(scene_file).parent_path().parent_path().lexically_normal();
+  const auto root =
+      std::filesystem::absolute(scene_file).parent_path().parent_path().lexically_normal();
   const auto rel = std::filesystem::absolute(p).lexically_normal().lexically_relative(root);
   return (rel.empty() || *rel.begin() == "..") ? "  [outside the project folder]" : "";
 }
@@ -60,22 +61,25 @@ int runInfo(const InfoOptions& o) {
     const augment::WatertightReport w = augment::checkWatertight(m.mesh);
     const augment::Aabb b = augment::bounds(m.mesh);
     total_triangles += m.mesh.triangles.size();
-    std::snprintf(buf, sizeof buf, "  %-12s %6zu triangles %6zu vertices  bounds %s..%s  %s  %.1f ms",
-                  m.name.c_str(), m.mesh.triangles.size(), m.mesh.vertices.size(), vec(b.min).c_str(),
-                  vec(b.max).c_str(),
-                  w.watertight() ? "watertight"
-                                 : ("NOT watertight (" + std::to_string(w.boundary_edges) + " boundary, " +
-                                    std::to_string(w.nonmanifold_edges) + " non-manifold edges)")
-                                       .c_str(),
-                  m.load_seconds * 1e3);
+    std::snprintf(
+        buf, sizeof buf, "  %-12s %6zu triangles %6zu vertices  bounds %s..%s  %s  %.1f ms",
+        m.name.c_str(), m.mesh.triangles.size(), m.mesh.vertices.size(), vec(b.min).c_str(),
+        vec(b.max).c_str(),
+        w.watertight() ? "watertight"
+                       : ("NOT watertight (" + std::to_string(w.boundary_edges) + " boundary, " +
+                          std::to_string(w.nonmanifold_edges) + " non-manifold edges)")
+                             .c_str(),
+        m.load_seconds * 1e3);
     line(buf + outsideNote(scene.file, m.path));
   }
   line("  total " + std::to_string(total_triangles) + " triangles");
   line("workspace " + vec(scene.workspace.min) + ".." + vec(scene.workspace.max));
   line("transform bounds: translation " + vec(scene.transform_bounds.translation_min) + ".." +
        vec(scene.transform_bounds.translation_max) + " m, rotation " +
-       vec(scene.transform_bounds.rotation_min) + ".." + vec(scene.transform_bounds.rotation_max) + " rad");
-  std::snprintf(buf, sizeof buf, "weights: bbox %.3g, valid %.3g, occupancy %.3g, delta-min-distance %.3g",
+       vec(scene.transform_bounds.rotation_min) + ".." + vec(scene.transform_bounds.rotation_max) +
+       " rad");
+  std::snprintf(buf, sizeof buf,
+                "weights: bbox %.3g, valid %.3g, occupancy %.3g, delta-min-distance %.3g",
                 scene.weights.bbox, scene.weights.valid, scene.weights.occupancy,
                 scene.weights.delta_min_distance);
   line(buf);
@@ -83,7 +87,8 @@ int runInfo(const InfoOptions& o) {
   start = std::chrono::steady_clock::now();
   const augment::RobotModel robot = augment::RobotModel::load(scene.robot);
   const double robot_seconds = secondsSince(start);
-  std::snprintf(buf, sizeof buf, "robot %s: %zu joints, tools %s (rope point %d), %s (rope point %d), %.1f ms",
+  std::snprintf(buf, sizeof buf,
+                "robot %s: %zu joints, tools %s (rope point %d), %s (rope point %d), %.1f ms",
                 scene.robot.urdf.filename().c_str(), robot.joints().size(),
                 scene.robot.grippers[0].link.c_str(), scene.robot.grippers[0].rope_index,
                 scene.robot.grippers[1].link.c_str(), scene.robot.grippers[1].rope_index,
@@ -96,11 +101,13 @@ int runInfo(const InfoOptions& o) {
 
   if (!o.no_sdf) {
     augment::SdfBuildStats stats;
-    const std::filesystem::path cache = o.cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(o.cache);
+    const std::filesystem::path cache =
+        o.cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(o.cache);
     const augment::SignedDistanceField sdf = augment::sceneSdf(scene, cache, &stats);
-    std::snprintf(buf, sizeof buf, "sdf: %d x %d x %d voxels at %.3f m, %s in %.1f ms (%s)", sdf.dims.x(),
-                  sdf.dims.y(), sdf.dims.z(), sdf.resolution, stats.from_cache ? "loaded from cache" : "built",
-                  stats.seconds * 1e3, stats.cache_file.string().c_str());
+    std::snprintf(buf, sizeof buf, "sdf: %d x %d x %d voxels at %.3f m, %s in %.1f ms (%s)",
+                  sdf.dims.x(), sdf.dims.y(), sdf.dims.z(), sdf.resolution,
+                  stats.from_cache ? "loaded from cache" : "built", stats.seconds * 1e3,
+                  stats.cache_file.string().c_str());
     line(buf);
   }
 
@@ -122,8 +129,8 @@ int runInfo(const InfoOptions& o) {
       start = std::chrono::steady_clock::now();
       const augment::Example ex = augment::loadExample(f, scene.rope.points);
       augment::checkJointNames(ex, names, f);
-      std::snprintf(buf, sizeof buf, "  %-28s %zu states  %.1f ms", f.filename().c_str(), ex.states.size(),
-                    secondsSince(start) * 1e3);
+      std::snprintf(buf, sizeof buf, "  %-28s %zu states  %.1f ms", f.filename().c_str(),
+                    ex.states.size(), secondsSince(start) * 1e3);
       line(buf + (ex.label.is_null() ? std::string() : "  label " + ex.label.dump()));
     }
   }
@@ -143,7 +150,8 @@ Runner setupInfo(CLI::App& sub) {
   auto o = std::make_shared<InfoOptions>();
   sub.add_option("scene", o->scene, "Scene file (scenes/*.json)")->required();
   sub.add_option("--out", o->out, "Also write the report to this file");
-  sub.add_option("--cache", o->cache, "SDF cache folder (default $AUGSCOPE_CACHE or ~/.cache/augscope)");
+  sub.add_option("--cache", o->cache,
+                 "SDF cache folder (default $AUGSCOPE_CACHE or ~/.cache/augscope)");
   sub.add_flag("--no-sdf", o->no_sdf, "Skip building/loading the SDF");
   return [o] { return runInfo(*o); };
 }

@@ -33,21 +33,27 @@ Points readRope(const JsonReader& rope, int expected_points) {
 }
 
 std::array<Eigen::Vector3d, 2> readPair(const JsonReader& j) {
-  if (j.size() != 2) j.fail("has " + std::to_string(j.size()) + " entries, expected 2 (left, right)");
+  if (j.size() != 2)
+    j.fail("has " + std::to_string(j.size()) + " entries, expected 2 (left, right)");
   return {j[0].vec3(), j[1].vec3()};
 }
 
-nlohmann::json toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json toJson(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 }  // namespace
 
-Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& file, int expected_points) {
+Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& file,
+                        int expected_points) {
   const JsonReader root(doc, file);
   root.allowOnly({"format", "version", "name", "scene", "states", "actions", "label"});
   if (root.has("format") && root.at("format").string() != kFormat)
-    root.at("format").fail("is \"" + root.at("format").string() + "\", expected \"" + kFormat + "\"");
+    root.at("format").fail("is \"" + root.at("format").string() + "\", expected \"" + kFormat +
+                           "\"");
   if (root.has("version") && root.at("version").integer() != kVersion)
-    root.at("version").fail("is " + std::to_string(root.at("version").integer()) + ", expected " + std::to_string(kVersion));
+    root.at("version").fail("is " + std::to_string(root.at("version").integer()) + ", expected " +
+                            std::to_string(kVersion));
   Example ex;
   ex.name = root.at("name").string();
   if (ex.name.empty()) root.at("name").fail("is empty");
@@ -56,7 +62,8 @@ Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& 
 
   const JsonReader states = root.at("states");
   if (states.size() < 2)
-    states.fail("has " + std::to_string(states.size()) + " states, expected at least 2 (an example is a time series)");
+    states.fail("has " + std::to_string(states.size()) +
+                " states, expected at least 2 (an example is a time series)");
   for (size_t s = 0; s < states.size(); ++s) {
     const JsonReader st = states[s];
     st.allowOnly({"rope", "grippers", "joints"});
@@ -64,7 +71,9 @@ Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& 
     state.rope = readRope(st.at("rope"), expected_points);
     state.grippers = readPair(st.at("grippers"));
     const JsonReader joints = st.at("joints");
-    if (!joints.raw().is_object()) joints.fail(std::string("is ") + joints.raw().type_name() + ", expected an object {name: radians}");
+    if (!joints.raw().is_object())
+      joints.fail(std::string("is ") + joints.raw().type_name() +
+                  ", expected an object {name: radians}");
     std::vector<std::string> names;
     for (const auto& [name, value] : joints.raw().items()) {
       names.push_back(name);
@@ -84,7 +93,8 @@ Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& 
 
   const JsonReader actions = root.at("actions");
   if (actions.size() != states.size() - 1)
-    actions.fail("has " + std::to_string(actions.size()) + " entries, expected " + std::to_string(states.size() - 1) + " (one between consecutive states)");
+    actions.fail("has " + std::to_string(actions.size()) + " entries, expected " +
+                 std::to_string(states.size() - 1) + " (one between consecutive states)");
   for (size_t a = 0; a < actions.size(); ++a) {
     const JsonReader act = actions[a];
     act.allowOnly({"grippers"});
@@ -108,16 +118,19 @@ nlohmann::json exampleToJson(const Example& ex) {
     nlohmann::json rope = nlohmann::json::array();
     for (const auto& p : s.rope) rope.push_back(toJson(p));
     nlohmann::json joints = nlohmann::json::object();
-    AUGSCOPE_CHECK(s.joints.size() == ex.joint_names.size(), "%zu joints, %zu names", s.joints.size(), ex.joint_names.size());
+    AUGSCOPE_CHECK(s.joints.size() == ex.joint_names.size(), "%zu joints, %zu names",
+                   s.joints.size(), ex.joint_names.size());
     for (size_t i = 0; i < s.joints.size(); ++i) joints[ex.joint_names[i]] = s.joints[i];
-    states.push_back({{"rope", rope},
-                      {"grippers", nlohmann::json::array({toJson(s.grippers[0]), toJson(s.grippers[1])})},
-                      {"joints", joints}});
+    states.push_back(
+        {{"rope", rope},
+         {"grippers", nlohmann::json::array({toJson(s.grippers[0]), toJson(s.grippers[1])})},
+         {"joints", joints}});
   }
   j["states"] = states;
   nlohmann::json actions = nlohmann::json::array();
   for (const Action& a : ex.actions)
-    actions.push_back({{"grippers", nlohmann::json::array({toJson(a.grippers[0]), toJson(a.grippers[1])})}});
+    actions.push_back(
+        {{"grippers", nlohmann::json::array({toJson(a.grippers[0]), toJson(a.grippers[1])})}});
   j["actions"] = actions;
   if (!ex.label.is_null()) j["label"] = ex.label;
   return j;
@@ -136,7 +149,8 @@ void checkJointNames(const Example& example, const std::vector<std::string>& rob
                      const std::filesystem::path& file) {
   const std::set<std::string> robot(robot_joints.begin(), robot_joints.end());
   for (const std::string& n : example.joint_names)
-    if (!robot.count(n)) throw InputError(file, "states[0].joints." + n + " is not a joint of the robot");
+    if (!robot.count(n))
+      throw InputError(file, "states[0].joints." + n + " is not a joint of the robot");
   const std::set<std::string> mine(example.joint_names.begin(), example.joint_names.end());
   for (const std::string& n : robot_joints)
     if (!mine.count(n)) throw InputError(file, "states[0].joints lacks the robot's joint " + n);

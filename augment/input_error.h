@@ -1,8 +1,8 @@
 // InputError: the one exception type for bad input (a missing file, malformed JSON, NaNs, a wrong
 // point count, unreachable IK). Its message is one line that names the file, the key path and the
-// problem, e.g. "engine_bay.json: workspace.min has 2 values, expected 3". Loaders throw it to their
-// caller; app/ turns it into a message on stderr and a non-zero exit code. Bugs (broken invariants)
-// use AUGSCOPE_CHECK instead, which prints the values and aborts.
+// problem, e.g. "engine_bay.json: workspace.min has 2 values, expected 3". Loaders throw it to
+// their caller; app/ turns it into a message on stderr and a non-zero exit code. Bugs (broken
+// invariants) use AUGSCOPE_CHECK instead, which prints the values and aborts.
 #pragma once
 
 #include <cstdio>
@@ -23,12 +23,12 @@ class InputError : public std::runtime_error {
 
 }  // namespace augment
 
-#define AUGSCOPE_CHECK(cond, ...)                                                    \
-  do {                                                                               \
-    if (!(cond)) {                                                                   \
+#define AUGSCOPE_CHECK(cond, ...)                                                   \
+  do {                                                                              \
+    if (!(cond)) {                                                                  \
       std::fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-      std::fprintf(stderr, __VA_ARGS__);                                             \
-      std::fprintf(stderr, "\n");                                                    \
-      std::abort();                                                                  \
-    }                                                                                \
+      std::fprintf(stderr, __VA_ARGS__);                                            \
+      std::fprintf(stderr, "\n");                                                   \
+      std::abort();                                                                 \
+    }                                                                               \
   } while (0)

@@ -16,21 +16,25 @@ namespace augment {
 
 nlohmann::json readJsonFile(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "file not found (" + path.string() + ")");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, expected a JSON file");
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path, "file not found (" + path.string() + ")");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "is a directory, expected a JSON file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open: " + std::string(std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(path, "file is empty");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(path, "file is empty");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3, ...".
     std::string what = e.what();
     const size_t pos = what.find("parse error");
-    throw InputError(path, "malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    throw InputError(path,
+                     "malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
   }
 }
 
@@ -38,7 +42,9 @@ void JsonReader::fail(const std::string& problem) const {
   throw InputError(*file_, (path_.empty() ? std::string("top level") : path_) + " " + problem);
 }
 
-const char* JsonReader::typeName() const { return node_->type_name(); }
+const char* JsonReader::typeName() const {
+  return node_->type_name();
+}
 
 bool JsonReader::has(const std::string& key) const {
   return node_->is_object() && node_->contains(key);
@@ -73,7 +79,9 @@ size_t JsonReader::size() const {
 
 JsonReader JsonReader::operator[](size_t i) const {
   if (!node_->is_array()) fail(std::string("is ") + typeName() + ", expected an array");
-  if (i >= node_->size()) fail("has " + std::to_string(node_->size()) + " entries, index " + std::to_string(i) + " requested");
+  if (i >= node_->size())
+    fail("has " + std::to_string(node_->size()) + " entries, index " + std::to_string(i) +
+         " requested");
   return JsonReader((*node_)[i], *file_, path_ + "[" + std::to_string(i) + "]");
 }
 
@@ -172,7 +180,9 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw InputError(path, "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno));
+  if (fd < 0)
+    throw InputError(
+        path, "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno));
   size_t written = 0;
   while (written < contents.size()) {
     const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);

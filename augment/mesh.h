@@ -1,5 +1,6 @@
-// TriangleMesh: an indexed triangle mesh in metres. Environment meshes are stored already moved into
-// the world frame (their scene pose applied), so every consumer (SDF, renderer, FCL) sees one frame.
+// TriangleMesh: an indexed triangle mesh in metres. Environment meshes are stored already moved
+// into the world frame (their scene pose applied), so every consumer (SDF, renderer, FCL) sees one
+// frame.
 #pragma once
 
 #include <Eigen/Core>

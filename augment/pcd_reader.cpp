@@ -1,6 +1,7 @@
 #include "augment/pcd_reader.h"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -32,8 +33,10 @@ void validateAsciiBody(const std::filesystem::path& path, size_t data_idx, size_
       errno = 0;
       const double v = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        throw InputError(path, "point " + std::to_string(line_no) + ": \"" + token + "\" is not a number");
-      if (!std::isfinite(v)) throw InputError(path, "point " + std::to_string(line_no) + " has a non-finite value");
+        throw InputError(
+            path, "point " + std::to_string(line_no) + ": \"" + token + "\" is not a number");
+      if (!std::isfinite(v))
+        throw InputError(path, "point " + std::to_string(line_no) + " has a non-finite value");
       ++count;
     }
     if (count != values_per_point)
@@ -42,24 +45,29 @@ void validateAsciiBody(const std::filesystem::path& path, size_t data_idx, size_
     ++line_no;
   }
   if (line_no != points)
-    throw InputError(path, "has " + std::to_string(line_no) + " data lines, header says " + std::to_string(points) + " points");
+    throw InputError(path, "has " + std::to_string(line_no) + " data lines, header says " +
+                               std::to_string(points) + " points");
 }
 
 }  // namespace
 
 Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "PCD file not found (" + path.string() + ")");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "PCD file not found (" + path.string() + ")");
   const auto file_size = std::filesystem::file_size(path, ec);
   if (ec || file_size == 0) throw InputError(path, "PCD file is empty");
 
+  // PCL prints its own diagnostics to stderr; ours are the one-line errors below.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_idx = 0;
-  if (reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx) < 0)
+  if (reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx) <
+      0)
     throw InputError(path, "not a valid PCD file (unreadable header)");
   bool has[3] = {false, false, false};
   size_t values_per_point = 0;
@@ -71,7 +79,8 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   const size_t points = static_cast<size_t>(header.width) * header.height;
   if (points == 0) throw InputError(path, "PCD file has no points");
   if (expected_points >= 0 && points != static_cast<size_t>(expected_points))
-    throw InputError(path, "has " + std::to_string(points) + " points, expected " + std::to_string(expected_points));
+    throw InputError(path, "has " + std::to_string(points) + " points, expected " +
+                               std::to_string(expected_points));
   if (data_idx > file_size) throw InputError(path, "PCD body is missing");
   if (data_type == 0) {
     validateAsciiBody(path, data_idx, points, values_per_point);

@@ -48,7 +48,8 @@ void readTransformBounds(const JsonReader& j, TransformBounds& b) {
   j.read("rotation_min", b.rotation_min);
   j.read("rotation_max", b.rotation_max);
   for (int a = 0; a < 3; ++a) {
-    if (b.translation_min[a] > b.translation_max[a]) j.fail("has translation_min > translation_max");
+    if (b.translation_min[a] > b.translation_max[a])
+      j.fail("has translation_min > translation_max");
     if (b.rotation_min[a] > b.rotation_max[a]) j.fail("has rotation_min > rotation_max");
   }
   if ((b.rotation_min.array().abs() > M_PI).any() || (b.rotation_max.array().abs() > M_PI).any())
@@ -104,7 +105,8 @@ void readValid(const JsonReader& j, ValidSettings& v) {
 }
 
 void readAcceptance(const JsonReader& j, AcceptanceThresholds& a) {
-  j.allowOnly({"max_occupancy_flips", "max_bbox_violation", "max_delta_min_distance", "max_ik_error"});
+  j.allowOnly(
+      {"max_occupancy_flips", "max_bbox_violation", "max_delta_min_distance", "max_ik_error"});
   j.read("max_occupancy_flips", a.max_occupancy_flips);
   j.read("max_bbox_violation", a.max_bbox_violation);
   j.read("max_delta_min_distance", a.max_delta_min_distance);
@@ -135,7 +137,8 @@ void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
   r.urdf = resolve(j.file(), j.at("urdf").string());
   if (j.has("base_pose")) r.X_WB = j.at("base_pose").pose();
   const JsonReader grippers = j.at("grippers");
-  if (grippers.size() != 2) grippers.fail("has " + std::to_string(grippers.size()) + " entries, expected 2 (left, right)");
+  if (grippers.size() != 2)
+    grippers.fail("has " + std::to_string(grippers.size()) + " entries, expected 2 (left, right)");
   for (size_t i = 0; i < 2; ++i) {
     const JsonReader g = grippers[i];
     g.allowOnly({"link", "rope_index"});
@@ -144,7 +147,8 @@ void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
     const JsonReader index = g.at("rope_index");
     r.grippers[i].rope_index = index.integer();
     if (r.grippers[i].rope_index < 0 || r.grippers[i].rope_index >= rope_points)
-      index.fail("is " + std::to_string(r.grippers[i].rope_index) + ", expected 0.." + std::to_string(rope_points - 1));
+      index.fail("is " + std::to_string(r.grippers[i].rope_index) + ", expected 0.." +
+                 std::to_string(rope_points - 1));
   }
 }
 
@@ -158,10 +162,13 @@ CameraPreset readCamera(const JsonReader& j) {
   j.read("fov_y_deg", c.fov_y_deg);
   j.read("width", c.width);
   j.read("height", c.height);
-  if (!(c.fov_y_deg > 1 && c.fov_y_deg < 179)) j.at("fov_y_deg").fail("must be in (1, 179) degrees");
-  if (c.width < 16 || c.height < 16 || c.width > 16384 || c.height > 16384) j.fail("has an image size outside 16..16384");
+  if (!(c.fov_y_deg > 1 && c.fov_y_deg < 179))
+    j.at("fov_y_deg").fail("must be in (1, 179) degrees");
+  if (c.width < 16 || c.height < 16 || c.width > 16384 || c.height > 16384)
+    j.fail("has an image size outside 16..16384");
   if ((c.eye - c.target).norm() < 1e-6) j.fail("has eye == target");
-  if ((c.eye - c.target).normalized().cross(c.up).norm() < 1e-6) j.fail("has up parallel to the view direction");
+  if ((c.eye - c.target).normalized().cross(c.up).norm() < 1e-6)
+    j.fail("has up parallel to the view direction");
   return c;
 }
 
@@ -208,7 +215,8 @@ Scene loadScene(const std::filesystem::path& path) {
         environment[i].at("name").fail("\"" + scene.environment.back().name + "\" is used twice");
   }
   readBox(root.at("workspace"), scene.workspace.min, scene.workspace.max);
-  if (root.has("transform_bounds")) readTransformBounds(root.at("transform_bounds"), scene.transform_bounds);
+  if (root.has("transform_bounds"))
+    readTransformBounds(root.at("transform_bounds"), scene.transform_bounds);
   if (root.has("weights")) readWeights(root.at("weights"), scene.weights);
   if (root.has("solver")) readSolver(root.at("solver"), scene.solver);
   if (root.has("occupancy")) readOccupancy(root.at("occupancy"), scene.occupancy);

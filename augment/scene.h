@@ -1,7 +1,7 @@
-// Scene: everything about a task setup that stays fixed while examples are augmented: the stationary
-// environment (meshes in the world frame; metres, z up), the workspace bounds [s-, s+], the
-// transform bounds [T-, T+] for target sampling, objective weights, solver settings and acceptance
-// thresholds, SDF grid settings, the robot and its grasps, camera presets and colors.
+// Scene: everything about a task setup that stays fixed while examples are augmented: the
+// stationary environment (meshes in the world frame; metres, z up), the workspace bounds [s-, s+],
+// the transform bounds [T-, T+] for target sampling, objective weights, solver settings and
+// acceptance thresholds, SDF grid settings, the robot and its grasps, camera presets and colors.
 // The file format is documented in scenes/README.md; loadScene() validates every key.
 #pragma once
 
@@ -64,7 +64,7 @@ struct OccupancySettings {
 };
 
 struct ValidSettings {
-  double max_tilt = 0.35;  // rad; rotation about horizontal axes beyond this costs
+  double max_tilt = 0.35;       // rad; rotation about horizontal axes beyond this costs
   std::filesystem::path model;  // optional learned model (empty: the tilt rule)
   double threshold = 0.1;       // learned model cost is max(threshold, f(T))
 };
@@ -108,7 +108,7 @@ struct CameraPreset {
 
 struct SceneColors {
   Eigen::Vector3f background{1, 1, 1};
-  Eigen::Vector3f rope_first{0.0f, 0.0f, 0.6f};    // #000099
+  Eigen::Vector3f rope_first{0.0f, 0.0f, 0.6f};     // #000099
   Eigen::Vector3f rope_last{0.333f, 0.333f, 1.0f};  // #5555ff
   Eigen::Vector3f gripper{0.2f, 0.8f, 0.2f};
   Eigen::Vector3f robot{0.7f, 0.7f, 0.72f};
@@ -136,7 +136,8 @@ struct Scene {
   std::vector<const TriangleMesh*> meshes() const;
 };
 
-// Reads and validates a scene file; throws InputError naming the file, the key path and the problem.
+// Reads and validates a scene file; throws InputError naming the file, the key path and the
+// problem.
 Scene loadScene(const std::filesystem::path& path);
 
 }  // namespace augment

@@ -25,7 +25,8 @@ TEST(InfoCommand, ReportsMeshesRobotSdfAndExamples) {
 
 TEST(InfoCommand, MissingSceneIsOneLineErrorAndWritesNothing) {
   const fs::path dir = testing_common::freshDir("info_bad");
-  const auto r = runAugscope({"info", (dir / "nope.json").string(), "--out", (dir / "info.txt").string()});
+  const auto r =
+      runAugscope({"info", (dir / "nope.json").string(), "--out", (dir / "info.txt").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("nope.json: file not found"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

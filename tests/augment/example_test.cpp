@@ -15,12 +15,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 nlohmann::json ropeJson(double z, int n = 25) {
   nlohmann::json rope = nlohmann::json::array();
   // Values with long decimal expansions, to exercise exact round trips.
-  for (int i = 0; i < n; ++i) rope.push_back({-0.4 + 0.8 * i / 24.0, 0.7 + 1.0 / 3.0, z + 1e-17 * i});
+  for (int i = 0; i < n; ++i)
+    rope.push_back({-0.4 + 0.8 * i / 24.0, 0.7 + 1.0 / 3.0, z + 1e-17 * i});
   return rope;
 }
 
@@ -76,7 +79,8 @@ TEST_F(ExampleTest, RoundTripIsExact) {
   }
   EXPECT_EQ(a.actions[0].grippers[1], b.actions[0].grippers[1]);
   EXPECT_EQ(augment::exampleToJson(a).dump(), augment::exampleToJson(b).dump());
-  EXPECT_EQ(augment::scenePathOf(b, dir_ / "copy.json"), (dir_ / "../scenes/engine_bay.json").lexically_normal());
+  EXPECT_EQ(augment::scenePathOf(b, dir_ / "copy.json"),
+            (dir_ / "../scenes/engine_bay.json").lexically_normal());
 }
 
 TEST_F(ExampleTest, RopeFromAsciiPcd) {
@@ -108,19 +112,25 @@ TEST_P(BadPcdTest, IsRejectedWithoutCrashing) {
   EXPECT_NE(m.find(GetParam().expected), std::string::npos) << m;
 }
 
-#define PCD_HEADER(n)                                                                        \
-  "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " #n "\nHEIGHT 1\n" \
+#define PCD_HEADER(n)                                                         \
+  "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " #n \
+  "\nHEIGHT 1\n"                                                              \
   "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " #n "\n"
 
 INSTANTIATE_TEST_SUITE_P(
     AllCases, BadPcdTest,
-    ::testing::Values(PcdCase{"Empty", "", "empty"},
-                      PcdCase{"Garbage", "\x7f" "ELF garbage\x01\x02", "not a valid PCD"},
-                      PcdCase{"NoFields", "VERSION 0.7\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "PCD"},
-                      PcdCase{"WrongCount", PCD_HEADER(2) "DATA ascii\n1 2 3\n4 5 6\n", "has 2 points, expected 25"},
-                      PcdCase{"NonNumeric", PCD_HEADER(25) "DATA ascii\n1 2 abc\n", "\"abc\" is not a number"},
-                      PcdCase{"Truncated", PCD_HEADER(25) "DATA ascii\n1 2 3\n", "has 1 data lines"},
-                      PcdCase{"TruncatedBinary", PCD_HEADER(25) "DATA binary\n\x01\x02", "truncated"}),
+    ::testing::Values(
+        PcdCase{"Empty", "", "empty"},
+        PcdCase{"Garbage",
+                "\x7f"
+                "ELF garbage\x01\x02",
+                "PCD file lacks x, y, z fields"},
+        PcdCase{"NoFields", "VERSION 0.7\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "PCD"},
+        PcdCase{"WrongCount", PCD_HEADER(2) "DATA ascii\n1 2 3\n4 5 6\n",
+                "has 2 points, expected 25"},
+        PcdCase{"NonNumeric", PCD_HEADER(25) "DATA ascii\n1 2 abc\n", "\"abc\" is not a number"},
+        PcdCase{"Truncated", PCD_HEADER(25) "DATA ascii\n1 2 3\n", "has 1 data lines"},
+        PcdCase{"TruncatedBinary", PCD_HEADER(25) "DATA binary\n\x01\x02", "truncated"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 struct BadCase {
@@ -142,19 +152,32 @@ TEST_P(BadExampleTest, GivesOneLineError) {
 INSTANTIATE_TEST_SUITE_P(
     AllCases, BadExampleTest,
     ::testing::Values(
-        BadCase{"SingleState", [](auto& j) { j["states"].erase(1); j["actions"] = nlohmann::json::array(); },
+        BadCase{"SingleState",
+                [](auto& j) {
+                  j["states"].erase(1);
+                  j["actions"] = nlohmann::json::array();
+                },
                 "states has 1 states, expected at least 2"},
         BadCase{"WrongPointCount", [](auto& j) { j["states"][1]["rope"] = ropeJson(0.2, 24); },
                 "states[1].rope has 24 points, expected 25"},
-        BadCase{"NaN", [](auto& j) { j["states"][0]["rope"][3][1] = NAN; }, "states[0].rope[3][1] is null, expected a number"},
+        BadCase{"NaN", [](auto& j) { j["states"][0]["rope"][3][1] = NAN; },
+                "states[0].rope[3][1] is null, expected a number"},
         BadCase{"MissingActions", [](auto& j) { j.erase("actions"); }, "actions is missing"},
-        BadCase{"TooManyActions", [](auto& j) { j["actions"].push_back(j["actions"][0]); }, "actions has 2 entries, expected 1"},
-        BadCase{"OneGripper", [](auto& j) { j["states"][0]["grippers"].erase(1); }, "states[0].grippers has 1 entries"},
-        BadCase{"JointMismatch", [](auto& j) { j["states"][1]["joints"]["elbow"] = 0.0; }, "states[1].joints.elbow is not a joint of states[0]"},
-        BadCase{"JointsNotObject", [](auto& j) { j["states"][0]["joints"] = {1, 2}; }, "states[0].joints is array"},
+        BadCase{"TooManyActions", [](auto& j) { j["actions"].push_back(j["actions"][0]); },
+                "actions has 2 entries, expected 1"},
+        BadCase{"OneGripper", [](auto& j) { j["states"][0]["grippers"].erase(1); },
+                "states[0].grippers has 1 entries"},
+        BadCase{"JointMismatch", [](auto& j) { j["states"][1]["joints"]["elbow"] = 0.0; },
+                "states[1].joints.elbow is not a joint of states[0]"},
+        BadCase{"JointsNotObject",
+                [](auto& j) {
+                  j["states"][0]["joints"] = {1, 2};
+                },
+                "states[0].joints is array"},
         BadCase{"UnknownKey", [](auto& j) { j["stats"] = 1; }, "stats is an unknown key"},
         BadCase{"WrongFormat", [](auto& j) { j["format"] = "other"; }, "format is \"other\""},
-        BadCase{"MissingPcd", [](auto& j) { j["states"][0]["rope"] = "nope.pcd"; }, "PCD file not found"}),
+        BadCase{"MissingPcd", [](auto& j) { j["states"][0]["rope"] = "nope.pcd"; },
+                "PCD file not found"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(ExampleTest, UnknownJointNameAgainstRobot) {
@@ -165,12 +188,15 @@ TEST_F(ExampleTest, UnknownJointNameAgainstRobot) {
     augment::checkJointNames(a, {"left_joint_1", "right_joint_2"}, dir_ / "ex.json");
     FAIL();
   } catch (const augment::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("right_joint_1 is not a joint of the robot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("right_joint_1 is not a joint of the robot"),
+              std::string::npos)
+        << e.what();
   }
 }
 
 TEST(WriteFileAtomically, LeavesNoTemporaryAndReplacesContents) {
-  const fs::path dir = fs::temp_directory_path() / ("augscope_atomic_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("augscope_atomic_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   augment::writeFileAtomically(dir / "a.txt", "first");
   augment::writeFileAtomically(dir / "a.txt", "second");

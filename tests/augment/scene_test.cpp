@@ -41,11 +41,14 @@ class SceneFileTest : public ::testing::Test {
     writeText(dir_ / "empty.obj", "# nothing\n");
     scene_ = {
         {"name", "test"},
-        {"environment", {{{"name", "cube"}, {"mesh", "cube.obj"}, {"pose", {{"xyz", {0, 0.5, 0}}}}}}},
+        {"environment",
+         {{{"name", "cube"}, {"mesh", "cube.obj"}, {"pose", {{"xyz", {0, 0.5, 0}}}}}}},
         {"workspace", {{"min", {-1, -1, 0}}, {"max", {1, 1, 1}}}},
         {"robot",
          {{"urdf", "robot.urdf"},
-          {"grippers", {{{"link", "left_tool"}, {"rope_index", 0}}, {{"link", "right_tool"}, {"rope_index", 24}}}}}},
+          {"grippers",
+           {{{"link", "left_tool"}, {"rope_index", 0}},
+            {{"link", "right_tool"}, {"rope_index", 24}}}}}},
         {"cameras", {{{"name", "front"}, {"eye", {0, -1, 1}}, {"target", {0, 0, 0}}}}},
     };
   }
@@ -116,26 +119,66 @@ INSTANTIATE_TEST_SUITE_P(
     AllCases, BadSceneTest,
     ::testing::Values(
         BadCase{"UnknownKey", [](auto& j) { j["weightz"] = 1; }, "weightz is an unknown key"},
-        BadCase{"UnknownNestedKey", [](auto& j) { j["weights"] = {{"bbx", 1}}; }, "weights.bbx is an unknown key"},
+        BadCase{"UnknownNestedKey",
+                [](auto& j) {
+                  j["weights"] = {{"bbx", 1}};
+                },
+                "weights.bbx is an unknown key"},
         BadCase{"MissingWorkspace", [](auto& j) { j.erase("workspace"); }, "workspace is missing"},
         BadCase{"MissingGripperLink", [](auto& j) { j["robot"]["grippers"][1].erase("link"); },
                 "robot.grippers[1].link is missing"},
-        BadCase{"WrongType", [](auto& j) { j["workspace"]["min"] = "low"; }, "workspace.min is string, expected an array"},
-        BadCase{"WrongLength", [](auto& j) { j["workspace"]["min"] = {0, 0}; }, "workspace.min has 2 values, expected 3"},
-        BadCase{"InfiniteNumber", [](auto& j) { j["weights"] = {{"bbox", INFINITY}}; }, "weights.bbox"},
-        BadCase{"MinAboveMax", [](auto& j) { j["workspace"]["min"] = {2, 0, 0}; }, "workspace has min > max"},
-        BadCase{"NegativeWeight", [](auto& j) { j["weights"] = {{"occupancy", -1}}; }, "negative weight"},
-        BadCase{"MissingMesh", [](auto& j) { j["environment"][0]["mesh"] = "nope.obj"; }, "environment[0].mesh"},
-        BadCase{"EmptyMesh", [](auto& j) { j["environment"][0]["mesh"] = "empty.obj"; }, "environment[0].mesh"},
-        BadCase{"NoMeshes", [](auto& j) { j["environment"] = nlohmann::json::array(); }, "environment is empty"},
-        BadCase{"RopeIndexOutOfRange", [](auto& j) { j["robot"]["grippers"][0]["rope_index"] = 25; },
+        BadCase{"WrongType", [](auto& j) { j["workspace"]["min"] = "low"; },
+                "workspace.min is string, expected an array"},
+        BadCase{"WrongLength",
+                [](auto& j) {
+                  j["workspace"]["min"] = {0, 0};
+                },
+                "workspace.min has 2 values, expected 3"},
+        BadCase{"InfiniteNumber",
+                [](auto& j) {
+                  j["weights"] = {{"bbox", INFINITY}};
+                },
+                "weights.bbox"},
+        BadCase{"MinAboveMax",
+                [](auto& j) {
+                  j["workspace"]["min"] = {2, 0, 0};
+                },
+                "workspace has min > max"},
+        BadCase{"NegativeWeight",
+                [](auto& j) {
+                  j["weights"] = {{"occupancy", -1}};
+                },
+                "negative weight"},
+        BadCase{"MissingMesh", [](auto& j) { j["environment"][0]["mesh"] = "nope.obj"; },
+                "environment[0].mesh"},
+        BadCase{"EmptyMesh", [](auto& j) { j["environment"][0]["mesh"] = "empty.obj"; },
+                "environment[0].mesh"},
+        BadCase{"NoMeshes", [](auto& j) { j["environment"] = nlohmann::json::array(); },
+                "environment is empty"},
+        BadCase{"RopeIndexOutOfRange",
+                [](auto& j) { j["robot"]["grippers"][0]["rope_index"] = 25; },
                 "robot.grippers[0].rope_index is 25"},
-        BadCase{"OneGripper", [](auto& j) { j["robot"]["grippers"].erase(1); }, "robot.grippers has 1 entries, expected 2"},
-        BadCase{"BadColor", [](auto& j) { j["environment"][0]["color"] = "brown"; }, "environment[0].color"},
-        BadCase{"DuplicateCamera", [](auto& j) { j["cameras"].push_back(j["cameras"][0]); }, "cameras[1].name"},
-        BadCase{"CameraEyeIsTarget", [](auto& j) { j["cameras"][0]["eye"] = {0, 0, 0}; }, "eye == target"},
-        BadCase{"ZeroResolution", [](auto& j) { j["sdf"] = {{"resolution", 0}}; }, "sdf.resolution"},
-        BadCase{"RotationBeyondPi", [](auto& j) { j["transform_bounds"] = {{"rotation_max", {4, 0, 0}}}; }, "beyond pi"}),
+        BadCase{"OneGripper", [](auto& j) { j["robot"]["grippers"].erase(1); },
+                "robot.grippers has 1 entries, expected 2"},
+        BadCase{"BadColor", [](auto& j) { j["environment"][0]["color"] = "brown"; },
+                "environment[0].color"},
+        BadCase{"DuplicateCamera", [](auto& j) { j["cameras"].push_back(j["cameras"][0]); },
+                "cameras[1].name"},
+        BadCase{"CameraEyeIsTarget",
+                [](auto& j) {
+                  j["cameras"][0]["eye"] = {0, 0, 0};
+                },
+                "eye == target"},
+        BadCase{"ZeroResolution",
+                [](auto& j) {
+                  j["sdf"] = {{"resolution", 0}};
+                },
+                "sdf.resolution"},
+        BadCase{"RotationBeyondPi",
+                [](auto& j) {
+                  j["transform_bounds"] = {{"rotation_max", {4, 0, 0}}};
+                },
+                "beyond pi"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(SceneFileTest, MalformedJsonNamesFileAndLine) {

@@ -41,10 +41,12 @@ inline std::string slurp(const std::filesystem::path& p) {
 }
 
 // Runs `program args...`; stdout/stderr go through temporary files (no pipes to deadlock on).
-inline CommandResult runProgram(const std::filesystem::path& program, const std::vector<std::string>& args) {
+inline CommandResult runProgram(const std::filesystem::path& program,
+                                const std::vector<std::string>& args) {
   const std::filesystem::path tmp = std::filesystem::temp_directory_path();
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
-  const std::filesystem::path out = tmp / ("augscope_out_" + tag), err = tmp / ("augscope_err_" + tag);
+  const std::filesystem::path out = tmp / ("augscope_out_" + tag),
+                              err = tmp / ("augscope_err_" + tag);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -75,8 +77,9 @@ inline CommandResult runAugscope(const std::vector<std::string>& args) {
 
 // A fresh empty folder under the temp dir, removed by the caller.
 inline std::filesystem::path freshDir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("augscope_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
+  const auto d =
+      std::filesystem::temp_directory_path() /
+      ("augscope_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
