@@ -131,7 +131,13 @@ int runInfo(const InfoOptions& o) {
       augment::checkJointNames(ex, names, f);
       std::snprintf(buf, sizeof buf, "  %-28s %zu states  %.1f ms", f.filename().c_str(),
                     ex.states.size(), secondsSince(start) * 1e3);
-      line(buf + (ex.label.is_null() ? std::string() : "  label " + ex.label.dump()));
+      std::string label;
+      if (ex.label.is_object() && ex.label.contains("category")) {
+        label = "  category " + ex.label["category"].dump();
+      } else if (!ex.label.is_null()) {
+        label = "  label " + ex.label.dump().substr(0, 60);
+      }
+      line(buf + label);
     }
   }
 

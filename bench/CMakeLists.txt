@@ -2,6 +2,6 @@
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(BENCH_SOURCES)
   add_executable(augscope_bench ${BENCH_SOURCES})
-  target_link_libraries(augscope_bench PRIVATE augment render benchmark::benchmark augscope_warnings)
+  target_link_libraries(augscope_bench PRIVATE augment render benchmark::benchmark benchmark::benchmark_main augscope_warnings)
   target_compile_definitions(augscope_bench PRIVATE AUGSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,0 +1,11 @@
+# Offscreen rendering: GL context, shaders, camera, layers, colormaps, overlays, image/video writers.
+# Knows nothing of the optimizer's math; takes plain arrays. Only this library includes GL headers.
+# Link OSMesa alone: never libGL/GLVND/GLEW (with OSMesa after libGL, glGetString returns NULL).
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(render STATIC ${RENDER_SOURCES})
+target_include_directories(render PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(render PRIVATE GL_GLEXT_PROTOTYPES)
+target_link_libraries(render
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+  PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json augscope_warnings)
+target_include_directories(render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,430 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "render/gl_programs.h"
+
+namespace render {
+namespace {
+
+// PFX names the vertex stage's outputs: "v_" when the fragment stage reads them directly, "g_" when
+// the line geometry stage sits in between.
+const char* kVertexTemplate = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+layout(location = 3) in vec2 a_uv;
+uniform mat4 u_mvp;
+uniform mat4 u_mv;
+out vec3 PFXpos_C;
+out vec3 PFXnormal_C;
+out vec4 PFXcolor;
+out vec2 PFXuv;
+void main() {
+  PFXpos_C = (u_mv * vec4(a_position, 1.0)).xyz;
+  PFXnormal_C = mat3(u_mv) * a_normal;
+  PFXcolor = a_color;
+  PFXuv = a_uv;
+  gl_Position = u_mvp * vec4(a_position, 1.0);
+}
+)";
+
+// Expands each line into a screen-space quad u_width pixels wide, clipped against a plane just in
+// front of the eye so that segments crossing behind the camera stay finite.
+const char* kLineGeometry = R"(#version 330 core
+layout(lines) in;
+layout(triangle_strip, max_vertices = 4) out;
+in vec3 g_pos_C[];
+in vec3 g_normal_C[];
+in vec4 g_color[];
+in vec2 g_uv[];
+out vec3 v_pos_C;
+out vec3 v_normal_C;
+out vec4 v_color;
+out vec2 v_uv;
+uniform vec2 u_viewport;
+uniform float u_width;
+void main() {
+  vec4 c0 = gl_in[0].gl_Position, c1 = gl_in[1].gl_Position;
+  float s0 = 0.0, s1 = 1.0;
+  const float kEps = 1e-5;
+  if (c0.w < kEps && c1.w < kEps) return;
+  if (c0.w < kEps) s0 = (kEps - c0.w) / (c1.w - c0.w);
+  if (c1.w < kEps) s1 = (kEps - c0.w) / (c1.w - c0.w);
+  vec4 a = mix(c0, c1, s0), b = mix(c0, c1, s1);
+  vec2 sa = a.xy / a.w * u_viewport, sb = b.xy / b.w * u_viewport;
+  vec2 d = sb - sa;
+  if (dot(d, d) < 1e-12) d = vec2(1.0, 0.0);
+  d = normalize(d);
+  vec2 offset = vec2(-d.y, d.x) * u_width / u_viewport;  // half width in NDC = width / viewport
+  float s[2] = float[2](s0, s1);
+  vec4 c[2] = vec4[2](a, b);
+  for (int i = 0; i < 2; ++i) {
+    for (int side = -1; side <= 1; side += 2) {
+      v_pos_C = mix(g_pos_C[0], g_pos_C[1], s[i]);
+      v_normal_C = mix(g_normal_C[0], g_normal_C[1], s[i]);
+      v_color = mix(g_color[0], g_color[1], s[i]);
+      v_uv = mix(g_uv[0], g_uv[1], s[i]);
+      gl_Position = vec4(c[i].xy + float(side) * offset * c[i].w, c[i].zw);
+      EmitVertex();
+    }
+  }
+  EndPrimitive();
+}
+)";
+
+const char* kColorFragment = R"(#version 330 core
+in vec3 v_pos_C;
+in vec3 v_normal_C;
+in vec4 v_color;
+in vec2 v_uv;
+uniform bool u_lit;
+uniform bool u_textured;
+uniform sampler2D u_texture;
+uniform float u_alpha;
+uniform float u_ambient;
+uniform float u_headlight;
+uniform float u_key;
+uniform vec3 u_key_dir;
+layout(location = 0) out vec4 o_color;
+void main() {
+  vec4 c = v_color;
+  if (u_textured) c *= texture(u_texture, v_uv);
+  vec3 rgb = c.rgb;
+  if (u_lit) {
+    vec3 n = normalize(v_normal_C);
+    if (dot(n, v_pos_C) > 0.0) n = -n;  // two-sided: face the viewer
+    float i = u_ambient + u_headlight * max(0.0, -n.z) + u_key * max(0.0, dot(n, u_key_dir));
+    rgb *= min(i, 1.0);
+  }
+  o_color = vec4(rgb, c.a * u_alpha);
+}
+)";
+
+const char* kIdsFragment = R"(#version 330 core
+in vec3 v_pos_C;
+in vec3 v_normal_C;
+in vec4 v_color;
+in vec2 v_uv;
+uniform uint u_id;
+layout(location = 0) out uint o_id;
+layout(location = 1) out float o_depth;
+void main() {
+  o_id = u_id;
+  o_depth = v_pos_C.z;
+}
+)";
+
+std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size())) {
+    s.replace(i, from.size(), to);
+  }
+  return s;
+}
+
+GLuint compile(GLenum type, const std::string& source) {
+  const GLuint shader = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(shader, 1, &src, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string("shader compile failed: ") + log);
+  }
+  return shader;
+}
+
+GlProgram link(bool lines, bool ids) {
+  std::vector<GLuint> shaders;
+  shaders.push_back(
+      compile(GL_VERTEX_SHADER, replaceAll(kVertexTemplate, "PFX", lines ? "g_" : "v_")));
+  if (lines) shaders.push_back(compile(GL_GEOMETRY_SHADER, kLineGeometry));
+  shaders.push_back(compile(GL_FRAGMENT_SHADER, ids ? kIdsFragment : kColorFragment));
+  GlProgram p;
+  p.id = glCreateProgram();
+  for (GLuint s : shaders) glAttachShader(p.id, s);
+  glLinkProgram(p.id);
+  for (GLuint s : shaders) {
+    glDetachShader(p.id, s);
+    glDeleteShader(s);
+  }
+  GLint ok = 0;
+  glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(p.id, sizeof(log), nullptr, log);
+    glDeleteProgram(p.id);
+    throw std::runtime_error(std::string("shader link failed: ") + log);
+  }
+  const auto loc = [&](const char* name) { return glGetUniformLocation(p.id, name); };
+  p.mvp = loc("u_mvp");
+  p.mv = loc("u_mv");
+  p.lit = loc("u_lit");
+  p.textured = loc("u_textured");
+  p.texture = loc("u_texture");
+  p.alpha = loc("u_alpha");
+  p.object_id = loc("u_id");
+  p.ambient = loc("u_ambient");
+  p.headlight = loc("u_headlight");
+  p.key = loc("u_key");
+  p.key_dir = loc("u_key_dir");
+  p.viewport = loc("u_viewport");
+  p.width = loc("u_width");
+  return p;
+}
+
+void checkFramebuffer(const char* what) {
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error(std::string(what) + " framebuffer incomplete (status " +
+                             std::to_string(status) + ")");
+  }
+}
+
+GLuint renderbuffer(GLsizei samples, GLenum format, int w, int h) {
+  GLuint rb = 0;
+  glGenRenderbuffers(1, &rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, rb);
+  if (samples > 1) {
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+  } else {
+    glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+  }
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  return rb;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  unsigned serial = 0;
+  GlPrograms programs;
+  int max_samples = 1;
+  int width = 0, height = 0, samples = 0;
+  // Multisample colour pass, its single-sample resolve target, and the single-sample id pass.
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0;
+  GLuint ids_fbo = 0, ids_id = 0, ids_z = 0, ids_depth = 0;
+
+  void releaseTargets() {
+    const GLuint fbos[] = {msaa_fbo, resolve_fbo, ids_fbo};
+    const GLuint rbs[] = {msaa_color, msaa_depth, resolve_color, ids_id, ids_z, ids_depth};
+    glDeleteFramebuffers(3, fbos);
+    glDeleteRenderbuffers(6, rbs);
+    msaa_fbo = msaa_color = msaa_depth = resolve_fbo = resolve_color = 0;
+    ids_fbo = ids_id = ids_z = ids_depth = 0;
+    width = height = 0;
+  }
+
+  void ensureTargets(int w, int h, int wanted_samples) {
+    const int s = std::clamp(wanted_samples, 1, max_samples);
+    if (w == width && h == height && s == samples) return;
+    releaseTargets();
+    width = w;
+    height = h;
+    samples = s;
+    msaa_color = renderbuffer(s, GL_RGBA8, w, h);
+    msaa_depth = renderbuffer(s, GL_DEPTH_COMPONENT24, w, h);
+    glGenFramebuffers(1, &msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+    checkFramebuffer("colour");
+
+    resolve_color = renderbuffer(1, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+    checkFramebuffer("resolve");
+
+    ids_id = renderbuffer(1, GL_R32UI, w, h);
+    ids_z = renderbuffer(1, GL_R32F, w, h);
+    ids_depth = renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
+    glGenFramebuffers(1, &ids_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, ids_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ids_id);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, ids_z);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ids_depth);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, buffers);
+    checkFramebuffer("id");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+};
+
+Renderer::Renderer(GlContext& context, RenderSettings settings)
+    : context_(context), settings_(std::move(settings)), impl_(std::make_unique<Impl>()) {
+  context_.makeCurrent();
+  impl_->serial = context_.serial();
+  impl_->programs.triangles_color = link(false, false);
+  impl_->programs.triangles_ids = link(false, true);
+  impl_->programs.lines_color = link(true, false);
+  impl_->programs.lines_ids = link(true, true);
+  glGetIntegerv(GL_MAX_SAMPLES, &impl_->max_samples);
+  impl_->max_samples = std::max(1, impl_->max_samples);
+}
+
+Renderer::~Renderer() {
+  if (impl_->serial != currentContextSerial()) return;  // the context (and its objects) is gone
+  impl_->releaseTargets();
+  for (const GlProgram* p : {&impl_->programs.triangles_color, &impl_->programs.triangles_ids,
+                             &impl_->programs.lines_color, &impl_->programs.lines_ids}) {
+    glDeleteProgram(p->id);
+  }
+}
+
+int Renderer::samples() const {
+  return std::clamp(settings_.samples, 1, impl_->max_samples);
+}
+
+namespace {
+
+// Reads the bound read framebuffer's attachment. The projection renders image row 0 into GL row 0
+// (see Camera::projectionMatrix), so memory order is already top-down: no flip.
+cv::Mat readPixels(int w, int h, GLenum format, GLenum type, int cv_type) {
+  cv::Mat image(h, w, cv_type);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, format, type, image.data);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  return image;
+}
+
+cv::Mat readColor(int w, int h, bool transparent) {
+  cv::Mat bgra = readPixels(w, h, GL_BGRA, GL_UNSIGNED_BYTE, CV_8UC4);
+  if (transparent) {
+    // Drawn over (0, 0, 0, 0) the buffer holds premultiplied colour; PNG wants straight alpha.
+    bgra.forEach<cv::Vec4b>([](cv::Vec4b& p, const int*) {
+      if (p[3] == 0 || p[3] == 255) return;
+      for (int c = 0; c < 3; ++c) {
+        p[c] = static_cast<uchar>(std::min(255, (p[c] * 255 + p[3] / 2) / p[3]));
+      }
+    });
+  }
+  return bgra;
+}
+
+}  // namespace
+
+Frame Renderer::clearOnly(const Camera& camera) {
+  context_.makeCurrent();
+  Impl& m = *impl_;
+  m.ensureTargets(camera.width(), camera.height(), settings_.samples);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+  glViewport(0, 0, m.width, m.height);
+  const Eigen::Vector3f bg =
+      settings_.transparent_background ? Eigen::Vector3f::Zero() : settings_.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), settings_.transparent_background ? 0.0f : 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
+  glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
+                    GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
+  Frame frame;
+  frame.color = readColor(m.width, m.height, settings_.transparent_background);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return frame;
+}
+
+Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, unsigned parts) {
+  context_.makeCurrent();
+  Impl& m = *impl_;
+  m.ensureTargets(camera.width(), camera.height(), settings_.samples);
+  DrawTarget target;
+  target.width = m.width;
+  target.height = m.height;
+  target.lighting = settings_.lighting;
+  target.programs = &m.programs;
+
+  std::vector<Layer*> opaque, translucent;
+  for (Layer* layer : layers) {
+    if (!layer || !layer->enabled) continue;
+    layer->upload();
+    (layer->alpha < 1.0f ? translucent : opaque).push_back(layer);
+  }
+  // Opaque layers front to back (by their box centres' camera depth; ties keep the given order):
+  // hidden fragments then fail the early depth test instead of being shaded and overwritten.
+  // Translucent layers keep the caller's order.
+  std::vector<std::pair<double, Layer*>> by_depth;
+  for (Layer* layer : opaque) by_depth.emplace_back((camera.X_CW() * layer->centre_W()).z(), layer);
+  std::stable_sort(by_depth.begin(), by_depth.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < opaque.size(); ++i) opaque[i] = by_depth[i].second;
+
+  glViewport(0, 0, m.width, m.height);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  Frame frame;
+
+  if (parts & kColor) {
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+    if (m.samples > 1) glEnable(GL_MULTISAMPLE);
+    const Eigen::Vector3f bg =
+        settings_.transparent_background ? Eigen::Vector3f::Zero() : settings_.background;
+    glClearColor(bg.x(), bg.y(), bg.z(), settings_.transparent_background ? 0.0f : 1.0f);
+    glClearDepth(1.0);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    target.pass = Pass::kColor;
+    for (Layer* layer : opaque) layer->draw(camera, target);
+    for (Layer* layer : translucent) {
+      // Depth pre-pass, then colour where this layer is front-most: one clean translucent surface.
+      if (layer->depth_prepass) {
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        layer->draw(camera, target);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      }
+      layer->draw(camera, target);
+    }
+    glDisable(GL_BLEND);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
+    glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
+    frame.color = readColor(m.width, m.height, settings_.transparent_background);
+  }
+
+  if (parts & (kDepth | kMask)) {
+    glBindFramebuffer(GL_FRAMEBUFFER, m.ids_fbo);
+    const GLuint zero_id[4] = {0, 0, 0, 0};
+    const GLfloat zero_z[4] = {0, 0, 0, 0};
+    const GLfloat one = 1.0f;
+    glDepthMask(GL_TRUE);
+    glClearBufferuiv(GL_COLOR, 0, zero_id);
+    glClearBufferfv(GL_COLOR, 1, zero_z);
+    glClearBufferfv(GL_DEPTH, 0, &one);
+    target.pass = Pass::kIds;
+    for (Layer* layer : opaque) layer->draw(camera, target);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ids_fbo);
+    if (parts & kMask) {
+      glReadBuffer(GL_COLOR_ATTACHMENT0);
+      cv::Mat ids = readPixels(m.width, m.height, GL_RED_INTEGER, GL_UNSIGNED_INT, CV_32SC1);
+      ids.convertTo(frame.mask, CV_16U);
+    }
+    if (parts & kDepth) {
+      glReadBuffer(GL_COLOR_ATTACHMENT1);
+      frame.depth = readPixels(m.width, m.height, GL_RED, GL_FLOAT, CV_32FC1);
+    }
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+  }
+
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDisable(GL_DEPTH_TEST);
+  return frame;
+}
+
+}  // namespace render

@@ -1,0 +1,193 @@
+// Writers: PNG text chunks read back by parsing the file, CRC, depth and mask formats, atomic
+// writes, videos decoded by OpenCV.
+#include "render/image_io.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "augment/input_error.h"
+
+namespace render {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path tempDir() {
+  const fs::path dir = fs::temp_directory_path() / ("render_io_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+cv::Mat gradient(int w, int h) {
+  cv::Mat m(h, w, CV_8UC3);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) m.at<cv::Vec3b>(r, c) = cv::Vec3b(c * 3, r * 3, (r + c) % 256);
+  }
+  return m;
+}
+
+int filesIn(const fs::path& dir) {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(ImageIo, Crc32MatchesTheStandardCheckValue) {
+  const std::string s = "123456789";
+  EXPECT_EQ(crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size()), 0xCBF43926u);
+  const unsigned char iend[] = {'I', 'E', 'N', 'D'};
+  EXPECT_EQ(crc32(iend, 4), 0xAE426082u);  // the CRC every PNG ends with
+}
+
+TEST(ImageIo, PngTextChunksRoundTrip) {
+  const fs::path dir = tempDir() / "png";
+  fs::create_directories(dir);
+  const fs::path path = dir / "figure.png";
+  const Provenance provenance = {{"Software", "augscope 0.1.0"},
+                                 {"scene", "scenes/engine_bay.json"},
+                                 {"seed", "42"},
+                                 {"step", "17"},
+                                 {"empty", ""}};
+  const cv::Mat image = gradient(40, 30);
+  writePng(path, image, provenance);
+  EXPECT_EQ(readPngText(path), provenance);
+  // The image itself is unchanged and only the final file exists (no temporary left behind).
+  const cv::Mat back = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(back.empty());
+  EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0);
+  EXPECT_EQ(filesIn(dir), 1);
+  // The file ends with IEND, the text chunks come before it.
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND");
+  EXPECT_LT(bytes.find("tEXtseed"), bytes.find("IEND"));
+  fs::remove_all(dir);
+}
+
+TEST(ImageIo, CorruptTextChunkIsReported) {
+  const fs::path path = tempDir() / "corrupt.png";
+  writePng(path, gradient(8, 8), {{"seed", "42"}});
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::size_t at = bytes.find("tEXtseed") + 9;  // inside the text
+  f.seekp(static_cast<std::streamoff>(at));
+  f.put('X');
+  f.close();
+  EXPECT_THROW(readPngText(path), augment::InputError);
+  EXPECT_THROW(addPngText({1, 2, 3}, {}), std::invalid_argument);
+  EXPECT_THROW(addPngText(std::vector<unsigned char>(), {}), std::invalid_argument);
+  std::vector<unsigned char> png;
+  cv::imencode(".png", gradient(4, 4), png);
+  EXPECT_THROW(addPngText(png, {{"", "x"}}), std::invalid_argument);
+  EXPECT_THROW(addPngText(png, {{std::string(80, 'k'), "x"}}), std::invalid_argument);
+}
+
+TEST(ImageIo, WritingIntoAMissingFolderFailsAndWritesNothing) {
+  const fs::path path = tempDir() / "no_such_folder" / "x.png";
+  EXPECT_THROW(writePng(path, gradient(4, 4)), augment::InputError);
+  EXPECT_FALSE(fs::exists(path.parent_path()));
+}
+
+TEST(ImageIo, DepthTiffIsFloatAndPngIsMillimetres) {
+  const fs::path dir = tempDir();
+  cv::Mat depth(6, 5, CV_32FC1, cv::Scalar(0));
+  depth.at<float>(1, 2) = 1.2346f;
+  depth.at<float>(3, 4) = 0.0004f;
+  depth.at<float>(5, 0) = 70.0f;  // beyond 65.535 m saturates in millimetres
+  writeDepthTiff(dir / "depth.tiff", depth);
+  const cv::Mat tiff = cv::imread((dir / "depth.tiff").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(tiff.type(), CV_32FC1);
+  EXPECT_EQ(cv::norm(tiff, depth, cv::NORM_INF), 0);
+
+  writeDepthPngMillimetres(dir / "depth_mm.png", depth, {{"unit", "mm"}});
+  const cv::Mat mm = cv::imread((dir / "depth_mm.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mm.type(), CV_16UC1);
+  EXPECT_EQ(mm.at<uint16_t>(1, 2), 1235);  // 1234.6 mm rounds to 1235
+  EXPECT_EQ(mm.at<uint16_t>(3, 4), 0);
+  EXPECT_EQ(mm.at<uint16_t>(5, 0), 65535);
+  EXPECT_EQ(readPngText(dir / "depth_mm.png").at("unit"), "mm");
+
+  cv::Mat mask(4, 4, CV_16UC1, cv::Scalar(0));
+  mask.at<uint16_t>(2, 2) = 700;
+  writeMaskPng(dir / "mask.png", mask);
+  const cv::Mat m = cv::imread((dir / "mask.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(m.type(), CV_16UC1);
+  EXPECT_EQ(m.at<uint16_t>(2, 2), 700);
+  EXPECT_THROW(writeMaskPng(dir / "bad.png", depth), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+}
+
+TEST(ImageIo, CameraJsonAndSidecar) {
+  const fs::path dir = tempDir();
+  const Camera cam = Camera::lookAt({0, -2, 0.5}, {0, 0, 0.5}, {0, 0, 1}, 60, 640, 480);
+  writeCameraJson(dir / "camera.json", cam, {{"scene", "s"}});
+  std::ifstream in(dir / "camera.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("width"), 640);
+  EXPECT_DOUBLE_EQ(j.at("K")[0][2].get<double>(), 319.5);
+  EXPECT_DOUBLE_EQ(j.at("K")[1][1].get<double>(), cam.K()(1, 1));
+  // Row-major X_CW: row 2 is the forward axis (world +y) with translation -eye . forward.
+  EXPECT_NEAR(j.at("X_CW")[2][1].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j.at("X_CW")[2][3].get<double>(), 2.0, 1e-12);
+  EXPECT_EQ(j.at("provenance").at("scene"), "s");
+
+  writeProvenanceSidecar(dir / "depth.tiff", {{"seed", "1"}});
+  std::ifstream side(dir / "depth.tiff.json");
+  EXPECT_EQ(nlohmann::json::parse(side).at("seed"), "1");
+}
+
+TEST(ImageIo, VideoDecodesWithExpectedFramesAndSize) {
+  const fs::path dir = tempDir() / "video";
+  fs::create_directories(dir);
+  const fs::path path = dir / "clip.mp4";
+  {
+    VideoWriter video(path, 25.0, cv::Size(160, 96));
+    EXPECT_TRUE(video.codec() == "avc1" || video.codec() == "mp4v") << video.codec();
+    for (int i = 0; i < 12; ++i) {
+      cv::Mat frame(96, 160, CV_8UC4, cv::Scalar(20 * i, 100, 255 - 20 * i, 255));
+      video.write(frame);
+    }
+    EXPECT_THROW(video.write(cv::Mat(96, 162, CV_8UC3)), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(path));  // only the temporary exists until close()
+    video.close();
+    EXPECT_EQ(video.frames(), 12);
+  }
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_EQ(filesIn(dir), 1);
+  cv::VideoCapture cap(path.string());
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0;
+  cv::Mat frame, last;
+  while (cap.read(frame)) {
+    EXPECT_EQ(frame.size(), cv::Size(160, 96));
+    last = frame.clone();
+    ++frames;
+  }
+  EXPECT_EQ(frames, 12);
+  ASSERT_FALSE(last.empty());
+  // The last frame is (B, G, R) = (220, 100, 35): lossy, so within a few levels.
+  const cv::Scalar mean = cv::mean(last);
+  EXPECT_NEAR(mean[0], 220, 6);
+  EXPECT_NEAR(mean[1], 100, 6);
+  EXPECT_NEAR(mean[2], 35, 6);
+}
+
+TEST(ImageIo, AbandonedVideoLeavesNothing) {
+  const fs::path dir = tempDir() / "abandoned";
+  fs::create_directories(dir);
+  {
+    VideoWriter video(dir / "clip.mp4", 10.0, cv::Size(64, 64));
+    video.write(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
+  }
+  EXPECT_EQ(filesIn(dir), 0);
+  EXPECT_THROW(VideoWriter(dir / "odd.mp4", 10.0, cv::Size(63, 64)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace render
