@@ -16,9 +16,11 @@
 //   dq = W Jᵀ (J W Jᵀ + λ I)⁻¹ e + (I − J⁺J) k (q_seed − q),   λ = |e|² + λ₀,
 // with e the tool's position error (clamped to IkOptions::max_step), W a 0/1 diagonal that freezes
 // joints sitting on a limit and pushed further out, J⁺ the damped pseudo-inverse, and q clamped to
-// its limits after each step. It stops when |e| < tolerance, when the step stalls, or after
-// max_iterations. Arms that failed are retried from homeJoints() and then from deterministic
-// pseudo-random configurations (IkOptions::restarts), keeping the best attempt.
+// its limits after each step. An attempt stops when |e| < tolerance, when the error stops
+// improving (IkOptions::stall_iterations) or the step vanishes, or after max_iterations. An arm
+// that failed is retried (IkOptions::restarts) from homeJoints() and then from deterministic
+// pseudo-random configurations; the best attempt is kept. Per-call workspaces are allocated once
+// per arm; the iterations themselves do not allocate.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,10 +42,11 @@ struct JointInfo {
 
 struct IkOptions {
   int max_iterations = 60;       // per arm and attempt
-  int restarts = 0;              // extra attempts for an arm that failed (first from home)
+  int restarts = 1;              // extra attempts for an arm that failed (first from home)
   double null_space_gain = 0.1;  // pull toward the seed per iteration (fraction of q_seed − q)
   double max_step = 0.15;        // metres: the task-space error is clamped to this per iteration
   double damping = 1e-4;         // λ₀ (m²)
+  int stall_iterations = 8;      // stop an attempt when the error improved < 0.1 % this long
 };
 
 struct IkResult {
@@ -96,8 +99,7 @@ class RobotModel {
   IkResult solveIk(const std::array<Eigen::Vector3d, 2>& targets_W, const std::vector<double>& seed,
                    double tolerance, const IkOptions& options = {}) const;
   // For recordings without a seed: from homeJoints() with 8 restarts.
-  IkResult solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targets_W,
-                           double tolerance) const;
+  IkResult solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targets_W, double tolerance) const;
 
   RobotModel(RobotModel&&) noexcept;
   RobotModel& operator=(RobotModel&&) noexcept;

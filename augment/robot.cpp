@@ -1,0 +1,542 @@
+// RobotModel: urdfdom parsing, our own urdf→KDL chain conversion (ROS's kdl_parser would pull in
+// roscpp), FK, visuals and the damped-least-squares position IK described in robot.h.
+#include "robot.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/joint.hpp>
+#include <kdl/segment.hpp>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <unordered_map>
+
+#include "input_error.h"
+
+namespace augment {
+
+namespace {
+
+const char* const kArmName[2] = {"left", "right"};
+constexpr int kMaxArmJoints = 16;  // IK works on fixed-capacity vectors: no heap in the loop
+using ArmVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmJoints, 1>;
+using ArmJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxArmJoints>;
+
+// Collects urdfdom's console_bridge errors while parsing, so they can go into the InputError.
+class CapturingOutput : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
+  }
+  std::string first_error;
+};
+
+Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+KDL::Frame toKdl(const urdf::Pose& pose) {
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w),
+                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
+}
+
+bool movable(int type) {
+  return type == urdf::Joint::REVOLUTE || type == urdf::Joint::PRISMATIC ||
+         type == urdf::Joint::CONTINUOUS;
+}
+
+// A joint as a KDL segment: the joint moves about/along its axis through its origin, both given
+// in the parent link frame, then the origin transform leads to the child link frame. The result is
+// X_parent_child(q) = X_origin * motion(axis, q), the URDF convention.
+KDL::Segment toSegment(const urdf::Joint& joint) {
+  const KDL::Frame X_PJ = toKdl(joint.parent_to_joint_origin_transform);
+  const KDL::Vector axis = X_PJ.M * KDL::Vector(joint.axis.x, joint.axis.y, joint.axis.z);
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Segment(joint.child_link_name,
+                          KDL::Joint(joint.name, X_PJ.p, axis, KDL::Joint::RotAxis), X_PJ);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Segment(joint.child_link_name,
+                          KDL::Joint(joint.name, X_PJ.p, axis, KDL::Joint::TransAxis), X_PJ);
+    default:
+      return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::None), X_PJ);
+  }
+}
+
+// splitmix64: a tiny deterministic generator for the restart seeds.
+uint64_t splitmix(uint64_t& state) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+double uniform01(uint64_t& state) {
+  return (splitmix(state) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+}  // namespace
+
+struct RobotModel::Impl {
+  struct Arm {
+    std::string tool;
+    KDL::Chain chain;
+    int offset = 0;  // index of the chain's first joint in the joint vector
+    int count = 0;
+  };
+  // One URDF link for the visuals walk; links are stored parents first.
+  struct LinkNode {
+    std::string name;
+    int parent = -1;
+    Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint origin in the parent link
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    int type = urdf::Joint::FIXED;
+    int joint = -1;          // index in the joint vector, -1 if fixed or outside the chains
+    double fixed_value = 0;  // the value used for movable joints outside the chains
+    std::vector<VisualGeometry> visuals;
+  };
+
+  std::filesystem::path urdf;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_BW = Eigen::Isometry3d::Identity();
+  std::vector<JointInfo> joints;
+  std::unordered_map<std::string, int> joint_index;
+  std::array<Arm, 2> arms;
+  std::vector<LinkNode> links;
+
+  KDL::JntArray armJoints(int arm, const std::vector<double>& q) const {
+    const Arm& a = arms[arm];
+    KDL::JntArray out(a.count);
+    for (int i = 0; i < a.count; ++i) out(i) = q[a.offset + i];
+    return out;
+  }
+
+  // Position IK of one arm. q holds the start on entry and the best configuration on exit.
+  // Returns the residual error of that configuration.
+  double solveArm(int arm, const KDL::Vector& target_B, KDL::JntArray& q, const KDL::JntArray& seed,
+                  double tolerance, const IkOptions& opt, int& iterations) const;
+};
+
+RobotModel::RobotModel() : impl_(std::make_unique<Impl>()) {}
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+RobotModel::~RobotModel() = default;
+
+RobotModel RobotModel::load(const RobotSpec& spec) {
+  const std::filesystem::path& file = spec.urdf;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(file, "cannot open URDF file " + file.string());
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(file, "cannot read URDF file " + file.string());
+  const std::string xml = text.str();
+
+  urdf::ModelInterfaceSharedPtr model;
+  std::string parse_error;
+  {
+    // console_bridge's handler is global: serialize loads.
+    static std::mutex console_mutex;
+    std::lock_guard<std::mutex> lock(console_mutex);
+    CapturingOutput capture;
+    console_bridge::useOutputHandler(&capture);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      capture.first_error = e.what();
+      model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    parse_error = capture.first_error;
+  }
+  if (!model) {
+    throw InputError(file, "URDF parse failed" + (parse_error.empty() ? "" : ": " + parse_error));
+  }
+  if (!model->getRoot()) throw InputError(file, "URDF has no root link");
+  if (!spec.X_WB.matrix().allFinite()) throw InputError(file, "robot base pose is not finite");
+
+  RobotModel robot;
+  Impl& m = *robot.impl_;
+  m.urdf = file;
+  m.X_WB = spec.X_WB;
+  m.X_BW = spec.X_WB.inverse();
+  const std::string root = model->getRoot()->name;
+
+  for (int arm = 0; arm < 2; ++arm) {
+    Impl::Arm& a = m.arms[arm];
+    a.tool = spec.grippers[arm].link;
+    urdf::LinkConstSharedPtr link = model->getLink(a.tool);
+    if (!link) {
+      throw InputError(
+          file, std::string(kArmName[arm]) + " tool link '" + a.tool + "' not found in the URDF");
+    }
+    std::vector<urdf::JointConstSharedPtr> path;  // tool up to the root
+    for (; link && link->name != root; link = link->getParent()) {
+      if (!link->parent_joint) break;
+      path.push_back(link->parent_joint);
+    }
+    std::reverse(path.begin(), path.end());
+    a.offset = static_cast<int>(m.joints.size());
+    for (const auto& joint : path) {
+      if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR) {
+        throw InputError(file, "joint '" + joint->name + "' on the chain to '" + a.tool +
+                                   "' is floating or planar (unsupported)");
+      }
+      if (movable(joint->type)) {
+        if (joint->type == urdf::Joint::CONTINUOUS || !joint->limits ||
+            !std::isfinite(joint->limits->lower) || !std::isfinite(joint->limits->upper) ||
+            !(joint->limits->lower < joint->limits->upper)) {
+          throw InputError(file,
+                           "joint '" + joint->name + "' has no finite limits (lower < upper)");
+        }
+        if (m.joint_index.count(joint->name)) {
+          throw InputError(file, "joint '" + joint->name +
+                                     "' is on both tool chains; the arms must be independent");
+        }
+        m.joint_index[joint->name] = static_cast<int>(m.joints.size());
+        m.joints.push_back({joint->name, joint->limits->lower, joint->limits->upper});
+      }
+      a.chain.addSegment(toSegment(*joint));
+    }
+    a.count = static_cast<int>(m.joints.size()) - a.offset;
+    if (a.count > kMaxArmJoints) {
+      throw InputError(file, "chain to '" + a.tool + "' has " + std::to_string(a.count) +
+                                 " movable joints, at most " + std::to_string(kMaxArmJoints) +
+                                 " are supported");
+    }
+    if (a.count == 0) {
+      throw InputError(
+          file, "no chain with movable joints from '" + root + "' to tool link '" + a.tool + "'");
+    }
+    AUGSCOPE_CHECK(static_cast<int>(a.chain.getNrOfJoints()) == a.count, "%u vs %d",
+                   a.chain.getNrOfJoints(), a.count);
+  }
+
+  // The link tree for visuals, parents first.
+  const std::filesystem::path folder = file.parent_path();
+  std::vector<std::pair<urdf::LinkConstSharedPtr, int>> stack{{model->getRoot(), -1}};
+  while (!stack.empty()) {
+    auto [link, parent] = stack.back();
+    stack.pop_back();
+    Impl::LinkNode node;
+    node.name = link->name;
+    node.parent = parent;
+    if (link->parent_joint) {
+      const urdf::Joint& j = *link->parent_joint;
+      node.X_PJ = toEigen(j.parent_to_joint_origin_transform);
+      node.type = j.type;
+      if (movable(j.type)) {
+        node.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
+        const auto it = m.joint_index.find(j.name);
+        node.joint = it == m.joint_index.end() ? -1 : it->second;
+        if (j.limits && j.limits->lower <= j.limits->upper) {
+          node.fixed_value = std::clamp(0.0, j.limits->lower, j.limits->upper);
+        }
+      }
+    }
+    for (const auto& v : link->visual_array) {
+      if (!v || !v->geometry) continue;
+      VisualGeometry g;
+      g.link = link->name;
+      g.X_LG = toEigen(v->origin);
+      if (v->material) {
+        g.color = Eigen::Vector3f(v->material->color.r, v->material->color.g, v->material->color.b);
+      }
+      switch (v->geometry->type) {
+        case urdf::Geometry::MESH: {
+          const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
+          std::string name = mesh.filename;
+          if (name.rfind("file://", 0) == 0) name = name.substr(7);
+          if (name.find("://") != std::string::npos) {
+            throw InputError(file, "link '" + link->name + "' mesh '" + mesh.filename +
+                                       "': only plain or file:// paths are supported");
+          }
+          std::filesystem::path p = name;
+          if (p.is_relative()) p = folder / p;
+          p = std::filesystem::absolute(p).lexically_normal();
+          if (!std::filesystem::is_regular_file(p, ec)) {
+            throw InputError(file, "link '" + link->name + "' mesh '" + mesh.filename +
+                                       "' not found (" + p.string() + ")");
+          }
+          g.kind = VisualGeometry::Kind::kMesh;
+          g.mesh = p;
+          g.size = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          const auto& box = static_cast<const urdf::Box&>(*v->geometry);
+          g.kind = VisualGeometry::Kind::kBox;
+          g.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(*v->geometry);
+          g.kind = VisualGeometry::Kind::kCylinder;
+          g.size = Eigen::Vector3d(c.radius, c.length, 0);
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& s = static_cast<const urdf::Sphere&>(*v->geometry);
+          g.kind = VisualGeometry::Kind::kSphere;
+          g.size = Eigen::Vector3d(s.radius, 0, 0);
+          break;
+        }
+      }
+      node.visuals.push_back(std::move(g));
+    }
+    const int index = static_cast<int>(m.links.size());
+    m.links.push_back(std::move(node));
+    for (auto it = link->child_links.rbegin(); it != link->child_links.rend(); ++it) {
+      stack.emplace_back(*it, index);
+    }
+  }
+  return robot;
+}
+
+const std::vector<JointInfo>& RobotModel::joints() const {
+  return impl_->joints;
+}
+
+std::vector<std::string> RobotModel::jointNames() const {
+  std::vector<std::string> names;
+  names.reserve(impl_->joints.size());
+  for (const auto& j : impl_->joints) names.push_back(j.name);
+  return names;
+}
+
+int RobotModel::jointIndex(const std::string& name) const {
+  const auto it = impl_->joint_index.find(name);
+  return it == impl_->joint_index.end() ? -1 : it->second;
+}
+
+int RobotModel::jointCount() const {
+  return static_cast<int>(impl_->joints.size());
+}
+int RobotModel::armOffset(int arm) const {
+  return impl_->arms.at(arm).offset;
+}
+int RobotModel::armJointCount(int arm) const {
+  return impl_->arms.at(arm).count;
+}
+const std::filesystem::path& RobotModel::urdfPath() const {
+  return impl_->urdf;
+}
+const Eigen::Isometry3d& RobotModel::X_WB() const {
+  return impl_->X_WB;
+}
+
+std::vector<double> RobotModel::homeJoints() const {
+  std::vector<double> q(impl_->joints.size());
+  for (size_t i = 0; i < q.size(); ++i) {
+    q[i] = std::clamp(0.0, impl_->joints[i].lower, impl_->joints[i].upper);
+  }
+  return q;
+}
+
+bool RobotModel::withinLimits(const std::vector<double>& joints, double slack) const {
+  if (joints.size() != impl_->joints.size()) return false;
+  for (size_t i = 0; i < joints.size(); ++i) {
+    if (!(joints[i] >= impl_->joints[i].lower - slack &&
+          joints[i] <= impl_->joints[i].upper + slack))
+      return false;
+  }
+  return true;
+}
+
+Eigen::Isometry3d RobotModel::toolPose(int arm, const std::vector<double>& joints) const {
+  AUGSCOPE_CHECK(arm == 0 || arm == 1, "arm %d", arm);
+  AUGSCOPE_CHECK(joints.size() == impl_->joints.size(), "%zu joints given, the robot has %zu",
+                 joints.size(), impl_->joints.size());
+  const auto& a = impl_->arms[arm];
+  KDL::ChainFkSolverPos_recursive fk(a.chain);
+  KDL::Frame F;
+  const int rc = fk.JntToCart(impl_->armJoints(arm, joints), F);
+  AUGSCOPE_CHECK(rc >= 0, "KDL FK failed with %d", rc);
+  Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X_BT.linear()(r, c) = F.M(r, c);
+    X_BT.translation()[r] = F.p[r];
+  }
+  return impl_->X_WB * X_BT;
+}
+
+std::array<Eigen::Vector3d, 2> RobotModel::toolPositions(const std::vector<double>& joints) const {
+  return {toolPose(0, joints).translation(), toolPose(1, joints).translation()};
+}
+
+std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> RobotModel::visuals(
+    const std::vector<double>& joints) const {
+  AUGSCOPE_CHECK(joints.size() == impl_->joints.size(), "%zu joints given, the robot has %zu",
+                 joints.size(), impl_->joints.size());
+  std::vector<Eigen::Isometry3d> X_BL(impl_->links.size(), Eigen::Isometry3d::Identity());
+  std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> out;
+  for (size_t i = 0; i < impl_->links.size(); ++i) {
+    const Impl::LinkNode& n = impl_->links[i];
+    if (n.parent >= 0) {
+      const double q = n.joint >= 0 ? joints[n.joint] : n.fixed_value;
+      Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+      if (n.type == urdf::Joint::REVOLUTE || n.type == urdf::Joint::CONTINUOUS) {
+        motion.linear() = Eigen::AngleAxisd(q, n.axis).toRotationMatrix();
+      } else if (n.type == urdf::Joint::PRISMATIC) {
+        motion.translation() = q * n.axis;
+      }
+      X_BL[i] = X_BL[n.parent] * n.X_PJ * motion;
+    }
+    for (const auto& g : n.visuals) out.emplace_back(g, impl_->X_WB * X_BL[i] * g.X_LG);
+  }
+  return out;
+}
+
+double RobotModel::Impl::solveArm(int arm, const KDL::Vector& target_B, KDL::JntArray& q,
+                                  const KDL::JntArray& seed, double tolerance, const IkOptions& opt,
+                                  int& iterations) const {
+  const Arm& a = arms[arm];
+  const int n = a.count;
+  KDL::ChainFkSolverPos_recursive fk(a.chain);
+  KDL::ChainJntToJacSolver jac_solver(a.chain);
+  KDL::Jacobian J(n);
+  KDL::Frame F;
+  ArmVector lo(n), hi(n), w(n), dq(n), z(n), zw(n), best(n);
+  for (int i = 0; i < n; ++i) {
+    lo[i] = joints[a.offset + i].lower;
+    hi[i] = joints[a.offset + i].upper;
+    q(i) = std::clamp(q(i), lo[i], hi[i]);
+  }
+  ArmJacobian Jw(3, n);
+  double best_error = std::numeric_limits<double>::infinity();
+  best = q.data;
+  int no_progress = 0;  // iterations since the best error last improved by 0.1 %
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    fk.JntToCart(q, F);
+    const Eigen::Vector3d p(F.p.x(), F.p.y(), F.p.z());
+    Eigen::Vector3d e = Eigen::Vector3d(target_B.x(), target_B.y(), target_B.z()) - p;
+    const double err = e.norm();
+    no_progress = err < best_error * 0.999 - 1e-9 ? 0 : no_progress + 1;
+    if (err < best_error) {
+      best_error = err;
+      best = q.data;
+    }
+    if (err < tolerance) break;
+    if (no_progress >= opt.stall_iterations) break;  // e.g. stretched toward an unreachable target
+    ++iterations;
+    jac_solver.JntToJac(q, J);
+    const auto Jp = J.data.topRows<3>();
+    if (err > opt.max_step) e *= opt.max_step / err;
+    const double lambda = e.squaredNorm() + opt.damping;
+    z = opt.null_space_gain * (seed.data - q.data);
+    w.setOnes();
+    // Solve, then freeze joints that sit on a limit and would be pushed out, and solve again.
+    for (int pass = 0; pass < 3; ++pass) {
+      Jw = Jp * w.asDiagonal();
+      Eigen::Matrix3d A = Jw * Jp.transpose();
+      A.diagonal().array() += lambda;
+      const Eigen::LLT<Eigen::Matrix3d> llt(A);
+      zw = w.cwiseProduct(z);
+      dq = Jw.transpose() * llt.solve(e - Jp * zw) + zw;
+      bool changed = false;
+      for (int i = 0; i < n; ++i) {
+        if (w[i] == 0) continue;
+        if ((q(i) <= lo[i] && dq[i] < 0) || (q(i) >= hi[i] && dq[i] > 0)) {
+          w[i] = 0;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    double moved = 0;
+    for (int i = 0; i < n; ++i) {
+      const double next = std::clamp(q(i) + dq[i], lo[i], hi[i]);
+      moved = std::max(moved, std::abs(next - q(i)));
+      q(i) = next;
+    }
+    if (moved < 1e-9) break;  // stalled: on limits or at the closest reachable point
+  }
+  if (best_error >= tolerance) {
+    // The loop may have ended on a step; check the final configuration too.
+    fk.JntToCart(q, F);
+    const double err = (target_B - F.p).Norm();
+    if (err < best_error) {
+      best_error = err;
+      best = q.data;
+    }
+  }
+  q.data = best;
+  return best_error;
+}
+
+IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
+                             const std::vector<double>& seed, double tolerance,
+                             const IkOptions& options) const {
+  const Impl& m = *impl_;
+  AUGSCOPE_CHECK(seed.size() == m.joints.size(), "%zu seed joints given, the robot has %zu",
+                 seed.size(), m.joints.size());
+  IkResult result;
+  result.joints = seed;
+  const std::vector<double> home = homeJoints();
+  bool ok = true;
+  for (int arm = 0; arm < 2; ++arm) {
+    const Impl::Arm& a = m.arms[arm];
+    const Eigen::Vector3d t_B = m.X_BW * targets_W[arm];
+    const KDL::Vector target(t_B.x(), t_B.y(), t_B.z());
+    KDL::JntArray start = m.armJoints(arm, seed);
+    for (int i = 0; i < a.count; ++i) {
+      start(i) = std::clamp(start(i), m.joints[a.offset + i].lower, m.joints[a.offset + i].upper);
+    }
+    KDL::JntArray q = start;
+    double err = m.solveArm(arm, target, q, start, tolerance, options, result.iterations);
+    uint64_t rng = 0x5eed0000ULL + static_cast<uint64_t>(arm);
+    for (int attempt = 0; attempt < options.restarts && !(err < tolerance); ++attempt) {
+      KDL::JntArray s = m.armJoints(arm, home);
+      if (attempt > 0) {
+        // Deterministic pseudo-random start: home moved toward a uniform point within the limits.
+        for (int i = 0; i < a.count; ++i) {
+          const JointInfo& j = m.joints[a.offset + i];
+          const double u = j.lower + uniform01(rng) * (j.upper - j.lower);
+          s(i) = s(i) + 0.6 * (u - s(i));
+        }
+      }
+      KDL::JntArray qa = s;
+      const double e = m.solveArm(arm, target, qa, s, tolerance, options, result.iterations);
+      if (e < err) {
+        err = e;
+        q = qa;
+      }
+    }
+    for (int i = 0; i < a.count; ++i) result.joints[a.offset + i] = q(i);
+    result.error[arm] = err;
+    ok = ok && err < tolerance;
+  }
+  result.success = ok;
+  return result;
+}
+
+IkResult RobotModel::solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targets_W,
+                                     double tolerance) const {
+  IkOptions options;
+  options.restarts = 8;
+  return solveIk(targets_W, homeJoints(), tolerance, options);
+}
+
+}  // namespace augment
