@@ -16,5 +16,9 @@ namespace app {
 using Runner = std::function<int()>;
 
 Runner setupInfo(CLI::App& sub);
+Runner setupCompare(CLI::App& sub);
+Runner setupSimulate(CLI::App& sub);
+Runner setupAugment(CLI::App& sub);
+Runner setupBatch(CLI::App& sub);
 
 }  // namespace app

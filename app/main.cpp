@@ -19,6 +19,13 @@ struct CommandEntry {
 
 constexpr CommandEntry kCommands[] = {
     {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
+    {"simulate", "Make recordings from waypoint scripts with the rope simulator and IK",
+     app::setupSimulate},
+    {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
+     app::setupAugment},
+    {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},
+    {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
+     app::setupCompare},
 };
 
 }  // namespace

@@ -12,19 +12,28 @@
 // gradient are continuous across the box's faces, and far points read as free space, farther the
 // farther out.
 //
-// How values are built (buildSdf): (1) inside/outside at every voxel centre by winding numbers
-// counted along +z rays per grid column, with a symbolic perturbation of the column so that rays
-// through shared edges and vertices count once; a voxel is inside when its winding number is >= 1,
-// which makes overlapping shells a union. (2) Exact Euclidean distance transforms of that
-// voxelization (Felzenszwalb-Huttenlocher), outside to the nearest inside centre and inside to the
-// nearest outside centre, minus h/2. (3) Exact point-triangle distances for voxels within 2h of a
-// triangle. Outside voxels take the exact value. Inside voxels take max(exact, EDT - (sqrt(3)/2)
-// h): a triangle buried inside another shell (an overlap) is not on the union's surface, and that
-// lower bound keeps it from producing near-zero values deep inside. A mesh that is not watertight
-// (checkWatertight) cannot give winding numbers; then the sign is the majority vote of crossing
-// parity along +x, +y and +z rays (SdfBuildStats::open_meshes counts such meshes). Known limit: an
-// exterior gap narrower than a voxel is invisible to the voxelization, so depths inside next to it
-// are underestimated.
+// How values are built (buildSdf):
+// 1. Inside/outside at every voxel centre by winding numbers counted along +z rays per grid column,
+//    with a symbolic perturbation of the column so that rays through shared edges and vertices
+//    count once. A voxel is inside when its winding number is >= 1, which makes overlapping or
+//    touching shells a union.
+// 2. Exact point-triangle distances for every voxel within 2h of a triangle (the narrow band).
+// 3. Exact Euclidean distance transforms (Felzenszwalb-Huttenlocher) that also carry the nearest
+//    seed voxel: outside voxels beyond the band take the distance to the closest triangle of their
+//    nearest outside band voxel; inside voxels take the smallest distance to the closest surface
+//    points of the nearest outside voxels of themselves and their six neighbours ("upper", an
+//    upper bound of the depth).
+// 4. Inside band voxels keep their exact distance when it is within h/2 of `upper`, or else when
+//    its closest point is exposed (not inside or on another shell, by generalized winding
+//    number). A triangle buried inside another shell (an overlap) is not on the union's surface
+//    and must not produce near-zero values deep inside; such voxels take `upper`.
+// A mesh that is not watertight (checkWatertight) cannot give winding numbers; then the sign is the
+// majority vote of crossing parity along +x, +y and +z rays (SdfBuildStats::open_meshes counts
+// such meshes). Known limits: an exterior gap narrower than a voxel is invisible to the
+// voxelization (depths next to it are overestimated); a buried face within h/2 of the true depth
+// can make a depth up to h/2 too shallow.
+// Measured on the bundled engine bay (1 cm): |error| <= 5.4 mm at 5000 random points against brute
+// force (the bound tested is sqrt(3)/2 h = 8.7 mm); build ~0.4 s of CPU on one core.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "input_error.h"
 #include "mesh.h"
 #include "scene.h"
 
@@ -88,13 +98,16 @@ SignedDistanceField cachedSdf(const std::vector<const TriangleMesh*>& meshes,
 // Default cache folder: $AUGSCOPE_CACHE, else $XDG_CACHE_HOME/augscope, else ~/.cache/augscope.
 std::filesystem::path defaultSdfCacheDir();
 
-// Squared distance from p to the triangle (a, b, c), exact up to rounding; also for degenerate
-// triangles.
+// Closest point to p on the triangle (a, b, c) and the squared distance to it, exact up to
+// rounding; also for degenerate triangles.
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 double pointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 inline double SignedDistanceField::value(const Eigen::Vector3d& p,
                                          Eigen::Vector3d* gradient) const {
+  AUGSCOPE_CHECK(!values.empty(), "value() of an empty SignedDistanceField");
   const double inv = 1.0 / resolution;
   double t[3];     // fractional position in the cell
   int i0[3];       // lower corner of the cell

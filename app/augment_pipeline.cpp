@@ -1,0 +1,146 @@
+#include "augment_pipeline.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "augment/input_error.h"
+#include "augment/json_reader.h"
+
+namespace app {
+
+void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
+  sub.add_option("--scene", o.scene, "Scene file (default: the scene the example names)");
+  sub.add_option("-n,--count", o.count, "Augmentations per example (default 25)");
+  sub.add_option("--seed", o.seed,
+                 "Run seed; every augmentation's seed derives from it (default 0)");
+  sub.add_option(
+      "--attempts", o.attempts,
+      "Draws per augmentation: rejected ones are redrawn up to this many times (default 1)");
+  sub.add_option("--method", o.method, "optimize (the paper's method) or gaussian (the baseline)");
+  sub.add_flag("--no-trace", o.no_trace, "Do not record the step-by-step trace (faster)");
+  sub.add_option("--out", o.out, "Output folder")->required();
+  sub.add_option("--cache", o.cache,
+                 "SDF cache folder (default $AUGSCOPE_CACHE or ~/.cache/augscope)");
+}
+
+augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
+  if (o.count <= 0)
+    throw augment::InputError("-n must be at least 1, got " + std::to_string(o.count));
+  if (o.attempts <= 0) {
+    throw augment::InputError("--attempts must be at least 1, got " + std::to_string(o.attempts));
+  }
+  if (o.method != "optimize" && o.method != "gaussian") {
+    throw augment::InputError("--method is '" + o.method + "', expected optimize or gaussian");
+  }
+  if (o.out.empty()) throw augment::InputError("--out is empty, expected an output folder");
+  augment::AugmentSettings s;
+  s.count = o.count;
+  s.attempts = o.attempts;
+  s.seed = o.seed;
+  s.method = o.method == "gaussian" ? augment::Method::kGaussian : augment::Method::kOptimize;
+  s.trace = !o.no_trace;
+  return s;
+}
+
+std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
+                                                         const std::string& cache) {
+  auto r = std::make_shared<SceneResources>();
+  r->scene = augment::loadScene(scene_file);
+  r->sdf = augment::sceneSdf(
+      r->scene, cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(cache),
+      &r->sdf_stats);
+  if (!r->scene.robot.urdf.empty()) r->robot.emplace(augment::RobotModel::load(r->scene.robot));
+  return r;
+}
+
+std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
+                                   const std::string& scene_override) {
+  if (!scene_override.empty()) return scene_override;
+  const nlohmann::json doc = augment::readJsonFile(example_file);
+  const augment::JsonReader root(doc, example_file);
+  augment::Example only_scene;
+  only_scene.scene = root.at("scene").string();
+  return augment::scenePathOf(only_scene, example_file);
+}
+
+augment::Example loadExampleFor(const std::filesystem::path& example_file,
+                                const SceneResources& resources) {
+  augment::Example example = augment::loadExample(example_file, resources.scene.rope.points);
+  if (resources.robot && !example.joint_names.empty()) {
+    augment::checkJointNames(example, resources.robot->jointNames(), example_file);
+  }
+  if (example.name.empty()) throw augment::InputError(example_file, "name is empty");
+  return example;
+}
+
+augment::AugmentationProblem makeProblem(const SceneResources& resources,
+                                         augment::Example example) {
+  return augment::AugmentationProblem(resources.scene, resources.sdf,
+                                      resources.robot ? &*resources.robot : nullptr,
+                                      std::move(example));
+}
+
+augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
+                                   const SceneResources& resources,
+                                   const augment::AugmentationProblem& problem,
+                                   const augment::AugmentSettings& settings) {
+  augment::AugmentationRun run;
+  run.source = example_file;
+  run.scene = resources.scene.file;
+  run.example_name = problem.original.name;
+  run.settings = augment::runSettings(resources.scene, settings);
+  run.layout = problem.moved.layout;
+  run.centroid = problem.moved.centroid;
+  return run;
+}
+
+std::string summaryTable(const augment::AugmentationRun& run) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: %zu augmentations, method %s, seed %llu, scene %s\n",
+                run.example_name.c_str(), run.augmentations.size(),
+                std::string(augment::methodName(run.settings.augment.method)).c_str(),
+                static_cast<unsigned long long>(run.settings.augment.seed),
+                run.scene.filename().string().c_str());
+  out << line;
+  std::snprintf(line, sizeof line, "%5s %3s %-9s %9s %9s %9s %9s %9s %9s %8s\n", "aug", "try",
+                "status", "target", "bbox", "valid", "occupancy", "dmin", "robot", "ms");
+  out << line;
+  std::map<std::string, int> reason_counts;
+  for (const augment::AugmentationResult& r : run.augmentations) {
+    const augment::ObjectiveValues& c = r.final_costs;
+    std::snprintf(line, sizeof line, "%5d %3d %-9s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8.3f\n",
+                  r.index, r.attempt, std::string(augment::statusName(r.status)).c_str(),
+                  c[augment::kTargetObjective].cost, c[augment::kBboxObjective].cost,
+                  c[augment::kValidObjective].cost, c[augment::kOccupancyObjective].cost,
+                  c[augment::kDeltaMinDistanceObjective].cost, r.robot_cost, r.seconds * 1e3);
+    out << line;
+    if (!r.accepted()) {
+      for (const std::string& reason : r.reasons) {
+        reason_counts[reason.substr(0, reason.find(':'))]++;
+      }
+    }
+  }
+  for (const augment::AugmentationResult& r : run.augmentations) {
+    if (!r.accepted()) out << "  " << r.describe(run.example_name) << "\n";
+  }
+  const int accepted = run.accepted();
+  const int total = static_cast<int>(run.augmentations.size());
+  std::snprintf(line, sizeof line, "accepted %d/%d, rejected %d", accepted, total,
+                total - accepted);
+  out << line;
+  bool first = true;
+  for (const auto& [what, n] : reason_counts) {
+    out << (first ? " (" : ", ") << what << " " << n;
+    first = false;
+  }
+  if (!first) out << ")";
+  const double rate = run.seconds > 0 ? total / run.seconds : 0.0;
+  std::snprintf(line, sizeof line, "; %.3f s, %.0f augmentations/s\n", run.seconds, rate);
+  out << line;
+  return out.str();
+}
+
+}  // namespace app

@@ -1,0 +1,70 @@
+// The steps `augscope augment` and `augscope batch` share: options, loading an example with its
+// scene (the SDF and robot loaded once per scene), running its augmentations, and the summary
+// table. Glue only: the method itself is in augment/solver.h.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "augment/augmentation_io.h"
+#include "augment/example.h"
+#include "augment/robot.h"
+#include "augment/scene.h"
+#include "augment/sdf.h"
+#include "augment/solver.h"
+
+namespace CLI {
+class App;
+}
+
+namespace app {
+
+struct AugmentOptions {
+  std::string scene;  // empty: the scene the example names
+  int count = 25;
+  std::uint64_t seed = 0;
+  int attempts = 1;
+  std::string method = "optimize";
+  bool no_trace = false;
+  std::string out;
+  std::string cache;  // SDF cache folder; empty: augment::defaultSdfCacheDir()
+};
+
+// Registers the options both commands share on `sub`.
+void addAugmentOptions(CLI::App& sub, AugmentOptions& o);
+// Validates the shared options (throws InputError) and converts them.
+augment::AugmentSettings augmentSettings(const AugmentOptions& o);
+
+struct SceneResources {
+  augment::Scene scene;
+  augment::SignedDistanceField sdf;
+  std::optional<augment::RobotModel> robot;  // absent when the scene names no URDF
+  augment::SdfBuildStats sdf_stats;
+};
+std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
+                                                         const std::string& cache);
+
+// The scene file for an example: `scene_override` if set, else the one the example names
+// (resolved from the example's folder). Throws InputError naming the example file.
+std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
+                                   const std::string& scene_override);
+
+// Reads an example and checks it against the scene (rope point count, joint names).
+augment::Example loadExampleFor(const std::filesystem::path& example_file,
+                                const SceneResources& resources);
+
+augment::AugmentationProblem makeProblem(const SceneResources& resources, augment::Example example);
+
+// The run record (everything but the augmentations, which the caller fills).
+augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
+                                   const SceneResources& resources,
+                                   const augment::AugmentationProblem& problem,
+                                   const augment::AugmentSettings& settings);
+
+// The summary table: one row per augmentation with status and final costs, then one line per
+// rejected augmentation with its reasons, seed and transform, then the totals.
+std::string summaryTable(const augment::AugmentationRun& run);
+
+}  // namespace app

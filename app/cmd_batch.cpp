@@ -1,0 +1,148 @@
+// `augscope batch DIR_OF_EXAMPLES --out DIR [-j threads] [the options of augment]`: augments every
+// recording (*.json) in a folder into DIR/<example-name>/, with a progress bar on stderr. Work is
+// split per augmentation over all cores by default; every augmentation's seed derives from
+// (run seed, example name, index, attempt) only, so the results are identical for any -j.
+// All examples and scenes are loaded and checked before anything is computed or written.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "augment/input_error.h"
+#include "augment_pipeline.h"
+#include "commands.h"
+
+namespace app {
+namespace {
+
+struct BatchCommand {
+  std::string folder;
+  int threads = 0;  // 0: all cores
+  AugmentOptions options;
+};
+
+struct Job {
+  std::filesystem::path file;
+  std::shared_ptr<const SceneResources> resources;
+  std::unique_ptr<augment::AugmentationProblem> problem;
+  augment::AugmentationRun run;
+};
+
+void drawProgress(int done, int total, double seconds) {
+  constexpr int kWidth = 40;
+  const int filled = total > 0 ? done * kWidth / total : kWidth;
+  std::string bar(filled, '#');
+  bar.resize(kWidth, '.');
+  std::fprintf(stderr, "\r[%s] %d/%d augmentations, %.1f s", bar.c_str(), done, total, seconds);
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+int runBatch(const BatchCommand& c) {
+  // Parse and validate everything first.
+  const augment::AugmentSettings settings = augmentSettings(c.options);
+  if (c.threads < 0)
+    throw augment::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
+  const std::filesystem::path folder = c.folder;
+  if (!std::filesystem::is_directory(folder)) {
+    throw augment::InputError(folder.string() + ": not a folder of recordings");
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+
+  std::map<std::filesystem::path, std::shared_ptr<const SceneResources>> scenes;
+  std::vector<Job> jobs(files.size());
+  std::set<std::string> names;
+  for (size_t i = 0; i < files.size(); ++i) {
+    Job& job = jobs[i];
+    job.file = files[i];
+    const std::filesystem::path scene_file =
+        std::filesystem::absolute(sceneFileFor(job.file, c.options.scene)).lexically_normal();
+    auto& resources = scenes[scene_file];
+    if (!resources) resources = loadSceneResources(scene_file, c.options.cache);
+    job.resources = resources;
+    augment::Example example = loadExampleFor(job.file, *resources);
+    if (example.name.find('/') != std::string::npos || example.name == "." ||
+        example.name == "..") {
+      throw augment::InputError(job.file, "name '" + example.name + "' cannot be a folder name");
+    }
+    if (!names.insert(example.name).second) {
+      throw augment::InputError(job.file,
+                                "name '" + example.name + "' is used by another recording");
+    }
+    job.problem =
+        std::make_unique<augment::AugmentationProblem>(makeProblem(*resources, std::move(example)));
+    job.run = runHeader(job.file, *resources, *job.problem, settings);
+    job.run.augmentations.resize(settings.count);
+  }
+
+  // Compute: one work item per (example, augmentation); items are independent and deterministic.
+  const int total = static_cast<int>(jobs.size()) * settings.count;
+  const int threads = std::min(
+      total, c.threads > 0 ? c.threads
+                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto worker = [&] {
+    for (int item = next++; item < total; item = next++) {
+      Job& job = jobs[item / settings.count];
+      const int index = item % settings.count;
+      job.run.augmentations[index] = augment::augmentOne(*job.problem, settings, index);
+      const int finished = ++done;
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      if (finished == total || finished % std::max(1, total / 100) == 0) {
+        drawProgress(finished, total, elapsed());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  const double seconds = elapsed();
+
+  // Write.
+  const std::filesystem::path out = c.options.out;
+  int accepted = 0;
+  for (Job& job : jobs) {
+    double busy = 0;
+    for (const augment::AugmentationResult& r : job.run.augmentations) busy += r.seconds;
+    job.run.seconds = busy;  // per example: the sum of its augmentations' times
+    augment::writeAugmentationOutputs(job.run, out / job.run.example_name);
+    accepted += job.run.accepted();
+    std::printf("%-32s accepted %3d/%d\n", job.run.example_name.c_str(), job.run.accepted(),
+                settings.count);
+  }
+  std::printf(
+      "batch: %zu examples, %d augmentations, accepted %d, %d threads, %.3f s, %.0f "
+      "augmentations/s\n",
+      jobs.size(), total, accepted, threads, seconds, seconds > 0 ? total / seconds : 0.0);
+  return 0;
+}
+
+}  // namespace
+
+Runner setupBatch(CLI::App& sub) {
+  auto c = std::make_shared<BatchCommand>();
+  sub.add_option("folder", c->folder, "Folder of recordings (*.json)")->required();
+  sub.add_option("-j,--threads", c->threads, "Worker threads (default: all cores)");
+  addAugmentOptions(sub, c->options);
+  return [c] { return runBatch(*c); };
+}
+
+}  // namespace app

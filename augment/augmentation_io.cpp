@@ -1,0 +1,466 @@
+#include "augment/augmentation_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "augment/example.h"
+#include "augment/input_error.h"
+#include "augment/json_reader.h"
+
+namespace augment {
+
+namespace {
+
+using nlohmann::json;
+
+json vec(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+json vec(const Vector6d& v) {
+  json a = json::array();
+  for (int i = 0; i < 6; ++i) a.push_back(v[i]);
+  return a;
+}
+json matrix(const Eigen::Matrix4d& M) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({M(r, 0), M(r, 1), M(r, 2), M(r, 3)}));
+  return rows;
+}
+json numberOrNull(double x) {
+  return std::isfinite(x) ? json(x) : json(nullptr);
+}
+
+Vector6d readVec6(const JsonReader& r) {
+  const std::vector<double> v = r.numbers();
+  if (v.size() != 6) r.fail("has " + std::to_string(v.size()) + " values, expected 6");
+  Vector6d out;
+  for (int i = 0; i < 6; ++i) out[i] = v[i];
+  return out;
+}
+double readNumberOrNull(const JsonReader& r) {
+  return r.raw().is_null() ? std::numeric_limits<double>::quiet_NaN() : r.number();
+}
+
+json objectiveCosts(const ObjectiveValues& values, bool weighted) {
+  json j = json::object();
+  for (int id = 0; id < kObjectiveCount; ++id) {
+    j[std::string(kObjectiveNames[id])] = weighted ? values[id].weighted : values[id].cost;
+  }
+  return j;
+}
+json objectiveGradients(const ObjectiveValues& values) {
+  json j = json::object();
+  for (int id = 0; id < kObjectiveCount; ++id) {
+    j[std::string(kObjectiveNames[id])] = vec(values[id].gradient);
+  }
+  return j;
+}
+void readObjectives(const JsonReader& costs, const JsonReader* weighted,
+                    const JsonReader* gradients, ObjectiveValues& values) {
+  for (int id = 0; id < kObjectiveCount; ++id) {
+    const std::string name(kObjectiveNames[id]);
+    values[id].cost = costs.at(name).number();
+    if (weighted) values[id].weighted = weighted->at(name).number();
+    if (gradients) values[id].gradient = readVec6(gradients->at(name));
+  }
+}
+
+json settingsToJson(const RunSettings& s) {
+  const TransformBounds& b = s.transform_bounds;
+  return {
+      {"method", std::string(methodName(s.augment.method))},
+      {"count", s.augment.count},
+      {"attempts", s.augment.attempts},
+      {"trace", s.augment.trace},
+      {"weights",
+       {{"bbox", s.weights.bbox},
+        {"valid", s.weights.valid},
+        {"occupancy", s.weights.occupancy},
+        {"delta_min_distance", s.weights.delta_min_distance}}},
+      {"solver",
+       {{"outer_steps", s.solver.outer_steps},
+        {"inner_steps", s.solver.inner_steps},
+        {"inner_steps_last", s.solver.inner_steps_last},
+        {"step_size", s.solver.step_size},
+        {"step_decay", s.solver.step_decay},
+        {"inner_stop", s.solver.inner_stop},
+        {"outer_stop", s.solver.outer_stop},
+        {"gradient_clip_translation", s.solver.gradient_clip_translation},
+        {"gradient_clip_rotation", s.solver.gradient_clip_rotation},
+        {"gaussian_sigma_position", s.solver.gaussian_sigma_position},
+        {"gaussian_sigma_joint", s.solver.gaussian_sigma_joint}}},
+      {"occupancy",
+       {{"contact_margin", s.occupancy.contact_margin},
+        {"penetration_tolerance", s.occupancy.penetration_tolerance},
+        {"points_per_segment", s.occupancy.points_per_segment}}},
+      {"valid", {{"max_tilt", s.max_tilt}}},
+      {"acceptance",
+       {{"max_occupancy_flips", s.acceptance.max_occupancy_flips},
+        {"max_bbox_violation", s.acceptance.max_bbox_violation},
+        {"max_delta_min_distance", s.acceptance.max_delta_min_distance},
+        {"max_ik_error", s.acceptance.max_ik_error}}},
+      {"transform_bounds",
+       {{"translation_min", vec(b.translation_min)},
+        {"translation_max", vec(b.translation_max)},
+        {"rotation_min", vec(b.rotation_min)},
+        {"rotation_max", vec(b.rotation_max)}}},
+      {"workspace", {{"min", vec(s.workspace.min)}, {"max", vec(s.workspace.max)}}},
+      {"rope_radius", s.rope_radius},
+  };
+}
+
+RunSettings settingsFromJson(const JsonReader& j) {
+  RunSettings s;
+  const std::string method = j.at("method").string();
+  if (method != "optimize" && method != "gaussian")
+    j.at("method").fail("is '" + method + "', expected optimize or gaussian");
+  s.augment.method = method == "gaussian" ? Method::kGaussian : Method::kOptimize;
+  s.augment.count = j.at("count").integer();
+  s.augment.attempts = j.at("attempts").integer();
+  s.augment.trace = j.at("trace").boolean();
+  const JsonReader w = j.at("weights");
+  s.weights.bbox = w.at("bbox").number();
+  s.weights.valid = w.at("valid").number();
+  s.weights.occupancy = w.at("occupancy").number();
+  s.weights.delta_min_distance = w.at("delta_min_distance").number();
+  const JsonReader so = j.at("solver");
+  s.solver.outer_steps = so.at("outer_steps").integer();
+  s.solver.inner_steps = so.at("inner_steps").integer();
+  s.solver.inner_steps_last = so.at("inner_steps_last").integer();
+  s.solver.step_size = so.at("step_size").number();
+  s.solver.step_decay = so.at("step_decay").number();
+  s.solver.inner_stop = so.at("inner_stop").number();
+  s.solver.outer_stop = so.at("outer_stop").number();
+  s.solver.gradient_clip_translation = so.at("gradient_clip_translation").number();
+  s.solver.gradient_clip_rotation = so.at("gradient_clip_rotation").number();
+  s.solver.gaussian_sigma_position = so.at("gaussian_sigma_position").number();
+  s.solver.gaussian_sigma_joint = so.at("gaussian_sigma_joint").number();
+  const JsonReader o = j.at("occupancy");
+  s.occupancy.contact_margin = o.at("contact_margin").number();
+  s.occupancy.penetration_tolerance = o.at("penetration_tolerance").number();
+  s.occupancy.points_per_segment = o.at("points_per_segment").integer();
+  s.max_tilt = j.at("valid").at("max_tilt").number();
+  const JsonReader a = j.at("acceptance");
+  s.acceptance.max_occupancy_flips = a.at("max_occupancy_flips").integer();
+  s.acceptance.max_bbox_violation = a.at("max_bbox_violation").number();
+  s.acceptance.max_delta_min_distance = a.at("max_delta_min_distance").number();
+  s.acceptance.max_ik_error = a.at("max_ik_error").number();
+  const JsonReader b = j.at("transform_bounds");
+  s.transform_bounds.translation_min = b.at("translation_min").vec3();
+  s.transform_bounds.translation_max = b.at("translation_max").vec3();
+  s.transform_bounds.rotation_min = b.at("rotation_min").vec3();
+  s.transform_bounds.rotation_max = b.at("rotation_max").vec3();
+  s.workspace.min = j.at("workspace").at("min").vec3();
+  s.workspace.max = j.at("workspace").at("max").vec3();
+  s.rope_radius = j.at("rope_radius").number();
+  return s;
+}
+
+json stepToJson(const TraceStep& step, const Eigen::Vector3d& centroid) {
+  json contributions = json::array();
+  for (const PointContribution& c : step.contributions) {
+    // Single precision for the display vectors: they are the bulk of the file.
+    contributions.push_back(json::array(
+        {c.point, std::string(contributionKindName(c.kind)), static_cast<float>(c.vector.x()),
+         static_cast<float>(c.vector.y()), static_cast<float>(c.vector.z())}));
+  }
+  return {
+      {"iteration", step.iteration},
+      {"outer", step.outer},
+      {"inner", step.inner},
+      {"phase", std::string(tracePhaseName(step.phase))},
+      {"tangent", vec(step.X.tangent())},
+      {"matrix", matrix(step.X.worldMatrix(centroid))},
+      {"costs", objectiveCosts(step.objectives, false)},
+      {"weighted_costs", objectiveCosts(step.objectives, true)},
+      {"gradients", objectiveGradients(step.objectives)},
+      {"robot_cost", numberOrNull(step.robot_cost)},
+      {"update", vec(step.update)},
+      {"gradient", vec(step.gradient)},
+      {"step_size", step.step_size},
+      {"contributions", contributions},
+  };
+}
+
+TraceStep stepFromJson(const JsonReader& j, int point_count) {
+  TraceStep step;
+  step.iteration = j.at("iteration").integer();
+  step.outer = j.at("outer").integer();
+  step.inner = j.at("inner").integer();
+  const std::string phase = j.at("phase").string();
+  const auto p = tracePhaseFromName(phase);
+  if (!p) j.at("phase").fail("is '" + phase + "', expected target, descent, ik or check");
+  step.phase = *p;
+  step.X = RigidTransform::fromTangent(readVec6(j.at("tangent")));
+  const JsonReader weighted = j.at("weighted_costs"), gradients = j.at("gradients");
+  readObjectives(j.at("costs"), &weighted, &gradients, step.objectives);
+  step.robot_cost = readNumberOrNull(j.at("robot_cost"));
+  step.update = readVec6(j.at("update"));
+  step.gradient = readVec6(j.at("gradient"));
+  step.step_size = j.at("step_size").number();
+  const JsonReader contributions = j.at("contributions");
+  for (size_t i = 0; i < contributions.size(); ++i) {
+    const JsonReader c = contributions[i];
+    if (c.size() != 5)
+      c.fail("has " + std::to_string(c.size()) + " entries, expected 5 [point, kind, x, y, z]");
+    PointContribution pc;
+    pc.point = c[0].integer();
+    if (pc.point < 0 || pc.point >= point_count) {
+      c[0].fail("is " + std::to_string(pc.point) + ", expected 0.." +
+                std::to_string(point_count - 1));
+    }
+    const std::string kind = c[1].string();
+    const auto k = contributionKindFromName(kind);
+    if (!k) c[1].fail("is an unknown contribution kind '" + kind + "'");
+    pc.kind = *k;
+    pc.vector = Eigen::Vector3d(c[2].number(), c[3].number(), c[4].number());
+    step.contributions.push_back(pc);
+  }
+  return step;
+}
+
+// The example with its scene path rewritten to resolve from `dir`.
+Example relocated(const Example& example, const std::filesystem::path& scene,
+                  const std::filesystem::path& dir) {
+  Example out = example;
+  const std::filesystem::path abs_scene = std::filesystem::absolute(scene).lexically_normal();
+  const std::filesystem::path abs_dir = std::filesystem::absolute(dir).lexically_normal();
+  std::filesystem::path rel = abs_scene.lexically_relative(abs_dir);
+  out.scene = rel.empty() ? abs_scene : rel;
+  return out;
+}
+
+}  // namespace
+
+RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
+  RunSettings s;
+  s.augment = augment;
+  s.weights = scene.weights;
+  s.solver = scene.solver;
+  s.occupancy = scene.occupancy;
+  s.max_tilt = scene.valid.max_tilt;
+  s.acceptance = scene.acceptance;
+  s.transform_bounds = scene.transform_bounds;
+  s.workspace = scene.workspace;
+  s.rope_radius = scene.rope.radius;
+  return s;
+}
+
+int AugmentationRun::accepted() const {
+  int n = 0;
+  for (const AugmentationResult& r : augmentations) n += r.accepted();
+  return n;
+}
+
+std::string recordingFileName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "aug_%03d.json", index);
+  return name;
+}
+
+json augmentationsToJson(const AugmentationRun& run, const std::filesystem::path& dir) {
+  json augmentations = json::array();
+  json per_augmentation_seconds = json::array();
+  for (const AugmentationResult& r : run.augmentations) {
+    json trace = json::array();
+    for (const TraceStep& step : r.trace.steps) trace.push_back(stepToJson(step, run.centroid));
+    json costs = objectiveCosts(r.final_costs, false);
+    costs["robot"] = r.robot_cost;
+    json weighted = objectiveCosts(r.final_costs, true);
+    weighted["robot"] = r.robot_cost;
+    const CheckReport& c = r.check;
+    augmentations.push_back({
+        {"index", r.index},
+        {"attempt", r.attempt},
+        {"seed", r.seed},
+        {"method", std::string(methodName(r.method))},
+        {"status", std::string(statusName(r.status))},
+        {"reasons", r.reasons},
+        {"target", matrix(r.target.worldMatrix(run.centroid))},
+        {"target_tangent", vec(r.target.tangent())},
+        {"final", matrix(r.final.worldMatrix(run.centroid))},
+        {"tangent", vec(r.final.tangent())},
+        {"costs", costs},
+        {"weighted_costs", weighted},
+        {"check",
+         {{"occupancy_flips", c.occupancy.flips()},
+          {"occupancy_lost", c.occupancy.lost},
+          {"occupancy_gained", c.occupancy.gained},
+          {"penetrations", c.occupancy.penetrations},
+          {"bbox_violation", c.bbox_violation},
+          {"delta_min_distance", c.delta_min_distance},
+          {"max_ik_error", c.max_ik_error},
+          {"ik_ran", c.ik_ran}}},
+        {"recording", r.accepted() ? json(recordingFileName(r.index)) : json(nullptr)},
+        {"example", exampleToJson(relocated(r.augmented, run.scene, dir))},
+        {"trace", trace},
+    });
+    per_augmentation_seconds.push_back(r.seconds);
+  }
+  const double rate = run.seconds > 0 ? run.augmentations.size() / run.seconds : 0.0;
+  return {
+      {"format", kAugmentationsFormat},
+      {"version", kAugmentationsVersion},
+      {"source", run.source.string()},
+      {"example", run.example_name},
+      {"scene", run.scene.string()},
+      {"seed", run.settings.augment.seed},
+      {"settings", settingsToJson(run.settings)},
+      {"moved_points",
+       {{"states", run.layout.states},
+        {"rope_points", run.layout.rope_points},
+        {"points_per_segment", run.layout.points_per_segment},
+        {"count", run.layout.size()},
+        {"centroid", vec(run.centroid)}}},
+      {"objectives",
+       json(std::vector<std::string>(kObjectiveNames.begin(), kObjectiveNames.end()))},
+      {"summary",
+       {{"count", run.augmentations.size()},
+        {"accepted", run.accepted()},
+        {"rejected", static_cast<int>(run.augmentations.size()) - run.accepted()}}},
+      {"augmentations", augmentations},
+      {"timing",
+       {{"seconds", run.seconds},
+        {"augmentations_per_second", rate},
+        {"per_augmentation_seconds", per_augmentation_seconds}}},
+  };
+}
+
+AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::path& file) {
+  const JsonReader root(doc, file);
+  const std::string format = root.at("format").string();
+  if (format != kAugmentationsFormat) {
+    root.at("format").fail("is '" + format + "', expected " + kAugmentationsFormat);
+  }
+  const int version = root.at("version").integer();
+  if (version != kAugmentationsVersion) {
+    root.at("version").fail("is " + std::to_string(version) + ", expected " +
+                            std::to_string(kAugmentationsVersion));
+  }
+  AugmentationRun run;
+  run.source = root.at("source").string();
+  run.example_name = root.at("example").string();
+  run.scene = root.at("scene").string();
+  run.settings = settingsFromJson(root.at("settings"));
+  if (!root.at("seed").raw().is_number_unsigned())
+    root.at("seed").fail("is not an unsigned integer");
+  run.settings.augment.seed = root.at("seed").raw().get<std::uint64_t>();
+  const JsonReader mp = root.at("moved_points");
+  run.layout.states = mp.at("states").integer();
+  run.layout.rope_points = mp.at("rope_points").integer();
+  run.layout.points_per_segment = mp.at("points_per_segment").integer();
+  if (run.layout.states < 1 || run.layout.rope_points < 2 || run.layout.points_per_segment < 1) {
+    mp.fail("describes no points (states ≥ 1, rope_points ≥ 2, points_per_segment ≥ 1)");
+  }
+  if (mp.at("count").integer() != run.layout.size()) {
+    mp.at("count").fail("is " + std::to_string(mp.at("count").integer()) + ", but the layout has " +
+                        std::to_string(run.layout.size()) + " points");
+  }
+  run.centroid = mp.at("centroid").vec3();
+  if (root.has("timing")) run.seconds = root.at("timing").at("seconds").number();
+
+  const JsonReader list = root.at("augmentations");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const JsonReader a = list[i];
+    AugmentationResult r;
+    r.index = a.at("index").integer();
+    r.attempt = a.at("attempt").integer();
+    if (!a.at("seed").raw().is_number_unsigned()) a.at("seed").fail("is not an unsigned integer");
+    r.seed = a.at("seed").raw().get<std::uint64_t>();
+    r.method = a.at("method").string() == "gaussian" ? Method::kGaussian : Method::kOptimize;
+    const std::string status = a.at("status").string();
+    if (status == "accepted") {
+      r.status = AugmentationStatus::kAccepted;
+    } else if (status == "rejected") {
+      r.status = AugmentationStatus::kRejected;
+    } else {
+      a.at("status").fail("is '" + status + "', expected accepted or rejected");
+    }
+    r.reasons.clear();
+    const JsonReader reasons = a.at("reasons");
+    for (size_t k = 0; k < reasons.size(); ++k) r.reasons.push_back(reasons[k].string());
+    r.target = RigidTransform::fromTangent(readVec6(a.at("target_tangent")));
+    r.final = RigidTransform::fromTangent(readVec6(a.at("tangent")));
+    const JsonReader weighted = a.at("weighted_costs");
+    readObjectives(a.at("costs"), &weighted, nullptr, r.final_costs);
+    r.robot_cost = a.at("costs").at("robot").number();
+    const JsonReader c = a.at("check");
+    r.check.occupancy.lost = c.at("occupancy_lost").integer();
+    r.check.occupancy.gained = c.at("occupancy_gained").integer();
+    r.check.occupancy.penetrations = c.at("penetrations").integer();
+    r.check.bbox_violation = c.at("bbox_violation").number();
+    r.check.delta_min_distance = c.at("delta_min_distance").number();
+    r.check.max_ik_error = c.at("max_ik_error").number();
+    r.check.ik_ran = c.at("ik_ran").boolean();
+    r.augmented = exampleFromJson(a.at("example").raw(), file, run.layout.rope_points);
+    const JsonReader trace = a.at("trace");
+    for (size_t k = 0; k < trace.size(); ++k) {
+      r.trace.steps.push_back(stepFromJson(trace[k], run.layout.size()));
+    }
+    run.augmentations.push_back(std::move(r));
+  }
+  return run;
+}
+
+AugmentationRun loadAugmentations(const std::filesystem::path& file) {
+  return augmentationsFromJson(readJsonFile(file), file);
+}
+
+std::string traceCsv(const AugmentationRun& run) {
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "aug,attempt,step,outer,inner,phase";
+  for (const std::string_view name : kObjectiveNames) csv << ',' << name;
+  csv << ",robot,descent_weighted,step_size\n";
+  auto row = [&](const AugmentationResult& r, int step, int outer, int inner, TracePhase phase,
+                 const ObjectiveValues& values, double robot, double step_size) {
+    csv << r.index << ',' << r.attempt << ',' << step << ',' << outer << ',' << inner << ','
+        << tracePhaseName(phase);
+    double descent = 0;
+    for (int id = 0; id < kObjectiveCount; ++id) {
+      csv << ',' << values[id].cost;
+      if (id != kTargetObjective) descent += values[id].weighted;
+    }
+    csv << ',';
+    if (std::isfinite(robot)) csv << robot;
+    csv << ',' << descent << ',' << step_size << '\n';
+  };
+  for (const AugmentationResult& r : run.augmentations) {
+    if (r.trace.steps.empty()) {
+      row(r, 0, 0, 0, TracePhase::kCheck, r.final_costs, r.robot_cost, 0);
+      continue;
+    }
+    for (const TraceStep& s : r.trace.steps) {
+      row(r, s.iteration, s.outer, s.inner, s.phase, s.objectives, s.robot_cost, s.step_size);
+    }
+  }
+  return csv.str();
+}
+
+void writeAugmentationOutputs(const AugmentationRun& run, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
+  std::set<std::string> written;
+  for (const AugmentationResult& r : run.augmentations) {
+    if (!r.accepted()) continue;
+    const std::string name = recordingFileName(r.index);
+    saveExample(relocated(r.augmented, run.scene, dir), dir / name);
+    written.insert(name);
+  }
+  const std::regex stale("aug_[0-9]{3,}\\.json");
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, stale) && !written.count(name))
+      std::filesystem::remove(entry.path());
+  }
+  writeFileAtomically(dir / "trace.csv", traceCsv(run));
+  // Compact (no indentation): traces are large; pretty-print with `jq . augmentations.json`.
+  writeFileAtomically(dir / "augmentations.json", augmentationsToJson(run, dir).dump() + "\n");
+}
+
+}  // namespace augment

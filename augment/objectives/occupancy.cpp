@@ -1,0 +1,100 @@
+#include "augment/objectives/occupancy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace augment {
+
+double interpolantLipschitzBound(const SignedDistanceField& sdf) {
+  const Eigen::Vector3i n = sdf.dims;
+  double m[3] = {0, 0, 0};
+  for (int k = 0; k < n.z(); ++k) {
+    for (int j = 0; j < n.y(); ++j) {
+      for (int i = 0; i < n.x(); ++i) {
+        const double v = sdf.at(i, j, k);
+        if (i + 1 < n.x()) m[0] = std::max(m[0], std::abs(sdf.at(i + 1, j, k) - v));
+        if (j + 1 < n.y()) m[1] = std::max(m[1], std::abs(sdf.at(i, j + 1, k) - v));
+        if (k + 1 < n.z()) m[2] = std::max(m[2], std::abs(sdf.at(i, j, k + 1) - v));
+      }
+    }
+  }
+  const double h = sdf.resolution;
+  return std::sqrt((m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) / (h * h) + 1.0);
+}
+
+OccupancyObjective::OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved,
+                                       double theta, double penetration_tolerance)
+    : sdf(&field),
+      threshold(theta),
+      tolerance(penetration_tolerance),
+      lipschitz(interpolantLipschitzBound(field)) {
+  original_sdf.reserve(moved.dense.size());
+  for (const int i : moved.dense) original_sdf.push_back(field.value(moved.points[i]));
+}
+
+void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
+                                  std::vector<PointContribution>* contributions) const {
+  double total = 0;
+  if (gradient) gradient->setZero();
+  const std::vector<int>& dense = q.moved->dense;
+  SdfQueryMemo& memo = q.memo;
+  if (memo.owner != this || memo.margin.size() != dense.size()) {
+    memo.owner = this;
+    memo.at.assign(dense.size(), Eigen::Vector3d::Zero());
+    memo.margin.assign(dense.size(), -1.0);
+  }
+  // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
+  const double slack = 1e-9;
+  Eigen::Vector3d grad_sdf;
+  for (size_t k = 0; k < dense.size(); ++k) {
+    const int i = dense[k];
+    const Eigen::Vector3d& p = q.points[i];
+    if (memo.margin[k] > 0 && lipschitz * (p - memo.at[k]).norm() < memo.margin[k] - slack) {
+      continue;  // contributed nothing there and cannot have changed since
+    }
+    const double d = sdf->value(p, &grad_sdf);
+    const double d0 = original_sdf[k];
+    const bool was = d0 < threshold, is = d < threshold;
+    const bool guarded = d0 >= -tolerance;  // the penetration guard applies to this point
+    auto add = [&](double c, const Eigen::Vector3d& g_q, ContributionKind kind) {
+      total += c;
+      if (gradient) addPointGradient(q, i, g_q, gradient);
+      if (contributions) contributions->push_back({i, kind, -g_q});
+    };
+    bool contributes = false;
+    if (was && !is) {
+      add(d - threshold, grad_sdf, ContributionKind::kAttract);
+      contributes = true;
+    }
+    if (!was && is) {
+      add(threshold - d, -grad_sdf, ContributionKind::kRepel);
+      contributes = true;
+    }
+    if (guarded && d < -tolerance) {
+      add(-tolerance - d, -grad_sdf, ContributionKind::kPenetration);
+      contributes = true;
+    }
+    memo.at[k] = p;
+    memo.margin[k] =
+        contributes ? -1.0
+                    : std::min(std::abs(d - threshold),
+                               guarded ? d + tolerance : std::numeric_limits<double>::infinity());
+  }
+  if (cost) *cost = total;
+}
+
+OccupancyCounts OccupancyObjective::count(const TransformedPoints& q) const {
+  OccupancyCounts counts;
+  const std::vector<int>& dense = q.moved->dense;
+  for (size_t k = 0; k < dense.size(); ++k) {
+    const double d = sdf->value(q.points[dense[k]]);
+    const double d0 = original_sdf[k];
+    if (d0 < threshold && !(d < threshold)) ++counts.lost;
+    if (!(d0 < threshold) && d < threshold) ++counts.gained;
+    if (d < -tolerance && d0 >= -tolerance) ++counts.penetrations;
+  }
+  return counts;
+}
+
+}  // namespace augment

@@ -1,0 +1,57 @@
+// OccupancyObjective (the paper's L_occ): every rope point keeps its occupancy. Occupancy is of the
+// rope's volume: O(p) = [SDF(p) < θ], θ = rope radius + contact margin, so a rope resting on a
+// surface counts as touching it. Over the densified rope points q_i = X(p_i) of every state:
+//   lost contact  (O(p)=1, O(q)=0): cost SDF(q) − θ,  g_q = +∇SDF(q)  (kind kAttract: descent pulls
+//                                    the point back toward the surface)
+//   new contact   (O(p)=0, O(q)=1): cost θ − SDF(q),  g_q = −∇SDF(q)  (kind kRepel: pushed out)
+// This is the paper's SDF(q)(O(p) − O(q)) shifted by θ so that it is non-negative, and its gradient
+// is exactly the paper's directly defined ∇SDF(q)(O(p) − O(q)).
+// Penetration guard (O cannot tell touching from sinking in): a point with SDF(q) < −tol whose
+// original had SDF(p) ≥ −tol adds cost (−tol − SDF(q)) and g_q = −∇SDF(q) (kind kPenetration), and
+// counts as a violation in the final check.
+// Point gradients go into the 6-D gradient in the left-perturbation frame (se3.h); contributions
+// carry −g_q. Units: metres. The cost is piecewise smooth: exact where no point changes class.
+// Speed (the solver's hot path): a point that contributed nothing when last queried at q_k with
+// value s_k is skipped while L·|q − q_k| < its margin min(|s_k − θ|, s_k + tol), L a Lipschitz
+// bound of the interpolated SDF (interpolantLipschitzBound), because then neither its class nor its
+// guard can have changed. Memo in TransformedPoints::memo; results are identical without it.
+#pragma once
+
+#include <vector>
+
+#include "augment/moved_points.h"
+#include "augment/objectives/contribution.h"
+#include "augment/sdf.h"
+
+namespace augment {
+
+struct OccupancyCounts {
+  int lost = 0;          // occupied originally, free now
+  int gained = 0;        // free originally, occupied now
+  int penetrations = 0;  // newly deeper than the tolerance
+  int flips() const { return lost + gained; }
+};
+
+struct OccupancyObjective {
+  const SignedDistanceField* sdf = nullptr;
+  double threshold = 0.015;  // θ
+  double tolerance = 0.003;
+  std::vector<double> original_sdf;  // SDF(p_i) per moved point of MovedPoints::dense
+  double lipschitz = 2.0;            // interpolantLipschitzBound(*sdf)
+
+  OccupancyObjective() = default;
+  OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved, double theta,
+                     double penetration_tolerance);
+  void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
+                std::vector<PointContribution>* contributions) const;
+  OccupancyCounts count(const TransformedPoints& q) const;
+};
+
+// A bound L with |SDF(a) − SDF(b)| ≤ L |a − b| for the interpolated field including its extension
+// outside the grid (sdf.h): each gradient component of a trilinear cell is at most the largest
+// neighbour difference along that axis over h, and outside the grid the clamped axes are replaced
+// by a unit vector, so L = sqrt(m_x² + m_y² + m_z² + 1) with m_a = max |Δ_a v| / h (≈ 2 for an
+// exact distance field).
+double interpolantLipschitzBound(const SignedDistanceField& sdf);
+
+}  // namespace augment

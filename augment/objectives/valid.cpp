@@ -1,0 +1,23 @@
+#include "augment/objectives/valid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace augment {
+
+void ValidObjective::evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
+                              std::vector<PointContribution>* /*contributions*/) const {
+  const double tilt = tiltAngle(q.X.R);
+  const double excess = std::max(0.0, tilt - max_tilt);
+  if (cost) *cost = excess * excess;
+  if (!gradient) return;
+  gradient->setZero();
+  if (excess <= 0) return;
+  const Eigen::Vector3d u = q.X.R.col(2);
+  Eigen::Vector3d axis = u.cross(Eigen::Vector3d::UnitZ());
+  const double n = axis.norm();
+  axis = n > 1e-12 ? Eigen::Vector3d(axis / n) : Eigen::Vector3d::UnitX();
+  gradient->tail<3>() = -2.0 * excess * axis;
+}
+
+}  // namespace augment

@@ -1,0 +1,132 @@
+// Augmentations per second on one core: the full method (part 1, IK for every state, the check) on
+// each bundled recording, with and without the trace; the synthetic task without a robot; the
+// Gaussian baseline; and the hot path, one SDF query with gradient.
+// Run: build/bench/augscope_bench --benchmark_filter=Augment
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "augment/example.h"
+#include "augment/gaussian.h"
+#include "augment/robot.h"
+#include "augment/scene.h"
+#include "augment/sdf.h"
+#include "augment/seeds.h"
+#include "augment/solver.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Bundled {
+  augment::Scene scene;
+  augment::SignedDistanceField sdf;
+  std::optional<augment::RobotModel> robot;
+  std::vector<std::unique_ptr<augment::AugmentationProblem>> problems;
+};
+
+// The bundled scene and recordings, loaded once (SDF from the default cache).
+Bundled* bundled() {
+  static std::unique_ptr<Bundled> b = [] {
+    auto out = std::make_unique<Bundled>();
+    const fs::path root = AUGSCOPE_SOURCE_DIR;
+    out->scene = augment::loadScene(root / "scenes/engine_bay.json");
+    out->sdf = augment::sceneSdf(out->scene, augment::defaultSdfCacheDir());
+    out->robot.emplace(augment::RobotModel::load(out->scene.robot));
+    std::vector<fs::path> files;
+    if (fs::is_directory(root / "assets/examples")) {
+      for (const auto& e : fs::directory_iterator(root / "assets/examples")) {
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      out->problems.push_back(std::make_unique<augment::AugmentationProblem>(
+          out->scene, out->sdf, &*out->robot, augment::loadExample(f, out->scene.rope.points)));
+    }
+    return out;
+  }();
+  return b.get();
+}
+
+// All bundled recordings in turn, one augmentation per iteration.
+void BM_AugmentBundled(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->problems.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  const bool trace = state.range(0) != 0;
+  std::uint64_t i = 0;
+  int accepted = 0;
+  for (auto _ : state) {
+    const augment::AugmentationProblem& p = *b->problems[i % b->problems.size()];
+    const augment::AugmentationResult r =
+        augment::optimizeAugmentation(p, augment::splitmix64(i), trace);
+    accepted += r.accepted();
+    benchmark::DoNotOptimize(r.final.t);
+    ++i;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+  state.counters["accepted_fraction"] =
+      benchmark::Counter(static_cast<double>(accepted) / static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_AugmentBundled)->ArgName("trace")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Per recording, without trace.
+void BM_AugmentRecording(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (state.range(0) >= static_cast<int64_t>(b->problems.size())) {
+    state.SkipWithError("no such recording");
+    return;
+  }
+  const augment::AugmentationProblem& p = *b->problems[state.range(0)];
+  state.SetLabel(p.original.name);
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(augment::optimizeAugmentation(p, augment::splitmix64(i++), false));
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_AugmentRecording)->DenseRange(0, 8)->Unit(benchmark::kMicrosecond);
+
+void BM_AugmentGaussian(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->problems.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    const augment::AugmentationProblem& p = *b->problems[i % b->problems.size()];
+    benchmark::DoNotOptimize(augment::gaussianAugmentation(p, augment::splitmix64(i), false));
+    ++i;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_AugmentGaussian)->Unit(benchmark::kMicrosecond);
+
+// One SDF query with gradient at points spread over the bay (the solver's hot path).
+void BM_AugmentSdfQuery(benchmark::State& state) {
+  Bundled* b = bundled();
+  augment::Rng rng(1);
+  std::vector<Eigen::Vector3d> points(4096);
+  for (auto& p : points) {
+    p = Eigen::Vector3d(rng.uniform(-0.5, 0.5), rng.uniform(0.2, 1.2), rng.uniform(0.0, 0.6));
+  }
+  size_t i = 0;
+  Eigen::Vector3d g;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(b->sdf.value(points[i++ & 4095], &g));
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_AugmentSdfQuery);
+
+}  // namespace
