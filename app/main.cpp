@@ -41,7 +41,9 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    // --help and --version exit 0; every real parse error is bad input, exit code 2.
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;
   }
   try {
     for (const CommandEntry& command : kCommands) {

@@ -9,3 +9,6 @@ target_link_libraries(render
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
   PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json augscope_warnings)
 target_include_directories(render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's fixed-size expressions in the tube
+# builder; keep it a warning there so -Werror builds pass.
+set_source_files_properties(layers.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error=maybe-uninitialized")

@@ -2,8 +2,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(AUGSCOPE_TEST_ENV "AUGSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR};AUGSCOPE_BINARY=$<TARGET_FILE:augscope>;AUGSCOPE_CACHE=${CMAKE_BINARY_DIR}/test-cache")
-
 foreach(folder augment render app)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(tests)
@@ -11,8 +9,11 @@ foreach(folder augment render app)
     target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${folder}_tests PRIVATE augment render GTest::gtest_main GTest::gmock augscope_warnings)
     add_dependencies(${folder}_tests augscope)
+    # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
+    target_compile_definitions(${folder}_tests PRIVATE
+      AUGSCOPE_BINARY_PATH="$<TARGET_FILE:augscope>" AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+      AUGSCOPE_TEST_CACHE_PATH="${CMAKE_BINARY_DIR}/test-cache")
     gtest_discover_tests(${folder}_tests
-      PROPERTIES ENVIRONMENT "${AUGSCOPE_TEST_ENV}"
       DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

@@ -25,11 +25,18 @@ struct CommandResult {
 
 inline std::filesystem::path augscopeBinary() {
   if (const char* env = std::getenv("AUGSCOPE_BINARY")) return env;
+#ifdef AUGSCOPE_BINARY_PATH
+  return AUGSCOPE_BINARY_PATH;
+#else
   return "augscope";
+#endif
 }
 
 inline std::filesystem::path sourceDir() {
   if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
+#ifdef AUGSCOPE_SOURCE_DIR_PATH
+  return AUGSCOPE_SOURCE_DIR_PATH;
+#endif
   return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
 }
 
