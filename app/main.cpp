@@ -24,6 +24,9 @@ constexpr CommandEntry kCommands[] = {
     {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
      app::setupAugment},
     {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},
+    {"render", "Draw a figure of an augmentation run: step, objectives, progress or sheet",
+     app::setupRender},
+    {"video", "Make an MP4 of an augmentation's optimization, step by step", app::setupVideo},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      app::setupCompare},
 };

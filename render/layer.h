@@ -82,6 +82,9 @@ class Layer {
   bool enabled = true;
   float alpha = 1.0f;
   std::uint16_t id = 0;
+  // Annotations that must never hide (arrows inside a mesh): drawn last over everything, depth
+  // tested only against each other, and left out of the depth and mask outputs.
+  bool on_top = false;
   // Translucent layers get a depth pre-pass so that only their front surface blends; a layer that
   // cannot overlap itself on screen (a plane) turns it off to save a pass.
   bool depth_prepass = true;

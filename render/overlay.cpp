@@ -177,6 +177,8 @@ void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& 
     }
   }
   if (!(lo <= hi)) lo = 0, hi = 1;
+  // A cost that reaches exactly its optimum (1e-35) would squash everything else into a line.
+  if (options.log_y && options.max_decades > 0) lo = std::max(lo, hi - options.max_decades);
   if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
   const std::string lo_text = formatNumber(options.log_y ? std::pow(10, lo) : lo);
   const std::string hi_text = formatNumber(options.log_y ? std::pow(10, hi) : hi);
@@ -200,7 +202,7 @@ void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& 
        size, s);
   const auto toPixel = [&](double x, double y) {
     const double fx = x_count > 1 ? x / (x_count - 1) : 0.5;
-    const double fy = (ty(y) - lo) / (hi - lo);
+    const double fy = std::clamp((ty(y) - lo) / (hi - lo), 0.0, 1.0);  // below the floor: on it
     return cv::Point(
         plot.x + static_cast<int>(std::lround(fx * (plot.width - 1))),
         plot.y + plot.height - 1 - static_cast<int>(std::lround(fy * (plot.height - 1))));

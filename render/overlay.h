@@ -55,9 +55,10 @@ struct PlotSeries {
 };
 struct PlotOptions {
   std::string title;
-  bool log_y = true;     // non-positive values are left out on a log axis
-  double marker_x = -1;  // vertical marker at this x (negative: none)
-  int x_count = 0;       // x axis spans [0, x_count - 1] (0: the longest series)
+  bool log_y = true;       // non-positive values are left out on a log axis
+  double marker_x = -1;    // vertical marker at this x (negative: none)
+  int x_count = 0;         // x axis spans [0, x_count - 1] (0: the longest series)
+  double max_decades = 6;  // log axis: at most this many decades below the largest value
 };
 // An inset line plot inside box (panel, axes, y range labels, one polyline per series, marker).
 void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& series,

@@ -345,11 +345,11 @@ Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, 
   target.lighting = settings_.lighting;
   target.programs = &m.programs;
 
-  std::vector<Layer*> opaque, translucent;
+  std::vector<Layer*> opaque, translucent, on_top;
   for (Layer* layer : layers) {
     if (!layer || !layer->enabled) continue;
     layer->upload();
-    (layer->alpha < 1.0f ? translucent : opaque).push_back(layer);
+    (layer->on_top ? on_top : layer->alpha < 1.0f ? translucent : opaque).push_back(layer);
   }
   // Opaque layers front to back (by their box centres' camera depth; ties keep the given order):
   // hidden fragments then fail the early depth test instead of being shaded and overwritten.
@@ -388,6 +388,10 @@ Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, 
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
       }
       layer->draw(camera, target);
+    }
+    if (!on_top.empty()) {
+      glClear(GL_DEPTH_BUFFER_BIT);
+      for (Layer* layer : on_top) layer->draw(camera, target);
     }
     glDisable(GL_BLEND);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);

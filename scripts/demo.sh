@@ -1,10 +1,25 @@
 #!/usr/bin/env bash
 # Sets up everything (Debian packages), builds, and runs the main job on the bundled engine-bay
-# scene. Outputs go to out/.
+# scene: the scene report, 25 augmentations of the rope draped over the engine (in contact) with
+# their figures and a video of one optimization, and a batch over every bundled recording.
+# Outputs go to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh build
+A=./build/app/augscope
 mkdir -p out
-./build/app/augscope info scenes/engine_bay.json --out out/info.txt
+$A info scenes/engine_bay.json --out out/info.txt
+$A augment assets/examples/draped_engine.json -n 25 --seed 0 --out out/draped_engine
+# Figures of the first accepted augmentation: every objective's contribution at the step where
+# the weighted cost peaked, the optimization at first/middle/last step, and all 25 on one sheet.
+$A render out/draped_engine --layout objectives --aug accepted --step peak \
+  --out out/draped_engine_objectives.png
+$A render out/draped_engine --layout progress --aug accepted --out out/draped_engine_progress.png
+$A render out/draped_engine --layout sheet --out out/draped_engine_sheet.png
+$A render out/draped_engine --layout step --aug accepted --step peak --sdf-slice auto \
+  --out out/draped_engine_step.png --depth out/draped_engine_step_depth.tiff \
+  --mask out/draped_engine_step_mask.png --camera-json out/draped_engine_step_camera.json
+$A video out/draped_engine --aug accepted --out out/draped_engine.mp4
+$A batch assets/examples --seed 0 --out out/batch
 echo "demo.sh: outputs in $(pwd)/out"

@@ -1,0 +1,276 @@
+// `augscope render` end to end on a small run of the bundled draped-over-engine recording: each
+// layout renders, the rope lands on the pixel the written camera projects it to (mask and depth
+// agree), panels hold their own objective's colour, rejected augmentations are framed, the output
+// is byte-identical between runs, and bad inputs exit 2 with one line and write nothing.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "augment/augmentation_io.h"
+#include "augment/example.h"
+#include "common/run_command.h"
+#include "render/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using testing_common::runAugscope;
+using testing_common::slurp;
+using testing_common::sourceDir;
+
+std::string cacheDir() {
+  return AUGSCOPE_TEST_CACHE_PATH;
+}
+
+// One run shared by the tests of this process: 4 augmentations with traces, seed 3.
+class RenderCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = testing_common::freshDir("render_cli");
+    const auto r =
+        runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(), "-n",
+                     "4", "--seed", "3", "--cache", cacheDir(), "--out", (root_ / "run").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static testing_common::CommandResult render(std::vector<std::string> args) {
+    args.insert(args.begin(), {"render", (root_ / "run").string(), "--cache", cacheDir()});
+    return runAugscope(args);
+  }
+  static fs::path out(const std::string& name) { return root_ / name; }
+  static fs::path root_;
+};
+fs::path RenderCommand::root_;
+
+// Pixels within `tolerance` (per channel, BGR) of an RGB colour.
+int countColor(const cv::Mat& bgra, cv::Rect roi, const Eigen::Vector3i& rgb, int tolerance = 12) {
+  int n = 0;
+  const cv::Mat m = bgra(roi);
+  for (int v = 0; v < m.rows; ++v) {
+    for (int u = 0; u < m.cols; ++u) {
+      const cv::Vec4b p = m.at<cv::Vec4b>(v, u);
+      n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
+           std::abs(p[0] - rgb[2]) <= tolerance;
+    }
+  }
+  return n;
+}
+
+cv::Mat readBgra(const fs::path& p) {
+  cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+  if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2BGRA);
+  return m;
+}
+
+TEST_F(RenderCommand, StepPutsTheRopeWhereTheWrittenCameraProjectsIt) {
+  const auto r =
+      render({"--layout", "step", "--aug", "1", "--step", "12", "--no-robot", "--objectives",
+              "none", "--out", out("step.png").string(), "--depth", out("depth.tiff").string(),
+              "--mask", out("mask.png").string(), "--camera-json", out("camera.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("step.png"));
+  const cv::Mat depth = cv::imread(out("depth.tiff").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat mask = cv::imread(out("mask.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(image.size(), cv::Size(1280, 720));
+  ASSERT_EQ(depth.type(), CV_32F);
+  ASSERT_EQ(mask.type(), CV_16U);
+
+  // The step's rope, moved by the trace's transform, projected with the written camera.
+  const nlohmann::json cam = nlohmann::json::parse(slurp(out("camera.json")));
+  Eigen::Matrix3d K;
+  Eigen::Matrix4d X_CW;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) K(i, j) = cam["K"][i][j];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) X_CW(i, j) = cam["X_CW"][i][j];
+  const augment::AugmentationRun run = augment::loadAugmentations(out("run/augmentations.json"));
+  const augment::Example original =
+      augment::loadExample(sourceDir() / "assets/examples/draped_engine.json");
+  const augment::RigidTransform& X = run.augmentations.at(1).trace.steps.at(12).X;
+  int seen = 0;
+  for (const augment::State& state : original.states) {
+    for (int i = 2; i < 23; i += 4) {
+      const Eigen::Vector3d p_W = X.apply(state.rope[i], run.centroid);
+      const Eigen::Vector3d p_C = (X_CW * p_W.homogeneous()).head<3>();
+      const Eigen::Vector3d uv = K * (p_C / p_C.z());
+      const int u = static_cast<int>(std::lround(uv.x())),
+                v = static_cast<int>(std::lround(uv.y()));
+      if (u < 0 || v < 0 || u >= 1280 || v >= 720) continue;
+      const float d = depth.at<float>(v, u);
+      if (mask.at<uint16_t>(v, u) == 100) {  // FrameScene::kRopeId: the rope is seen there
+        ++seen;
+        // Depth: the tube's front surface, in front of the centre line by about its radius (up to
+        // r / sin of the angle between ray and rope for oblique views: 3 cm is 20 degrees).
+        EXPECT_LT(d, p_C.z() - 0.005) << "point " << i;
+        EXPECT_GT(d, p_C.z() - 0.03) << "point " << i;
+        const cv::Vec4b c = image.at<cv::Vec4b>(v, u);
+        EXPECT_GT(c[0], c[2] + 40) << "rope pixel is not blue: " << c;
+      } else {
+        // Hidden: something nearer covers it.
+        EXPECT_GT(d, 0.0f);
+        EXPECT_LT(d, p_C.z()) << "point " << i << " neither seen nor covered";
+      }
+    }
+  }
+  EXPECT_GE(seen, 6);
+  // The environment meshes have ids 1..n in the mask, then rope 100 and grippers 101 (arrows and
+  // ghosts are annotations, not in the mask).
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(mask, &lo, &hi);
+  EXPECT_EQ(lo, 0);
+  EXPECT_EQ(hi, 101);
+  EXPECT_GT(cv::countNonZero(mask == 1), 1000);  // the platform
+}
+
+TEST_F(RenderCommand, PngRecordsItsProvenance) {
+  ASSERT_EQ(render({"--aug", "2", "--step", "first", "--out", out("prov.png").string()}).exit_code,
+            0);
+  const render::Provenance p = render::readPngText(out("prov.png"));
+  EXPECT_EQ(p.at("example"), "draped_engine");
+  EXPECT_EQ(p.at("seed"), "3");
+  EXPECT_EQ(p.at("augmentation"), "2");
+  EXPECT_EQ(p.at("step"), "0");
+  EXPECT_EQ(p.at("layout"), "step");
+  EXPECT_EQ(p.at("camera"), "engine");
+  EXPECT_NE(p.at("Software").find("augscope"), std::string::npos);
+  EXPECT_NE(p.at("scene").find("engine_bay.json"), std::string::npos);
+}
+
+TEST_F(RenderCommand, IdenticalCommandsGiveIdenticalBytes) {
+  for (const char* name : {"same_a.png", "same_b.png"}) {
+    ASSERT_EQ(render({"--layout", "objectives", "--aug", "0", "--step", "20", "--size", "320x180",
+                      "--out", out(name).string()})
+                  .exit_code,
+              0);
+  }
+  EXPECT_EQ(slurp(out("same_a.png")), slurp(out("same_b.png")));
+}
+
+TEST_F(RenderCommand, ObjectivesPanelsShowOnlyTheirOwnArrows) {
+  // Find a descent step with occupancy contributions.
+  const augment::AugmentationRun run = augment::loadAugmentations(out("run/augmentations.json"));
+  int aug = -1, step = -1;
+  for (const augment::AugmentationResult& a : run.augmentations) {
+    for (const augment::TraceStep& s : a.trace.steps) {
+      int n = 0;
+      for (const augment::PointContribution& c : s.contributions) {
+        n += c.kind == augment::ContributionKind::kAttract;
+      }
+      if (s.phase == augment::TracePhase::kDescent && n >= 5) {
+        aug = a.index;
+        step = s.iteration;
+        break;
+      }
+    }
+    if (aug >= 0) break;
+  }
+  ASSERT_GE(aug, 0) << "no descent step with attracting points in the run";
+  const auto r = render({"--layout", "objectives", "--aug", std::to_string(aug), "--step",
+                         std::to_string(step), "--size", "640x360", "--sdf-slice", "off", "--out",
+                         out("objectives.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("objectives.png"));
+  // 7 panels (target, bbox, valid, occupancy, delta min dist, robot, total) and the plot: 4 x 2
+  // tiles of 640 x 360 with 2-pixel gaps below a 31-pixel title band (overlay scale 0.6).
+  ASSERT_EQ(image.size(), cv::Size(4 * 640 + 3 * 2, 31 + 2 * 360 + 2));
+  auto tile = [](int i) { return cv::Rect((i % 4) * 642, 31 + (i / 4) * 362, 640, 360); };
+  const Eigen::Vector3i attract(0xd6, 0x27, 0x28);  // occupancy red, lit: compare loosely
+  const int in_occupancy = countColor(image, tile(3), attract, 40);
+  EXPECT_GT(in_occupancy, 30);
+  // No occupancy-red arrows in the target and bbox panels (the environment is brown, not red).
+  EXPECT_LT(countColor(image, tile(0), attract, 40), in_occupancy / 10 + 5);
+  EXPECT_LT(countColor(image, tile(1), attract, 40), in_occupancy / 10 + 5);
+  // The total panel has its black arrows.
+  EXPECT_GT(countColor(image, tile(6), Eigen::Vector3i(0x11, 0x11, 0x11), 25), 20);
+}
+
+TEST_F(RenderCommand, ProgressPutsTheStepsSideBySide) {
+  const auto r = render({"--layout", "progress", "--aug", "0", "--steps", "0,middle,-1", "--size",
+                         "480x270", "--out", out("progress.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("progress.png"));
+  // Overlay scale 0.6: gaps max(2, 2.4) = 2 pixels, title band 31 pixels.
+  EXPECT_EQ(image.size(), cv::Size(3 * 480 + 2 * 2, 31 + 270));
+  EXPECT_EQ(render::readPngText(out("progress.png")).at("step").find("0,"), 0u);
+}
+
+TEST_F(RenderCommand, SheetFramesRejectedAugmentationsRed) {
+  const auto r =
+      render({"--layout", "sheet", "--size", "480x270", "--out", out("sheet.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("sheet.png"));
+  // Original + 4 augmentations: 3 x 2 tiles.
+  ASSERT_EQ(image.size(), cv::Size(3 * 480 + 2 * 2, 31 + 2 * 270 + 2));
+  const augment::AugmentationRun run = augment::loadAugmentations(out("run/augmentations.json"));
+  for (int i = 0; i < 4; ++i) {
+    const int t = i + 1;
+    const cv::Vec4b corner =
+        image.at<cv::Vec4b>(31 + (t / 3) * 272 + 135, (t % 3) * 482 + 1);  // left edge, middle
+    const bool red = corner[2] > 180 && corner[1] < 80 && corner[0] < 80;
+    EXPECT_EQ(red, !run.augmentations[i].accepted()) << "augmentation " << i << " " << corner;
+  }
+}
+
+TEST_F(RenderCommand, ScaleAndTransparency) {
+  const auto r = render({"--size", "320x180", "--scale", "2", "--transparent", "--no-workspace",
+                         "--camera", "top", "--out", out("scaled.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("scaled.png"));
+  ASSERT_EQ(image.size(), cv::Size(640, 360));
+  // The top view sees the platform in the middle; corners beyond it are empty and transparent.
+  EXPECT_EQ(image.at<cv::Vec4b>(359, 0)[3], 0);
+  EXPECT_EQ(image.at<cv::Vec4b>(180, 320)[3], 255);
+}
+
+TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
+  const fs::path target = out("bad.png");
+  const std::vector<std::vector<std::string>> cases = {
+      {"--layout", "poster"},
+      {"--step", "100000"},
+      {"--step", "halfway"},
+      {"--aug", "17"},
+      {"--camera", "drone"},
+      {"--layout", "sheet", "--depth", out("bad_depth.tiff").string()},
+      {"--objectives", "occupancy,friction"},
+      {"--sdf-slice", "w=3"},
+      {"--size", "12x"},
+      {"--example", (sourceDir() / "assets/examples/hanging_free.json").string()},
+  };
+  for (std::vector<std::string> args : cases) {
+    args.insert(args.end(), {"--out", target.string()});
+    const auto r = render(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[1] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(target)) << args[0];
+  }
+  // Not a .png; a missing run; a corrupt run; a run without a trace.
+  EXPECT_EQ(render({"--out", out("bad.jpg").string()}).exit_code, 2);
+  EXPECT_EQ(runAugscope({"render", out("missing").string(), "--out", target.string()}).exit_code,
+            2);
+  fs::create_directories(out("corrupt"));
+  std::ofstream(out("corrupt/augmentations.json")) << "{\"format\": \"augscope.augmentations\",";
+  const auto corrupt = runAugscope({"render", out("corrupt").string(), "--out", target.string()});
+  EXPECT_EQ(corrupt.exit_code, 2);
+  EXPECT_NE(corrupt.err.find("augmentations.json"), std::string::npos) << corrupt.err;
+  ASSERT_EQ(
+      runAugscope({"augment", (sourceDir() / "assets/examples/hanging_free.json").string(), "-n",
+                   "1", "--no-trace", "--cache", cacheDir(), "--out", out("untraced").string()})
+          .exit_code,
+      0);
+  const auto untraced = runAugscope(
+      {"render", out("untraced").string(), "--cache", cacheDir(), "--out", target.string()});
+  EXPECT_EQ(untraced.exit_code, 2);
+  EXPECT_NE(untraced.err.find("no trace"), std::string::npos) << untraced.err;
+  EXPECT_FALSE(fs::exists(target));
+  // The sheet needs no trace.
+  EXPECT_EQ(runAugscope({"render", out("untraced").string(), "--cache", cacheDir(), "--layout",
+                         "sheet", "--out", target.string()})
+                .exit_code,
+            0);
+}
+
+}  // namespace
