@@ -22,5 +22,7 @@ Runner setupAugment(CLI::App& sub);
 Runner setupBatch(CLI::App& sub);
 Runner setupRender(CLI::App& sub);
 Runner setupVideo(CLI::App& sub);
+Runner setupInspect(CLI::App& sub);
+Runner setupView(CLI::App& sub);
 
 }  // namespace app

@@ -355,7 +355,10 @@ render::Provenance figureProvenance(const RunData& data, const FigureRequest& re
     p["augmentation"] = std::to_string(r.index);
     p["augmentation_seed"] = std::to_string(r.seed);
     std::string steps;
-    for (int s : request.steps) steps += (steps.empty() ? "" : ",") + std::to_string(s);
+    for (int s : request.steps) {
+      if (!steps.empty()) steps += ',';  // not "…" + string&&: GCC 12 -Wrestrict false positive
+      steps += std::to_string(s);
+    }
     p["step"] = steps;
   }
   return p;

@@ -138,9 +138,11 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
     }
   }
 
-  auto tube = std::make_unique<render::TubeLayer>("rope", rope, radius, state_colors);
-  tube->id = kRopeId;
-  dynamic.push_back(std::move(tube));
+  if (options.rope) {
+    auto tube = std::make_unique<render::TubeLayer>("rope", rope, radius, state_colors);
+    tube->id = kRopeId;
+    dynamic.push_back(std::move(tube));
+  }
   if (options.grippers) {
     Colors colors(grippers.size(), scene.colors.gripper);
     auto layer = std::make_unique<render::PointsLayer>("grippers", grippers, 1.8 * radius, colors);

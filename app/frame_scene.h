@@ -36,6 +36,7 @@ struct SdfSlice {
 SdfSlice parseSdfSlice(const std::string& text);
 
 struct ViewOptions {
+  bool rope = true;
   bool robot = true;
   bool grippers = true;
   bool original_ghost = true;

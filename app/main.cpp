@@ -27,6 +27,10 @@ constexpr CommandEntry kCommands[] = {
     {"render", "Draw a figure of an augmentation run: step, objectives, progress or sheet",
      app::setupRender},
     {"video", "Make an MP4 of an augmentation's optimization, step by step", app::setupVideo},
+    {"view", "Open a window to step through an augmentation run interactively (needs a display)",
+     app::setupView},
+    {"inspect", "Table of augmentations with status, reasons and costs; --report writes figures",
+     app::setupInspect},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      app::setupCompare},
 };

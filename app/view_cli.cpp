@@ -30,6 +30,7 @@ void addViewOptions(CLI::App& sub, ViewCli& o) {
                  "such as y=0.7 (default: auto in the objectives layout, else off)");
   sub.add_option("--sdf-range", o.sdf_range,
                  "SDF colour range: the colormap spans [-R, R] metres (default 0.1)");
+  sub.add_flag("--no-rope", o.no_rope, "Do not draw the rope (arrows and ghosts stay)");
   sub.add_flag("--no-robot", o.no_robot, "Do not draw the robot");
   sub.add_flag("--no-original", o.no_original, "Do not draw the original rope as a ghost");
   sub.add_flag("--no-target", o.no_target, "Do not draw the target transform's ghost");
@@ -72,6 +73,7 @@ ViewOptions viewOptions(const ViewCli& o, const std::string& default_slice) {
     throw augment::InputError("--sdf-range must be in (0, 10) metres");
   }
   v.sdf.range = o.sdf_range;
+  v.rope = !o.no_rope;
   v.robot = !o.no_robot;
   v.original_ghost = !o.no_original;
   v.target_ghost = !o.no_target;

@@ -28,7 +28,8 @@ struct ViewCli {
   std::string objectives = "all";  // comma list of arrow groups, "all" or "none"
   std::string sdf_slice;           // empty: the layout's default (see viewOptions)
   double sdf_range = 0.1;
-  bool no_robot = false, no_original = false, no_target = false, no_workspace = false;
+  bool no_rope = false, no_robot = false, no_original = false, no_target = false,
+       no_workspace = false;
   bool arrows_depth_tested = false;
   int robot_state = -1;
   double arrow_length = 0.12;

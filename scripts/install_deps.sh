@@ -18,6 +18,7 @@ packages=(
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
   ffmpeg                 # H.264/MPEG-4 encoders behind OpenCV's VideoWriter
+  xvfb xdotool imagemagick x11-utils  # the `view` test: virtual display, keys, window screenshots
 )
 
 missing=()
