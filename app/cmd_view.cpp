@@ -126,9 +126,16 @@ std::vector<std::vector<std::string>> statusItems(const ViewerState& s, bool rec
   const augment::TraceStep& step = r.trace.steps[s.step];
   std::vector<std::string> aug{
       "aug " + std::to_string(r.index) + " (" + std::to_string(s.aug_pos + 1) + "/" +
-      std::to_string(s.traced.size()) + ")  " + std::string(augment::statusName(r.status)) +
-      (r.accepted() || r.reasons.empty() ? "" : ":")};
-  if (!r.accepted()) aug.insert(aug.end(), r.reasons.begin(), r.reasons.end());
+      std::to_string(s.traced.size()) + ")  " + std::string(augment::statusName(r.status))};
+  if (!r.accepted()) {
+    for (size_t i = 0; i < r.reasons.size(); ++i) {
+      if (i == 0) {
+        aug.back() += ": " + r.reasons[0];
+      } else {
+        aug.push_back(r.reasons[i]);
+      }
+    }
+  }
   std::vector<std::string> shown{"step " + std::to_string(s.step) + "/" +
                                      std::to_string(s.lastStep()) + "  " + phaseText(step),
                                  "robot: state " + std::to_string(s.robot_state) + "/" +

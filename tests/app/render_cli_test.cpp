@@ -12,6 +12,7 @@
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
 #include "common/run_command.h"
+#include "common/scene_copy.h"
 #include "render/image_io.h"
 
 namespace {
@@ -265,6 +266,13 @@ TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
       {"render", out("untraced").string(), "--cache", cacheDir(), "--out", target.string()});
   EXPECT_EQ(untraced.exit_code, 2);
   EXPECT_NE(untraced.err.find("no trace"), std::string::npos) << untraced.err;
+  EXPECT_FALSE(fs::exists(target));
+  // A scene other than the run's (its workspace differs): the arrows would land on wrong points.
+  const fs::path other = testing_common::writeSceneCopy(
+      out("other_scene"), [](nlohmann::json& s) { s["workspace"]["max"][2] = 0.9; });
+  const auto wrong_scene = render({"--scene", other.string(), "--out", target.string()});
+  EXPECT_EQ(wrong_scene.exit_code, 2);
+  EXPECT_NE(wrong_scene.err.find("is not the scene"), std::string::npos) << wrong_scene.err;
   EXPECT_FALSE(fs::exists(target));
   // The sheet needs no trace.
   EXPECT_EQ(runAugscope({"render", out("untraced").string(), "--cache", cacheDir(), "--layout",
