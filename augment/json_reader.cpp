@@ -178,7 +178,11 @@ void JsonReader::read(const std::string& key, Eigen::Vector3f& color) const {
 
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  // Appended piecewise: GCC 12's -Wrestrict misfires on `"." + std::string` at -O3.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp-XXXXXX";
+  std::string tmpl = (dir / name).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0)
     throw InputError(

@@ -63,7 +63,8 @@ MovedPoints collectMovedPoints(const Example& example, int points_per_segment);
 struct SdfQueryMemo {
   const void* owner = nullptr;
   std::vector<Eigen::Vector3d> at;  // where each point was last queried
-  std::vector<double> margin;  // how far (in SDF units) its outcome was from changing; < 0: query
+  std::vector<double> radius2;      // squared distance from `at` within which its outcome cannot
+                                    // change (OccupancyObjective); ≤ 0: query it
 };
 
 // The moved points under a transform X, plus the current centroid c' = c + t that gradients refer

@@ -100,6 +100,10 @@ double uniform01(uint64_t& state) {
 struct RobotModel::Impl {
   struct Arm {
     std::string tool;
+    // Never evaluated itself, only copied: KDL::Joint::pose() memoizes the last angle and its
+    // rotation in mutable members (KDL 1.5), so FK or Jacobians of a chain shared between threads
+    // race and can return another thread's joint rotation. Every FK/IK call works on its own copy
+    // (workChain()); the copy's cache starts from this chain's untouched initial state.
     KDL::Chain chain;
     int offset = 0;  // index of the chain's first joint in the joint vector
     int count = 0;
@@ -131,10 +135,14 @@ struct RobotModel::Impl {
     return out;
   }
 
-  // Position IK of one arm. q holds the start on entry and the best configuration on exit.
-  // Returns the residual error of that configuration.
-  double solveArm(int arm, const KDL::Vector& target_B, KDL::JntArray& q, const KDL::JntArray& seed,
-                  double tolerance, const IkOptions& opt, int& iterations) const;
+  // A private copy of an arm's chain for one call (see Arm::chain).
+  KDL::Chain workChain(int arm) const { return arms[arm].chain; }
+
+  // Position IK of one arm on `chain` (the caller's workChain(arm)). q holds the start on entry
+  // and the best configuration on exit. Returns the residual error of that configuration.
+  double solveArm(int arm, const KDL::Chain& chain, const KDL::Vector& target_B, KDL::JntArray& q,
+                  const KDL::JntArray& seed, double tolerance, const IkOptions& opt,
+                  int& iterations) const;
 };
 
 RobotModel::RobotModel() : impl_(std::make_unique<Impl>()) {}
@@ -369,8 +377,8 @@ Eigen::Isometry3d RobotModel::toolPose(int arm, const std::vector<double>& joint
   AUGSCOPE_CHECK(arm == 0 || arm == 1, "arm %d", arm);
   AUGSCOPE_CHECK(joints.size() == impl_->joints.size(), "%zu joints given, the robot has %zu",
                  joints.size(), impl_->joints.size());
-  const auto& a = impl_->arms[arm];
-  KDL::ChainFkSolverPos_recursive fk(a.chain);
+  const KDL::Chain chain = impl_->workChain(arm);
+  KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::Frame F;
   const int rc = fk.JntToCart(impl_->armJoints(arm, joints), F);
   AUGSCOPE_CHECK(rc >= 0, "KDL FK failed with %d", rc);
@@ -409,13 +417,13 @@ std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> RobotModel::visuals(
   return out;
 }
 
-double RobotModel::Impl::solveArm(int arm, const KDL::Vector& target_B, KDL::JntArray& q,
-                                  const KDL::JntArray& seed, double tolerance, const IkOptions& opt,
-                                  int& iterations) const {
+double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::Vector& target_B,
+                                  KDL::JntArray& q, const KDL::JntArray& seed, double tolerance,
+                                  const IkOptions& opt, int& iterations) const {
   const Arm& a = arms[arm];
   const int n = a.count;
-  KDL::ChainFkSolverPos_recursive fk(a.chain);
-  KDL::ChainJntToJacSolver jac_solver(a.chain);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::ChainJntToJacSolver jac_solver(chain);
   KDL::Jacobian J(n);
   KDL::Frame F;
   ArmVector lo(n), hi(n), w(n), dq(n), z(n), zw(n), best(n);
@@ -504,8 +512,9 @@ IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
     for (int i = 0; i < a.count; ++i) {
       start(i) = std::clamp(start(i), m.joints[a.offset + i].lower, m.joints[a.offset + i].upper);
     }
+    const KDL::Chain chain = m.workChain(arm);
     KDL::JntArray q = start;
-    double err = m.solveArm(arm, target, q, start, tolerance, options, result.iterations);
+    double err = m.solveArm(arm, chain, target, q, start, tolerance, options, result.iterations);
     uint64_t rng = 0x5eed0000ULL + static_cast<uint64_t>(arm);
     for (int attempt = 0; attempt < options.restarts && !(err < tolerance); ++attempt) {
       KDL::JntArray s = m.armJoints(arm, home);
@@ -518,7 +527,7 @@ IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
         }
       }
       KDL::JntArray qa = s;
-      const double e = m.solveArm(arm, target, qa, s, tolerance, options, result.iterations);
+      const double e = m.solveArm(arm, chain, target, qa, s, tolerance, options, result.iterations);
       if (e < err) {
         err = e;
         q = qa;

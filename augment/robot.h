@@ -10,7 +10,9 @@
 // - X_WB (RobotSpec) places the URDF root link in the world; targets and outputs are world frame.
 // - Movable joints outside the chains (none in the bundled robot) are drawn at 0 (clamped into
 //   their limits).
-// - Thread safety: a loaded model is immutable; every const method may run concurrently.
+// - Thread safety: a loaded model is immutable; every const method may run concurrently. (KDL's
+//   chains are not: KDL::Joint::pose() caches in mutable members, so each call evaluates its own
+//   copy of the chain; see robot.cpp.)
 //
 // IK (solveIk), per arm: damped least squares on the position rows of the KDL Jacobian,
 //   dq = W Jᵀ (J W Jᵀ + λ I)⁻¹ e + (I − J⁺J) k (q_seed − q),   λ = |e|² + λ₀,

@@ -651,12 +651,73 @@ SignedDistanceField buildSdf(const std::vector<const TriangleMesh*>& meshes,
       }
     }
   }
+  sdf.lipschitz = lipschitzBounds(sdf);
   if (stats != nullptr) {
     stats->seconds = secondsSince(start);
     stats->from_cache = false;
     stats->open_meshes = open;
   }
   return sdf;
+}
+
+SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf) {
+  constexpr int block = SdfLipschitz::kBlock;
+  AUGSCOPE_CHECK(sdf.dims.minCoeff() >= 2, "dims %d %d %d", sdf.dims.x(), sdf.dims.y(),
+                 sdf.dims.z());
+  SdfLipschitz out;
+  const Eigen::Vector3i cells = sdf.dims - Eigen::Vector3i::Ones();
+  for (int a = 0; a < 3; ++a) out.blocks[a] = (cells[a] + block - 1) / block;
+  const Eigen::Vector3i nb = out.blocks;
+  const double h = sdf.resolution;
+  auto bound = [h](const double m[3]) {
+    return std::sqrt((m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) / (h * h) + 1.0);
+  };
+  auto blockIndex = [&nb](int bi, int bj, int bk) {
+    return bi + static_cast<size_t>(nb.x()) * (bj + static_cast<size_t>(nb.y()) * bk);
+  };
+  std::vector<double> own(static_cast<size_t>(nb.x()) * nb.y() * nb.z());
+  double global_m[3] = {0, 0, 0};
+  for (int bk = 0; bk < nb.z(); ++bk) {
+    for (int bj = 0; bj < nb.y(); ++bj) {
+      for (int bi = 0; bi < nb.x(); ++bi) {
+        // The voxels of the block's cells: corners from b·block to (b + 1)·block, clamped.
+        const int i0 = bi * block, i1 = std::min((bi + 1) * block, cells.x());
+        const int j0 = bj * block, j1 = std::min((bj + 1) * block, cells.y());
+        const int k0 = bk * block, k1 = std::min((bk + 1) * block, cells.z());
+        double m[3] = {0, 0, 0};
+        for (int k = k0; k <= k1; ++k) {
+          for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+              const double v = sdf.at(i, j, k);
+              if (i < i1) m[0] = std::max(m[0], std::abs(sdf.at(i + 1, j, k) - v));
+              if (j < j1) m[1] = std::max(m[1], std::abs(sdf.at(i, j + 1, k) - v));
+              if (k < k1) m[2] = std::max(m[2], std::abs(sdf.at(i, j, k + 1) - v));
+            }
+          }
+        }
+        for (int a = 0; a < 3; ++a) global_m[a] = std::max(global_m[a], m[a]);
+        own[blockIndex(bi, bj, bk)] = bound(m);
+      }
+    }
+  }
+  out.global = bound(global_m);
+  out.inv_dilated.assign(own.size(), 0.0);
+  for (int bk = 0; bk < nb.z(); ++bk) {
+    for (int bj = 0; bj < nb.y(); ++bj) {
+      for (int bi = 0; bi < nb.x(); ++bi) {
+        double L = 0;
+        for (int dk = std::max(bk - 1, 0); dk <= std::min(bk + 1, nb.z() - 1); ++dk) {
+          for (int dj = std::max(bj - 1, 0); dj <= std::min(bj + 1, nb.y() - 1); ++dj) {
+            for (int di = std::max(bi - 1, 0); di <= std::min(bi + 1, nb.x() - 1); ++di) {
+              L = std::max(L, own[blockIndex(di, dj, dk)]);
+            }
+          }
+        }
+        out.inv_dilated[blockIndex(bi, bj, bk)] = 1.0 / L;
+      }
+    }
+  }
+  return out;
 }
 
 SignedDistanceField cachedSdf(const std::vector<const TriangleMesh*>& meshes,
@@ -674,6 +735,7 @@ SignedDistanceField cachedSdf(const std::vector<const TriangleMesh*>& meshes,
   std::error_code ec;
   if (std::filesystem::exists(st.cache_file, ec)) {
     if (readCache(st.cache_file, key, g, &sdf)) {
+      sdf.lipschitz = lipschitzBounds(sdf);
       st.from_cache = true;
       st.seconds = secondsSince(start);
       return sdf;

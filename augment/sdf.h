@@ -37,6 +37,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -49,11 +50,28 @@
 
 namespace augment {
 
+// Lipschitz bounds of the interpolant including its extension outside the grid (see the file
+// comment), globally and per block of `block`³ cells. Over a region, each gradient component of a
+// trilinear cell is at most the largest neighbour difference m_a along that axis over h, and
+// outside the grid the clamped axes are replaced by a unit vector, so the region's bound is
+// sqrt(m_x² + m_y² + m_z² + 1) with m_a = max |Δ_a v| / h over the voxel pairs of its cells.
+// Computed once per field (buildSdf and the cache loader fill SignedDistanceField::lipschitz);
+// OccupancyObjective uses it to skip queries whose outcome cannot have changed.
+struct SdfLipschitz {
+  static constexpr int kBlockShift = 2;
+  static constexpr int kBlock = 1 << kBlockShift;  // cells per block edge
+  double global = 0;  // over the whole grid (≈ 2 for an exact distance field); 0: not computed
+  Eigen::Vector3i blocks = Eigen::Vector3i::Zero();
+  // Per block (x fastest): 1 / the largest bound of it and its neighbours.
+  std::vector<double> inv_dilated;
+};
+
 struct SignedDistanceField {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // centre of voxel (0,0,0)
   double resolution = 0.01;
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();  // each >= 2 for a built field
   std::vector<float> values;  // x fastest: index = i + dims.x * (j + dims.y * k)
+  SdfLipschitz lipschitz;     // of these values (lipschitzBounds)
 
   // Signed distance at p (metres); fills *gradient when non-null (the interpolant's gradient; its
   // norm is about 1 away from medial surfaces). Outside the centre box: see the file comment.
@@ -73,6 +91,36 @@ struct SdfBuildStats {
   int open_meshes = 0;          // meshes that are not watertight (sign by 3-ray parity vote)
   std::filesystem::path cache_file;
 };
+
+// The bounds of SdfLipschitz for the field's values.
+SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf);
+
+// A radius r > 0 such that |SDF(q) − SDF(p)| < reach for every q with |q − p| < r, up to rounding
+// (callers keep a slack in reach; OccupancyObjective's is 1e-9 m): reach over the bound of the
+// blocks around p's cell, at most one block, or reach / global when that is larger. Needs
+// bounds.global > 0. Why it is safe: a segment from p shorter than one block stays, after clamping
+// to the grid (1-Lipschitz per axis), within the blocks next to the block of p's clamped cell,
+// where every cell's gradient (with the outside term) is at most the dilated bound.
+inline double lipschitzRadius(const SignedDistanceField& sdf, const SdfLipschitz& bounds,
+                              const Eigen::Vector3d& p, double reach) {
+  const double r_global = reach / bounds.global;
+  if (bounds.inv_dilated.empty()) return r_global;
+  const double inv = 1.0 / sdf.resolution;
+  int b[3];
+  for (int a = 0; a < 3; ++a) {
+    const double u = (p[a] - sdf.origin[a]) * inv;
+    const double hi = sdf.dims[a] - 1;
+    const double c = u > 0 ? (u < hi ? u : hi) : 0;  // NaN clamps to 0
+    int i = static_cast<int>(c);
+    if (i > sdf.dims[a] - 2) i = sdf.dims[a] - 2;
+    b[a] = i >> SdfLipschitz::kBlockShift;
+  }
+  const size_t index = b[0] + static_cast<size_t>(bounds.blocks.x()) *
+                                  (b[1] + static_cast<size_t>(bounds.blocks.y()) * b[2]);
+  const double r_local =
+      std::min(reach * bounds.inv_dilated[index], SdfLipschitz::kBlock * sdf.resolution);
+  return std::max(r_global, r_local);
+}
 
 // Builds the SDF of the union of the meshes (world frame) over the settings' extent.
 // Throws InputError for a non-positive resolution or an extent narrower than two voxels.

@@ -25,10 +25,13 @@ double interpolantLipschitzBound(const SignedDistanceField& sdf) {
 
 OccupancyObjective::OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved,
                                        double theta, double penetration_tolerance)
-    : sdf(&field),
-      threshold(theta),
-      tolerance(penetration_tolerance),
-      lipschitz(interpolantLipschitzBound(field)) {
+    : sdf(&field), threshold(theta), tolerance(penetration_tolerance) {
+  if (field.lipschitz.global > 0) {
+    bounds = std::shared_ptr<const SdfLipschitz>(&field.lipschitz, [](const SdfLipschitz*) {});
+  } else {
+    bounds = std::make_shared<const SdfLipschitz>(lipschitzBounds(field));
+  }
+  lipschitz = bounds->global;
   original_sdf.reserve(moved.dense.size());
   for (const int i : moved.dense) original_sdf.push_back(field.value(moved.points[i]));
 }
@@ -39,10 +42,10 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   if (gradient) gradient->setZero();
   const std::vector<int>& dense = q.moved->dense;
   SdfQueryMemo& memo = q.memo;
-  if (memo.owner != this || memo.margin.size() != dense.size()) {
+  if (memo.owner != this || memo.radius2.size() != dense.size()) {
     memo.owner = this;
     memo.at.assign(dense.size(), Eigen::Vector3d::Zero());
-    memo.margin.assign(dense.size(), -1.0);
+    memo.radius2.assign(dense.size(), -1.0);
   }
   // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
   const double slack = 1e-9;
@@ -50,7 +53,7 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   for (size_t k = 0; k < dense.size(); ++k) {
     const int i = dense[k];
     const Eigen::Vector3d& p = q.points[i];
-    if (memo.margin[k] > 0 && lipschitz * (p - memo.at[k]).norm() < memo.margin[k] - slack) {
+    if (memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k]) {
       continue;  // contributed nothing there and cannot have changed since
     }
     const double d = sdf->value(p, &grad_sdf);
@@ -76,10 +79,17 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
       contributes = true;
     }
     memo.at[k] = p;
-    memo.margin[k] =
+    const double reach =
         contributes ? -1.0
                     : std::min(std::abs(d - threshold),
-                               guarded ? d + tolerance : std::numeric_limits<double>::infinity());
+                               guarded ? d + tolerance : std::numeric_limits<double>::infinity()) -
+                          slack;
+    if (reach > 0) {
+      const double r = lipschitzRadius(*sdf, *bounds, p, reach);
+      memo.radius2[k] = r * r;
+    } else {
+      memo.radius2[k] = -1.0;
+    }
   }
   if (cost) *cost = total;
 }

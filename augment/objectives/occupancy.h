@@ -12,11 +12,13 @@
 // Point gradients go into the 6-D gradient in the left-perturbation frame (se3.h); contributions
 // carry −g_q. Units: metres. The cost is piecewise smooth: exact where no point changes class.
 // Speed (the solver's hot path): a point that contributed nothing when last queried at q_k with
-// value s_k is skipped while L·|q − q_k| < its margin min(|s_k − θ|, s_k + tol), L a Lipschitz
-// bound of the interpolated SDF (interpolantLipschitzBound), because then neither its class nor its
-// guard can have changed. Memo in TransformedPoints::memo; results are identical without it.
+// value s_k is skipped while |q − q_k| < r_k, the radius within which the SDF changes by less
+// than its margin min(|s_k − θ|, s_k + tol) (lipschitzRadius: the margin over a Lipschitz bound of
+// the interpolated SDF around q_k, sdf.h), because then neither its class nor its guard can have
+// changed. Memo in TransformedPoints::memo; results are identical without it.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "augment/moved_points.h"
@@ -38,6 +40,8 @@ struct OccupancyObjective {
   double tolerance = 0.003;
   std::vector<double> original_sdf;  // SDF(p_i) per moved point of MovedPoints::dense
   double lipschitz = 2.0;            // interpolantLipschitzBound(*sdf)
+  // sdf->lipschitz, or computed here for a field that has none (e.g. built by hand).
+  std::shared_ptr<const SdfLipschitz> bounds;
 
   OccupancyObjective() = default;
   OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved, double theta,

@@ -104,10 +104,10 @@ TEST(AugmentCommand, GaussianBaselineIsCheckedAndReported) {
   fs::remove_all(dir.parent_path());
 }
 
-// DISABLED: -j1 and -j2 differ in the IK (robot) cost of snagged_tank aug 1 in some runs (seen
-// 2026-12-13, 0.0013320 vs 0.0013402): a real nondeterminism bug under investigation; re-enable
-// when fixed.
-TEST(BatchCommand, DISABLED_ResultsAreIdenticalForAnyThreadCount) {
+// Was flaky (-j1 vs -j2 differed in IK robot costs): the threads shared the robot's KDL chains,
+// whose joints memoize their last pose in mutable members.
+// RobotTest.ConcurrentIkGivesTheSerialResults tests that cause directly.
+TEST(BatchCommand, ResultsAreIdenticalForAnyThreadCount) {
   const fs::path root = testing_common::freshDir("batch");
   const fs::path examples = sourceDir() / "assets/examples";
   for (const char* j : {"1", "2"}) {

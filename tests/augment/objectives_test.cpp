@@ -202,6 +202,8 @@ TEST_F(ObjectivesTest, DeltaMinDistanceFollowsTheOriginallyClosestPoint) {
 
 TEST_F(ObjectivesTest, LipschitzBoundHoldsEverywhereIncludingOutsideTheGrid) {
   const double L = objectives_.occupancy.lipschitz;
+  // The per-block computation (sdf.h lipschitzBounds) gives the same global bound.
+  EXPECT_EQ(L, interpolantLipschitzBound(sdf_));
   // An exact distance field has neighbour differences ≤ h: L ≤ √(1 + 1 + 1 + 1) = 2, up to the
   // float rounding of the stored values (~1e-7 m per value over h = 1 cm: 1e-5 relative).
   EXPECT_LE(L, 2.0 + 1e-4);
@@ -241,7 +243,7 @@ TEST_F(ObjectivesTest, QueryMemoNeverChangesTheResult) {
       ASSERT_EQ(k1[i].kind, k2[i].kind);
       ASSERT_EQ(k1[i].vector, k2[i].vector);
     }
-    for (const double m : reused.memo.margin) skipped_any += m > 0.05;
+    for (const double r2 : reused.memo.radius2) skipped_any += r2 > 0.025 * 0.025;
   }
   EXPECT_GT(skipped_any, 0) << "the memo had points far from any decision";
 }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "augment/input_error.h"
 
@@ -308,6 +309,40 @@ TEST(RobotTest, IkFromHomeIsDeterministic) {
   EXPECT_TRUE(a.success);
   EXPECT_EQ(a.joints, b.joints);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// robot.h promises that const methods may run concurrently: IK and FK from two threads at once
+// give exactly the serial answers. (KDL's Joint::pose memoizes the last angle in mutable members;
+// sharing one KDL::Chain between threads made results depend on the interleaving.)
+TEST(RobotTest, ConcurrentIkGivesTheSerialResults) {
+  const RobotModel& robot = bundled();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  constexpr int kTargets = 1500;
+  std::vector<std::array<Eigen::Vector3d, 2>> targets;
+  for (int t = 0; t < kTargets; ++t) {
+    targets.push_back({Eigen::Vector3d(-0.45 + 0.6 * u(rng), 0.2 + 0.9 * u(rng), 0.6 * u(rng)),
+                       Eigen::Vector3d(-0.15 + 0.6 * u(rng), 0.2 + 0.9 * u(rng), 0.6 * u(rng))});
+  }
+  const std::vector<double> home = robot.homeJoints();
+  auto solveAll = [&](std::vector<std::vector<double>>& joints) {
+    joints.clear();
+    for (const auto& target : targets) {
+      const IkResult r = robot.solveIk(target, home, 1e-4);
+      joints.push_back(r.joints);
+      const auto tools = robot.toolPositions(r.joints);
+      joints.back().insert(joints.back().end(), tools[0].data(), tools[0].data() + 3);
+    }
+  };
+  std::vector<std::vector<double>> serial;
+  solveAll(serial);
+  std::vector<std::vector<double>> a, b;
+  std::thread other([&] { solveAll(b); });
+  solveAll(a);
+  other.join();
+  int mismatches = 0;
+  for (int t = 0; t < kTargets; ++t) mismatches += (a[t] != serial[t]) + (b[t] != serial[t]);
+  EXPECT_EQ(mismatches, 0) << "of " << 2 * kTargets << " concurrent solves";
 }
 
 // ---- bad inputs ------------------------------------------------------------------------------

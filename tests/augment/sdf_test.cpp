@@ -152,7 +152,7 @@ struct Reference {
   bool signedDistance(const Vector3d& p, double* d) const {
     double best = std::numeric_limits<double>::infinity();
     size_t best_t = 0;
-    Vector3d best_q;
+    Vector3d best_q = Vector3d::Zero();
     for (size_t t = 0; t < tris.size(); ++t) {
       const Vector3d q = closestOnTriangle(p, tris[t][0], tris[t][1], tris[t][2]);
       const double d2 = (q - p).squaredNorm();
@@ -413,6 +413,33 @@ TEST_F(EngineBaySdf, OutsideTheGridAddsTheDistanceToTheGrid) {
   // Far away reads as free space.
   EXPECT_GT(sdf.value(Vector3d(5, 5, 5)), 4.0);
   EXPECT_TRUE(std::isnan(sdf.value(Vector3d(NAN, 0.5, 0.2))));
+}
+
+// lipschitzRadius (the occupancy memo's skip radius) bounds the change of the interpolant, inside
+// and outside the grid, including near the engine's surfaces where the local bound is used.
+TEST_F(EngineBaySdf, LipschitzRadiusBoundsTheChange) {
+  const SignedDistanceField& sdf = *sdf_;
+  ASSERT_GT(sdf.lipschitz.global, 1.0);
+  ASSERT_FALSE(sdf.lipschitz.inv_dilated.empty());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> n(0, 1);
+  int local_wider = 0;
+  double worst = 0;  // largest |ΔSDF| / reach seen
+  for (int t = 0; t < 20000; ++t) {
+    const Vector3d p(-0.7 + 1.4 * u(rng), -0.1 + 2.1 * u(rng), -0.2 + 1.1 * u(rng));
+    const double reach = 0.2 * u(rng) + 1e-4;
+    const double r = augment::lipschitzRadius(sdf, sdf.lipschitz, p, reach);
+    ASSERT_GT(r, 0);
+    local_wider += r > reach / sdf.lipschitz.global;
+    const Vector3d dir = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    for (const double f : {0.25, 0.5, 0.75, 0.999}) {
+      const double change = std::abs(sdf.value(p + f * r * dir) - sdf.value(p));
+      worst = std::max(worst, change / reach);
+    }
+  }
+  EXPECT_LT(worst, 1.0);
+  EXPECT_GT(local_wider, 1000) << "the local bound should often beat the global one";
 }
 
 TEST(Sdf, OpenMeshStillGetsASign) {
