@@ -76,6 +76,7 @@ FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_uni
     auto layer =
         std::make_unique<render::MeshLayer>(m.name, m.mesh.vertices, m.mesh.triangles, m.color);
     layer->id = id++;
+    layer->cacheable = true;  // never changes: drawn once per camera (render/layer.h)
     layers_->environment.push_back(std::move(layer));
   }
   if (data.resources->robot) {
@@ -179,6 +180,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
     for (size_t i = 0; i < visuals.size() && i < layers_->robot.size(); ++i) {
       layers_->robot[i]->X_WL = visuals[i].second;
       layers_->robot[i]->alpha = options.robot_alpha * (after_ik ? 1.0f : 0.4f);
+      layers_->robot[i]->cacheable = true;  // the cache compares its pose and alpha
     }
   }
 

@@ -1,5 +1,7 @@
 #include "render/layer.h"
 
+#include <atomic>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstddef>
@@ -24,7 +26,13 @@ Eigen::Vector3f Lighting::shade(const Eigen::Vector3f& rgb, const Eigen::Vector3
   return rgb * i;
 }
 
-Layer::Layer(std::string name) : name_(std::move(name)) {}
+namespace {
+// Generations are unique across layers, so a new layer at a dead one's address is never mistaken
+// for it by the renderer's background cache.
+std::atomic<unsigned> next_generation{1};
+}  // namespace
+
+Layer::Layer(std::string name) : name_(std::move(name)), generation_(next_generation++) {}
 
 Layer::~Layer() {
   refresh();
@@ -43,6 +51,7 @@ void Layer::refresh() {
   gpu_.clear();
   serial_ = 0;
   built_ = false;
+  generation_ = next_generation++;
 }
 
 int Layer::triangleCount() const {

@@ -82,6 +82,11 @@ class Layer {
   bool enabled = true;
   float alpha = 1.0f;
   std::uint16_t id = 0;
+  // A layer whose geometry, pose and colour stay the same from frame to frame (the environment):
+  // the renderer may draw the opaque cacheable layers once into a cached background and start later
+  // frames from a copy of it, while the camera, the set of such layers, their poses, alpha and
+  // generation() are unchanged.
+  bool cacheable = false;
   // Annotations that must never hide (arrows inside a mesh): drawn last over everything, depth
   // tested only against each other, and left out of the depth and mask outputs.
   bool on_top = false;
@@ -101,6 +106,8 @@ class Layer {
   Eigen::Vector3d centre_W() const { return X_WL * centre_L_; }
   // Drops the GPU buffers; the next draw rebuilds them from the current CPU data.
   void refresh();
+  // Unique per layer and per refresh(): changes whenever the CPU geometry may have changed.
+  unsigned generation() const { return generation_; }
   // The CPU geometry of this layer (what draw uploads). Public so tests can count triangles.
   virtual std::vector<Batch> build() const = 0;
   int triangleCount() const;
@@ -110,6 +117,7 @@ class Layer {
   std::string name_;
   std::vector<std::unique_ptr<Gpu>> gpu_;
   unsigned serial_ = 0;  // context the buffers belong to
+  unsigned generation_ = 0;
   bool built_ = false;
   Eigen::Vector3d centre_L_ = Eigen::Vector3d::Zero();
 };

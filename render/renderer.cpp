@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -213,14 +214,27 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint ids_fbo = 0, ids_id = 0, ids_z = 0, ids_depth = 0;
+  // The cached background (Layer::cacheable): a multisample copy of colour and depth after the
+  // cacheable opaque layers were drawn, and what it was drawn from.
+  GLuint bg_fbo = 0, bg_color = 0, bg_depth = 0;
+  struct BackgroundKey {
+    std::vector<double> numbers;  // camera, size, samples, clear colour, layer poses and alpha
+    std::vector<const Layer*> layers;
+    std::vector<unsigned> generations;
+    bool operator==(const BackgroundKey&) const = default;
+  };
+  std::optional<BackgroundKey> bg_key;
 
   void releaseTargets() {
-    const GLuint fbos[] = {msaa_fbo, resolve_fbo, ids_fbo};
-    const GLuint rbs[] = {msaa_color, msaa_depth, resolve_color, ids_id, ids_z, ids_depth};
-    glDeleteFramebuffers(3, fbos);
-    glDeleteRenderbuffers(6, rbs);
+    const GLuint fbos[] = {msaa_fbo, resolve_fbo, ids_fbo, bg_fbo};
+    const GLuint rbs[] = {msaa_color, msaa_depth, resolve_color, ids_id,
+                          ids_z,      ids_depth,  bg_color,      bg_depth};
+    glDeleteFramebuffers(4, fbos);
+    glDeleteRenderbuffers(8, rbs);
     msaa_fbo = msaa_color = msaa_depth = resolve_fbo = resolve_color = 0;
     ids_fbo = ids_id = ids_z = ids_depth = 0;
+    bg_fbo = bg_color = bg_depth = 0;
+    bg_key.reset();
     width = height = 0;
   }
 
@@ -238,6 +252,14 @@ struct Renderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
     checkFramebuffer("colour");
+
+    bg_color = renderbuffer(s, GL_RGBA8, w, h);
+    bg_depth = renderbuffer(s, GL_DEPTH_COMPONENT24, w, h);
+    glGenFramebuffers(1, &bg_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, bg_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, bg_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, bg_depth);
+    checkFramebuffer("background");
 
     resolve_color = renderbuffer(1, GL_RGBA8, w, h);
     glGenFramebuffers(1, &resolve_fbo);
@@ -375,11 +397,50 @@ Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, 
     glClearDepth(1.0);
     glDepthMask(GL_TRUE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     target.pass = Pass::kColor;
-    for (Layer* layer : opaque) layer->draw(camera, target);
+    // Cacheable opaque layers come from the cached background when it is still valid (depth test
+    // makes the result independent of the order opaque layers are drawn in, up to exact ties).
+    std::vector<Layer*> cached, rest;
+    for (Layer* layer : opaque) (layer->cacheable ? cached : rest).push_back(layer);
+    // A raw copy of the renderbuffers (GL 4.3 glCopyImageSubData; on llvmpipe a memcpy, where a
+    // multisample depth blit is slower than redrawing the layers).
+    const auto copy = [&](bool to_background) {
+      const GLuint color[2] = {m.msaa_color, m.bg_color}, depth[2] = {m.msaa_depth, m.bg_depth};
+      const int from = to_background ? 0 : 1, to = 1 - from;
+      glCopyImageSubData(color[from], GL_RENDERBUFFER, 0, 0, 0, 0, color[to], GL_RENDERBUFFER, 0, 0,
+                         0, 0, m.width, m.height, 1);
+      glCopyImageSubData(depth[from], GL_RENDERBUFFER, 0, 0, 0, 0, depth[to], GL_RENDERBUFFER, 0, 0,
+                         0, 0, m.width, m.height, 1);
+    };
+    if (cached.empty()) {
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    } else {
+      Impl::BackgroundKey key;
+      const Eigen::Matrix4d X_CW = camera.X_CW().matrix();
+      key.numbers.assign(camera.K().data(), camera.K().data() + 9);
+      key.numbers.insert(key.numbers.end(), X_CW.data(), X_CW.data() + 16);
+      key.numbers.insert(key.numbers.end(),
+                         {double(m.width), double(m.height), double(m.samples), bg.x(), bg.y(),
+                          bg.z(), double(settings_.transparent_background)});
+      for (const Layer* layer : cached) {
+        key.layers.push_back(layer);
+        key.generations.push_back(layer->generation());
+        const Eigen::Matrix4d X = layer->X_WL.matrix();
+        key.numbers.insert(key.numbers.end(), X.data(), X.data() + 16);
+        key.numbers.push_back(layer->alpha);
+      }
+      if (m.bg_key && *m.bg_key == key) {
+        copy(false);
+      } else {
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        for (Layer* layer : cached) layer->draw(camera, target);
+        copy(true);
+        m.bg_key = std::move(key);
+      }
+    }
+    for (Layer* layer : rest) layer->draw(camera, target);
     for (Layer* layer : translucent) {
       // Depth pre-pass, then colour where this layer is front-most: one clean translucent surface.
       if (layer->depth_prepass) {

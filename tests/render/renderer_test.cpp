@@ -362,3 +362,46 @@ TEST(Renderer, SphereDepthAtItsCentreIsTheFrontSurface) {
 
 }  // namespace
 }  // namespace render
+
+namespace render {
+namespace {
+
+// The background cache (Layer::cacheable): a frame started from the cached background equals the
+// frame drawn from scratch, and the cache follows the camera and the cached layers' poses.
+TEST(RendererBackgroundCache, CachedFramesEqualFramesDrawnFromScratch) {
+  Renderer renderer(context());
+  auto floor = box("floor", {-0.5, -0.5, -0.3}, {0.5, 0.5, -0.2}, {0.55f, 0.36f, 0.2f});
+  auto block = box("block", {-0.1, -0.1, -0.2}, {0.1, 0.1, 0.0}, {0.6f, 0.4f, 0.3f});
+  auto mover = box("mover", {-0.03, -0.2, -0.03}, {0.03, -0.14, 0.03}, {0.2f, 0.3f, 0.9f});
+  auto ghost = box("ghost", {0.05, -0.25, -0.05}, {0.15, -0.15, 0.05}, {0.9f, 0.1f, 0.1f});
+  ghost->alpha = 0.4f;
+  const std::vector<Layer*> layers = {floor.get(), block.get(), mover.get(), ghost.get()};
+  auto frames = [&](bool cache, const Camera& cam) {
+    floor->cacheable = block->cacheable = cache;
+    std::vector<cv::Mat> out;
+    for (int i = 0; i < 3; ++i) {
+      mover->X_WL = Eigen::Isometry3d(Eigen::Translation3d(0.08 * i, 0, 0.02 * i));
+      out.push_back(renderer.render(cam, layers).color.clone());
+    }
+    return out;
+  };
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return cv::norm(a, b, cv::NORM_INF) == 0;
+  };
+  const Camera cam = Camera::lookAt({0.6, -0.8, 0.7}, {0, 0, 0}, {0, 0, 1}, 45, 320, 240);
+  const std::vector<cv::Mat> scratch = frames(false, cam), cached = frames(true, cam);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(same(scratch[i], cached[i])) << "frame " << i;
+  EXPECT_FALSE(same(cached[0], cached[1]));  // the moving box moved
+
+  // Another camera, and a moved cached layer: the cache is redrawn, not reused.
+  const Camera other = Camera::lookAt({-0.7, -0.7, 0.5}, {0, 0, 0}, {0, 0, 1}, 45, 320, 240);
+  EXPECT_TRUE(same(frames(true, other)[2], frames(false, other)[2]));
+  block->cacheable = true;
+  block->X_WL = Eigen::Isometry3d(Eigen::Translation3d(0.1, 0, 0));
+  const cv::Mat moved_cached = renderer.render(other, layers).color.clone();
+  block->cacheable = false;
+  EXPECT_TRUE(same(moved_cached, renderer.render(other, layers).color));
+}
+
+}  // namespace
+}  // namespace render
