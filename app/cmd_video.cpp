@@ -71,7 +71,8 @@ int runVideo(const VideoCommand& c) {
     throw augment::InputError("--length must be in [0, 3600] s");
   }
   if (!std::isfinite(c.orbit_deg)) throw augment::InputError("--orbit must be a number");
-  const ViewOptions view = viewOptions(c.view);
+  const ViewOptions base_view = viewOptions(c.view);
+  ViewOptions view = base_view;  // per augmentation: base_view with its arrow scales
   const RunData data = loadRunData(c.view.source);
   const augment::Scene& scene = data.resources->scene;
   std::vector<const augment::AugmentationResult*> augs;
@@ -136,6 +137,18 @@ int runVideo(const VideoCommand& c) {
     return figure.image;
   };
   for (const augment::AugmentationResult* r : augs) {
+    // One arrow scale per augmentation (its longest arrow over all steps), so arrow lengths
+    // compare across frames instead of every frame being normalized to its own longest arrow.
+    std::vector<Arrow> all;
+    for (int s = 0; s < static_cast<int>(r->trace.steps.size()); ++s) {
+      const std::vector<Arrow> a = frame_scene.arrowsFor({r, s, std::nullopt}, base_view);
+      all.insert(all.end(), a.begin(), a.end());
+    }
+    view = base_view;
+    const ArrowScales scales = arrowScales(all, base_view.arrow_length);
+    for (int k = 0; k < 2; ++k) {
+      if (view.arrow_scales[k] <= 0) view.arrow_scales[k] = scales[k];
+    }
     augment::RigidTransform previous;
     const int n = static_cast<int>(r->trace.steps.size());
     for (int s = 0; s < n; ++s) {
