@@ -107,16 +107,6 @@ std::string numberText(double v) {
   return std::isfinite(v) ? render::formatNumber(v) : "n/a";
 }
 
-std::string phaseText(const augment::TraceStep& s) {
-  std::string t(augment::tracePhaseName(s.phase));
-  if (s.phase == augment::TracePhase::kDescent) {
-    t += " (outer " + std::to_string(s.outer) + ", inner " + std::to_string(s.inner) + ")";
-  } else if (s.phase == augment::TracePhase::kTarget) {
-    t += " (outer " + std::to_string(s.outer) + ")";
-  }
-  return t;
-}
-
 // The status bar, as groups of items (each group starts a line; items wrap): the augmentation
 // with its status and reasons; step, phase and what is shown; the weighted cost of every group
 // at this step (groups whose arrows are hidden in parentheses); the last action's note.

@@ -32,16 +32,6 @@ cv::Mat blankCanvas(cv::Size size, const RunData& data, bool transparent) {
   return cv::Mat(size, CV_8UC4, fill);
 }
 
-std::string phaseText(const TraceStep& s) {
-  std::string t(augment::tracePhaseName(s.phase));
-  if (s.phase == augment::TracePhase::kDescent) {
-    t += " (outer " + std::to_string(s.outer) + ", inner " + std::to_string(s.inner) + ")";
-  } else if (s.phase == augment::TracePhase::kTarget) {
-    t += " (outer " + std::to_string(s.outer) + ")";
-  }
-  return t;
-}
-
 // A weighted cost as text; L_robot is "not run" before the IK step.
 std::string costText(const TraceStep& step, ArrowGroup g) {
   const double v = groupCost(step, g);
@@ -185,6 +175,16 @@ std::vector<ArrowGroup> allGroups() {
 }
 
 }  // namespace
+
+std::string phaseText(const augment::TraceStep& s) {
+  std::string t(augment::tracePhaseName(s.phase));
+  if (s.phase == augment::TracePhase::kDescent) {
+    t += " (outer " + std::to_string(s.outer) + ", inner " + std::to_string(s.inner) + ")";
+  } else if (s.phase == augment::TracePhase::kTarget) {
+    t += " (outer " + std::to_string(s.outer) + ")";
+  }
+  return t;
+}
 
 Layout layoutFromName(const std::string& name) {
   if (name == "step") return Layout::kStep;

@@ -48,6 +48,9 @@ struct Figure {
 Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& renderer,
                     const FigureRequest& request, unsigned parts = render::kColor);
 
+// "descent (outer 1, inner 4)", "target (outer 2)", "ik", "check".
+std::string phaseText(const augment::TraceStep& step);
+
 // The provenance recorded in every output (program version, scene, example, run, seed, ...).
 render::Provenance figureProvenance(const RunData& data, const FigureRequest& request,
                                     const std::string& camera_name);
