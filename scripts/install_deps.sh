@@ -19,6 +19,9 @@ packages=(
   libbenchmark-dev       # Google Benchmark
   ffmpeg                 # H.264/MPEG-4 encoders behind OpenCV's VideoWriter
   xvfb xdotool imagemagick x11-utils  # the `view` test: virtual display, keys, window screenshots
+  python3-dev pybind11-dev python3-numpy python3-pytest  # the Python package and its tests
+  python3-distributed    # Dask: dataset-scale runs across worker processes or machines
+  clang libclang-rt-14-dev  # libFuzzer targets (clang with -fsanitize=fuzzer)
 )
 
 missing=()
