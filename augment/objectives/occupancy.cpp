@@ -49,17 +49,20 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   }
   // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
   const double slack = 1e-9;
-  Eigen::Vector3d grad_sdf;
+  const SdfSampler sampler(*sdf);
+  Eigen::Vector3d grad_sdf = Eigen::Vector3d::Zero();  // set where a point contributes
   for (size_t k = 0; k < dense.size(); ++k) {
     const int i = dense[k];
     const Eigen::Vector3d& p = q.points[i];
     if (memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k]) {
       continue;  // contributed nothing there and cannot have changed since
     }
-    const double d = sdf->value(p, &grad_sdf);
+    const SdfSample sample = sampler.sample(p);
+    const double d = sample.value;
     const double d0 = original_sdf[k];
     const bool was = d0 < threshold, is = d < threshold;
     const bool guarded = d0 >= -tolerance;  // the penetration guard applies to this point
+    if (was != is || (guarded && d < -tolerance)) grad_sdf = sample.gradient(sampler.inv);
     auto add = [&](double c, const Eigen::Vector3d& g_q, ContributionKind kind) {
       total += c;
       if (gradient) addPointGradient(q, i, g_q, gradient);
@@ -85,7 +88,7 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
                                guarded ? d + tolerance : std::numeric_limits<double>::infinity()) -
                           slack;
     if (reach > 0) {
-      const double r = lipschitzRadius(*sdf, *bounds, p, reach);
+      const double r = lipschitzRadius(sampler, *bounds, p, reach);
       memo.radius2[k] = r * r;
     } else {
       memo.radius2[k] = -1.0;
@@ -97,8 +100,9 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
 OccupancyCounts OccupancyObjective::count(const TransformedPoints& q) const {
   OccupancyCounts counts;
   const std::vector<int>& dense = q.moved->dense;
+  const SdfSampler sampler(*sdf);
   for (size_t k = 0; k < dense.size(); ++k) {
-    const double d = sdf->value(q.points[dense[k]]);
+    const double d = sampler.value(q.points[dense[k]]);
     const double d0 = original_sdf[k];
     if (d0 < threshold && !(d < threshold)) ++counts.lost;
     if (!(d0 < threshold) && d < threshold) ++counts.gained;

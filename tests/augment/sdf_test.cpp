@@ -429,7 +429,7 @@ TEST_F(EngineBaySdf, LipschitzRadiusBoundsTheChange) {
   for (int t = 0; t < 20000; ++t) {
     const Vector3d p(-0.7 + 1.4 * u(rng), -0.1 + 2.1 * u(rng), -0.2 + 1.1 * u(rng));
     const double reach = 0.2 * u(rng) + 1e-4;
-    const double r = augment::lipschitzRadius(sdf, sdf.lipschitz, p, reach);
+    const double r = augment::lipschitzRadius(augment::SdfSampler(sdf), sdf.lipschitz, p, reach);
     ASSERT_GT(r, 0);
     local_wider += r > reach / sdf.lipschitz.global;
     const Vector3d dir = Vector3d(n(rng), n(rng), n(rng)).normalized();
