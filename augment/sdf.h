@@ -87,25 +87,9 @@ struct SignedDistanceField {
 // reloads them from memory on every call (the compiler cannot prove the caller's stores do not
 // alias them) and divides by the resolution each time. Same arithmetic, so the same results bit
 // for bit. Valid while the field lives and its values are not resized.
-// One query split in two, for callers that need the gradient only for some values: sample()
-// computes the value and keeps what gradient() needs, so a gradient costs no second lookup.
-struct SdfSample {
-  double value;
-  double t[3], off[3], out;
-  bool inside[3];
-  double v[8];  // corners, x fastest
-  double c00, c10, c01, c11, c0, c1;
-  Eigen::Vector3d gradient(double inv) const;
-};
-
 struct SdfSampler {
   explicit SdfSampler(const SignedDistanceField& sdf);
-  double value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const {
-    const SdfSample s = sample(p);
-    if (gradient != nullptr) *gradient = s.gradient(inv);
-    return s.value;
-  }
-  SdfSample sample(const Eigen::Vector3d& p) const;
+  double value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
 
   const float* values;
   double origin[3];
@@ -195,9 +179,11 @@ inline SdfSampler::SdfSampler(const SignedDistanceField& sdf)
   AUGSCOPE_CHECK(!sdf.values.empty(), "sampling an empty SignedDistanceField");
 }
 
-inline SdfSample SdfSampler::sample(const Eigen::Vector3d& p) const {
-  SdfSample s;
-  int i0[3];  // lower corner of the cell
+inline double SdfSampler::value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  double t[3];     // fractional position in the cell
+  int i0[3];       // lower corner of the cell
+  double off[3];   // p - clamp(p), metres
+  bool inside[3];  // p within the centre box along this axis
   double off2 = 0;
   for (int a = 0; a < 3; ++a) {
     const double u = (p[a] - origin[a]) * inv;
@@ -206,38 +192,36 @@ inline SdfSample SdfSampler::sample(const Eigen::Vector3d& p) const {
     int i = static_cast<int>(c);
     if (i > dims[a] - 2) i = dims[a] - 2;
     i0[a] = i;
-    s.t[a] = c - i;                   // fractional position in the cell
-    s.off[a] = (u - c) * resolution;  // p - clamp(p), metres
-    s.inside[a] = u == c;             // p within the centre box along this axis
-    off2 += s.off[a] * s.off[a];
+    t[a] = c - i;
+    off[a] = (u - c) * resolution;
+    inside[a] = u == c;
+    off2 += off[a] * off[a];
   }
   const int sx = 1;
   const float* v = values + i0[0] + sy * i0[1] + sz * i0[2];
-  double* c = s.v;
-  c[0] = v[0], c[1] = v[sx], c[2] = v[sy], c[3] = v[sx + sy];
-  c[4] = v[sz], c[5] = v[sx + sz], c[6] = v[sy + sz], c[7] = v[sx + sy + sz];
-  const double tx = s.t[0], ty = s.t[1], tz = s.t[2];
+  const double v000 = v[0], v100 = v[sx], v010 = v[sy], v110 = v[sx + sy];
+  const double v001 = v[sz], v101 = v[sx + sz], v011 = v[sy + sz], v111 = v[sx + sy + sz];
+  const double tx = t[0], ty = t[1], tz = t[2];
   // Interpolate along x, then y, then z.
-  s.c00 = c[0] + tx * (c[1] - c[0]), s.c10 = c[2] + tx * (c[3] - c[2]);
-  s.c01 = c[4] + tx * (c[5] - c[4]), s.c11 = c[6] + tx * (c[7] - c[6]);
-  s.c0 = s.c00 + ty * (s.c10 - s.c00), s.c1 = s.c01 + ty * (s.c11 - s.c01);
+  const double c00 = v000 + tx * (v100 - v000), c10 = v010 + tx * (v110 - v010);
+  const double c01 = v001 + tx * (v101 - v001), c11 = v011 + tx * (v111 - v011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  double d = c0 + tz * (c1 - c0);
   // 0 inside the centre box (the common case: no square root), NaN for a NaN p.
-  s.out = off2 == 0 ? 0.0 : std::sqrt(off2);
-  s.value = s.c0 + tz * (s.c1 - s.c0) + s.out;
-  return s;
-}
-
-inline Eigen::Vector3d SdfSample::gradient(double inv) const {
-  const double ty = t[1], tz = t[2];
-  const double gz = c1 - c0;
-  const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
-  const double dx0 = (1 - ty) * (v[1] - v[0]) + ty * (v[3] - v[2]);
-  const double dx1 = (1 - ty) * (v[5] - v[4]) + ty * (v[7] - v[6]);
-  const double gx = (1 - tz) * dx0 + tz * dx1;
-  Eigen::Vector3d g(inside[0] ? gx * inv : 0.0, inside[1] ? gy * inv : 0.0,
-                    inside[2] ? gz * inv : 0.0);
-  if (out > 0) g += Eigen::Vector3d(off[0], off[1], off[2]) / out;
-  return g;
+  const double out = off2 == 0 ? 0.0 : std::sqrt(off2);
+  d += out;
+  if (gradient != nullptr) {
+    const double gz = c1 - c0;
+    const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
+    const double dx0 = (1 - ty) * (v100 - v000) + ty * (v110 - v010);
+    const double dx1 = (1 - ty) * (v101 - v001) + ty * (v111 - v011);
+    const double gx = (1 - tz) * dx0 + tz * dx1;
+    Eigen::Vector3d g(inside[0] ? gx * inv : 0.0, inside[1] ? gy * inv : 0.0,
+                      inside[2] ? gz * inv : 0.0);
+    if (out > 0) g += Eigen::Vector3d(off[0], off[1], off[2]) / out;
+    *gradient = g;
+  }
+  return d;
 }
 
 inline double SignedDistanceField::value(const Eigen::Vector3d& p,

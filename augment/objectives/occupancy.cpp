@@ -50,19 +50,17 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
   const double slack = 1e-9;
   const SdfSampler sampler(*sdf);
-  Eigen::Vector3d grad_sdf = Eigen::Vector3d::Zero();  // set where a point contributes
+  Eigen::Vector3d grad_sdf;
   for (size_t k = 0; k < dense.size(); ++k) {
     const int i = dense[k];
     const Eigen::Vector3d& p = q.points[i];
     if (memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k]) {
       continue;  // contributed nothing there and cannot have changed since
     }
-    const SdfSample sample = sampler.sample(p);
-    const double d = sample.value;
+    const double d = sampler.value(p, &grad_sdf);
     const double d0 = original_sdf[k];
     const bool was = d0 < threshold, is = d < threshold;
     const bool guarded = d0 >= -tolerance;  // the penetration guard applies to this point
-    if (was != is || (guarded && d < -tolerance)) grad_sdf = sample.gradient(sampler.inv);
     auto add = [&](double c, const Eigen::Vector3d& g_q, ContributionKind kind) {
       total += c;
       if (gradient) addPointGradient(q, i, g_q, gradient);
