@@ -7,6 +7,7 @@
 
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "augment/mesh.h"
 
 namespace app {
 
@@ -48,6 +49,18 @@ std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::
                                                          const std::string& cache) {
   auto r = std::make_shared<SceneResources>();
   r->scene = augment::loadScene(scene_file);
+  // A mesh with holes has no inside by winding number; the SDF then takes its sign from a 3-ray
+  // parity vote (sdf.h). Legal, but worth a warning: depths near the holes are guesses.
+  for (const augment::EnvironmentMesh& m : r->scene.environment) {
+    const augment::WatertightReport w = augment::checkWatertight(m.mesh);
+    if (w.watertight()) continue;
+    std::fprintf(stderr,
+                 "augscope: warning: %s: mesh '%s' (%s) is not watertight (%d boundary, %d "
+                 "non-manifold, %d misoriented edges); its SDF sign comes from a 3-ray parity "
+                 "vote\n",
+                 scene_file.filename().c_str(), m.name.c_str(), m.path.filename().c_str(),
+                 w.boundary_edges, w.nonmanifold_edges, w.misoriented_edges);
+  }
   r->sdf = augment::sceneSdf(
       r->scene, cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(cache),
       &r->sdf_stats);

@@ -3,11 +3,13 @@
 // split per augmentation over all cores by default; every augmentation's seed derives from
 // (run seed, example name, index, attempt) only, so the results are identical for any -j.
 // All examples and scenes are loaded and checked before anything is computed or written.
+// Each example is written when its last augmentation is done; --resume skips finished ones.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,14 +18,19 @@
 
 #include "augment/input_error.h"
 #include "augment_pipeline.h"
+#include "batch_resume.h"
 #include "commands.h"
+#include "shard.h"
 
 namespace app {
 namespace {
 
 struct BatchCommand {
   std::string folder;
-  int threads = 0;  // 0: all cores
+  int threads = 0;    // 0: all cores
+  std::string shard;  // "I/N": only this shard of the recordings (shard.h)
+  // --resume: skip examples already finished with the same settings (batch_resume.h).
+  bool resume = false;
   AugmentOptions options;
 };
 
@@ -32,6 +39,8 @@ struct Job {
   std::shared_ptr<const SceneResources> resources;
   std::unique_ptr<augment::AugmentationProblem> problem;
   augment::AugmentationRun run;
+  int accepted = 0;
+  bool finished_before = false;  // --resume: complete in the output folder already
 };
 
 void drawProgress(int done, int total, double seconds) {
@@ -60,6 +69,9 @@ int runBatch(const BatchCommand& c) {
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  const Shard shard = parseShard(c.shard);
+  const std::vector<std::filesystem::path> all_files = files;
+  if (shard.enabled) files = shardFiles(all_files, shard);
 
   std::map<std::filesystem::path, std::shared_ptr<const SceneResources>> scenes;
   std::vector<Job> jobs(files.size());
@@ -85,10 +97,29 @@ int runBatch(const BatchCommand& c) {
         std::make_unique<augment::AugmentationProblem>(makeProblem(*resources, std::move(example)));
     job.run = runHeader(job.file, *resources, *job.problem, settings);
     job.run.augmentations.resize(settings.count);
+    if (c.resume) {
+      const std::filesystem::path dir = std::filesystem::path(c.options.out) / job.run.example_name;
+      if (const auto finished = finishedExample(job.run, settings.count, dir)) {
+        job.accepted = finished->accepted;
+        job.finished_before = true;
+      } else {
+        removeTemporaries(dir);
+      }
+    }
+  }
+  std::vector<size_t> todo;  // the jobs to compute
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (!jobs[i].finished_before) todo.push_back(i);
+  }
+  if (c.resume) {
+    std::printf("batch --resume: %zu of %zu examples already complete\n", jobs.size() - todo.size(),
+                jobs.size());
   }
 
   // Compute: one work item per (example, augmentation); items are independent and deterministic.
-  const int total = static_cast<int>(jobs.size()) * settings.count;
+  // Each example is written as soon as its last augmentation is done, so a killed batch keeps
+  // every finished example (and --resume skips them).
+  const int total = static_cast<int>(todo.size()) * settings.count;
   const int threads = std::min(
       total, c.threads > 0 ? c.threads
                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
@@ -99,34 +130,64 @@ int runBatch(const BatchCommand& c) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  std::vector<int> done_per_job(jobs.size(), 0);
+  std::exception_ptr failure;  // the first error of any worker (e.g. a full disk), rethrown below
   auto worker = [&] {
     for (int item = next++; item < total; item = next++) {
-      Job& job = jobs[item / settings.count];
-      const int index = item % settings.count;
-      job.run.augmentations[index] = augment::augmentOne(*job.problem, settings, index);
-      const int finished = ++done;
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      if (finished == total || finished % std::max(1, total / 100) == 0) {
-        drawProgress(finished, total, elapsed());
+      try {
+        Job& job = jobs[todo[item / settings.count]];
+        const int index = item % settings.count;
+        job.run.augmentations[index] = augment::augmentOne(*job.problem, settings, index);
+        bool job_done = false;
+        {
+          const int finished = ++done;
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          job_done = ++done_per_job[todo[item / settings.count]] == settings.count;
+          if (finished == total || finished % std::max(1, total / 100) == 0) {
+            drawProgress(finished, total, elapsed());
+          }
+        }
+        if (job_done) {
+          double busy = 0;
+          for (const augment::AugmentationResult& r : job.run.augmentations) busy += r.seconds;
+          job.run.seconds = busy;  // per example: the sum of its augmentations' times
+          augment::writeAugmentationOutputs(
+              job.run, std::filesystem::path(c.options.out) / job.run.example_name);
+          job.accepted = job.run.accepted();
+        }
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!failure) failure = std::current_exception();
+        next = total;  // stop handing out work
       }
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
+  if (failure) {
+    std::fputc('\n', stderr);
+    std::rethrow_exception(failure);
+  }
   const double seconds = elapsed();
 
   // Write.
   const std::filesystem::path out = c.options.out;
   int accepted = 0;
   for (Job& job : jobs) {
-    double busy = 0;
-    for (const augment::AugmentationResult& r : job.run.augmentations) busy += r.seconds;
-    job.run.seconds = busy;  // per example: the sum of its augmentations' times
-    augment::writeAugmentationOutputs(job.run, out / job.run.example_name);
-    accepted += job.run.accepted();
-    std::printf("%-32s accepted %3d/%d\n", job.run.example_name.c_str(), job.run.accepted(),
+    accepted += job.accepted;
+    std::printf("%-32s accepted %3d/%d\n", job.run.example_name.c_str(), job.accepted,
                 settings.count);
+  }
+  if (shard.enabled) {
+    std::vector<std::string> names_written;
+    for (const Job& job : jobs) names_written.push_back(job.run.example_name);
+    std::vector<std::filesystem::path> scene_files;
+    for (const auto& [file, resources] : scenes) scene_files.push_back(file);
+    writeShardManifest(
+        out, shardManifest(shard, folder, all_files, c.options, names_written, scene_files));
+    std::printf("shard %d/%d: %zu of %zu recordings\n", shard.index, shard.count, jobs.size(),
+                all_files.size());
   }
   std::printf(
       "batch: %zu examples, %d augmentations, accepted %d, %d threads, %.3f s, %.0f "
@@ -141,6 +202,12 @@ Runner setupBatch(CLI::App& sub) {
   auto c = std::make_shared<BatchCommand>();
   sub.add_option("folder", c->folder, "Folder of recordings (*.json)")->required();
   sub.add_option("-j,--threads", c->threads, "Worker threads (default: all cores)");
+  sub.add_flag("--resume", c->resume,
+               "Continue a killed batch into the same --out: skip examples already finished with "
+               "the same settings (an error if made with others)");
+  sub.add_option("--shard", c->shard,
+                 "Only shard I of N (1-based) of the recordings sorted by file name; merge the N "
+                 "outputs with augscope merge");
   addAugmentOptions(sub, c->options);
   return [c] { return runBatch(*c); };
 }

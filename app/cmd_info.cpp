@@ -35,12 +35,19 @@ std::string vec(const Eigen::Vector3d& v) {
   return buf;
 }
 
-// Paths outside the scene's folder tree are allowed, but worth a note.
+// Paths in a scene resolve relative to the scene file. Ones outside its project folder (the
+// folder that holds the scene's folder, so the bundled scenes/ and assets/ side by side are
+// inside) are allowed, but noted: copying the project would not take them along. Symbolic links
+// are followed, so a link cannot hide where a file really is.
 std::string outsideNote(const std::filesystem::path& scene_file, const std::filesystem::path& p) {
-  const auto root =
-      std::filesystem::absolute(scene_file).parent_path().parent_path().lexically_normal();
-  const auto rel = std::filesystem::absolute(p).lexically_normal().lexically_relative(root);
-  return (rel.empty() || *rel.begin() == "..") ? "  [outside the project folder]" : "";
+  std::error_code ec;
+  const auto root = std::filesystem::weakly_canonical(
+      std::filesystem::absolute(scene_file).parent_path().parent_path(), ec);
+  const auto rel =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(p), ec).lexically_relative(root);
+  return (rel.empty() || *rel.begin() == "..")
+             ? "  [outside the project folder " + root.string() + "]"
+             : "";
 }
 
 int runInfo(const InfoOptions& o) {
@@ -123,7 +130,8 @@ int runInfo(const InfoOptions& o) {
     for (const auto& entry : std::filesystem::directory_iterator(scene.examples_dir))
       if (entry.path().extension() == ".json") files.push_back(entry.path());
     std::sort(files.begin(), files.end());
-    line("examples in " + scene.examples_dir.string() + ": " + std::to_string(files.size()));
+    line("examples in " + scene.examples_dir.string() + ": " + std::to_string(files.size()) +
+         outsideNote(scene.file, scene.examples_dir));
     const auto names = robot.jointNames();
     for (const auto& f : files) {
       start = std::chrono::steady_clock::now();

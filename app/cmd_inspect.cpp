@@ -7,6 +7,7 @@
 // how a user finds out why augmentations fail.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -93,6 +94,7 @@ std::pair<std::string, int> worstPeak(const AugmentationResult& r) {
   return {std::string(augment::kObjectiveNames[worst]), peak};
 }
 
+// For text and attribute values (quoted with either quote).
 std::string htmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -102,10 +104,31 @@ std::string htmlEscape(const std::string& s) {
       out += "&gt;";
     else if (c == '&')
       out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else if (c == '\'')
+      out += "&#39;";
     else
       out += c;
   }
   return out;
+}
+
+bool safeFileChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+}
+
+// The report's file name stem of an augmentation. Example names are the user's (any text): other
+// characters become '_' (plus the row number, so two such names cannot collide), so a name never
+// makes a path outside DIR nor a link that needs URL encoding.
+std::string figureStem(const std::string& example, int index, size_t row) {
+  std::string stem = example;
+  std::replace_if(
+      stem.begin(), stem.end(), [](char c) { return !safeFileChar(c); }, '_');
+  if (stem != example || stem.empty() || stem.front() == '.') {
+    stem = "r" + std::to_string(row) + "_" + stem;
+  }
+  return stem + "_aug" + std::to_string(index);
 }
 
 std::string tableText(const std::vector<Row>& rows) {
@@ -198,7 +221,7 @@ int runInspect(const InspectCommand& c) {
   for (size_t i = 0; i < rows.size(); ++i) {
     const RunData& data = *rows[i].run;
     const AugmentationResult& r = *rows[i].aug;
-    const std::string stem = data.run.example_name + "_aug" + std::to_string(r.index);
+    const std::string stem = figureStem(data.run.example_name, r.index, i);
     html << "<tr><td>" << htmlEscape(data.run.example_name) << "</td><td>" << r.index
          << "</td><td class=\"" << augment::statusName(r.status) << "\">"
          << augment::statusName(r.status);
@@ -231,8 +254,8 @@ int runInspect(const InspectCommand& c) {
       const double s = 720.0 / figure.image.cols;
       cv::resize(figure.image, thumb, cv::Size(), s, s, cv::INTER_AREA);
       render::writePng(dir / (stem + "_" + tag + "_thumb.png"), thumb);
-      html << "<td><a href=\"" << name << "\"><img src=\"" << stem << "_" << tag
-           << "_thumb.png\"></a><br>step " << step
+      html << "<td><a href=\"" << htmlEscape(name) << "\"><img src=\"" << htmlEscape(stem) << "_"
+           << tag << "_thumb.png\"></a><br>step " << step
            << (tag == "peak" ? " (" + worst + " peaked)" : std::string(" (last)")) << "</td>";
     }
     html << "</tr>\n";

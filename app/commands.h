@@ -20,6 +20,7 @@ Runner setupCompare(CLI::App& sub);
 Runner setupSimulate(CLI::App& sub);
 Runner setupAugment(CLI::App& sub);
 Runner setupBatch(CLI::App& sub);
+Runner setupMerge(CLI::App& sub);
 Runner setupRender(CLI::App& sub);
 Runner setupVideo(CLI::App& sub);
 Runner setupInspect(CLI::App& sub);

@@ -445,6 +445,9 @@ void writeAugmentationOutputs(const AugmentationRun& run, const std::filesystem:
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
+  // augmentations.json is written last and marks DIR complete (batch --resume trusts it): drop an
+  // earlier run's first, so a write killed half-way never leaves it beside this run's files.
+  std::filesystem::remove(dir / "augmentations.json", ec);
   std::set<std::string> written;
   for (const AugmentationResult& r : run.augmentations) {
     if (!r.accepted()) continue;

@@ -35,6 +35,9 @@ nlohmann::json readJsonFile(const std::filesystem::path& path) {
     const size_t pos = what.find("parse error");
     throw InputError(path,
                      "malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. out_of_range.406 "number overflow parsing '1E999'" (found by tests/fuzz).
+    throw InputError(path, std::string("malformed JSON: ") + e.what());
   }
 }
 

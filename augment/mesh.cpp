@@ -5,13 +5,18 @@
 #include <assimp/scene.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
 #include <system_error>
 #include <unordered_map>
 
@@ -34,12 +39,63 @@ void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned c = 0; c < 3; ++c) {
+        if (face.mIndices[c] >= mesh.mNumVertices) {
+          throw std::out_of_range("face " + std::to_string(f) + " uses vertex " +
+                                  std::to_string(face.mIndices[c]) + " of " +
+                                  std::to_string(mesh.mNumVertices));
+        }
+      }
       out.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
                                  base + static_cast<int>(face.mIndices[1]),
                                  base + static_cast<int>(face.mIndices[2]));
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) collectNode(scene, *node.mChildren[c], X, out);
+}
+
+// assimp 5.2's PLY reader never returns on a header without "end_header" (found by tests/fuzz), so
+// a PLY file (by extension or by its "ply" magic, as assimp decides) must show one first.
+void checkPlyHeader(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return;  // assimp reports it
+  std::string head(64 * 1024, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::fclose(f);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool ply = ext == ".ply" || head.rfind("ply", 0) == 0;
+  if (ply && head.find("end_header") == std::string::npos) {
+    throw InputError(path, "PLY header has no end_header (within its first 64 KiB)");
+  }
+}
+
+// Drops triangles of exactly zero area (a repeated corner, or three collinear ones) and repeats of
+// a triangle already kept (the same three corner positions, in any order or orientation). Neither
+// bounds anything, and a repeat makes a closed mesh look open, whose parity-vote sign it then
+// breaks (found by tests/augment/degenerate_input_test.cpp). Triangles with non-finite corners stay
+// for the finiteness check.
+void dropDegenerateAndRepeated(TriangleMesh& mesh) {
+  std::map<std::array<double, 3>, int> first_at;  // exact position -> its first vertex index
+  std::vector<int> position_id(mesh.vertices.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    position_id[v] = first_at.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, v).first->second;
+  }
+  std::set<std::array<int, 3>> seen;
+  std::vector<Eigen::Vector3i> kept;
+  kept.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]],
+                          &c = mesh.vertices[t[2]];
+    const double doubled_area = (b - a).cross(c - a).norm();
+    if (doubled_area == 0) continue;
+    std::array<int, 3> corners{position_id[t[0]], position_id[t[1]], position_id[t[2]]};
+    std::sort(corners.begin(), corners.end());
+    if (std::isfinite(doubled_area) && !seen.insert(corners).second) continue;
+    kept.push_back(t);
+  }
+  mesh.triangles = std::move(kept);
 }
 
 // Drops vertices no triangle uses, keeping the order of the rest.
@@ -68,19 +124,26 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
     throw InputError(
         path, std::filesystem::exists(path, ec) ? "is not a regular file" : "mesh file not found");
   }
+  checkPlyHeader(path);
   Assimp::Importer importer;
   // Keep lines and points out of the way; we only want surfaces.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                           aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown error";
     throw InputError(path, "cannot parse mesh: " + why);
   }
   TriangleMesh mesh;
-  collectNode(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
+  try {
+    collectNode(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
+  } catch (const std::out_of_range& e) {
+    throw InputError(path, std::string("malformed mesh: ") + e.what());
+  }
+  dropDegenerateAndRepeated(mesh);
   if (mesh.triangles.empty()) throw InputError(path, "mesh has no triangles");
   compact(mesh);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {

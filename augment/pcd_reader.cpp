@@ -66,9 +66,15 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_idx = 0;
-  if (reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx) <
-      0)
-    throw InputError(path, "not a valid PCD file (unreadable header)");
+  // PCL throws std::out_of_range on some malformed headers (found by tests/fuzz).
+  int header_status = -1;
+  try {
+    header_status =
+        reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx);
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("not a valid PCD file (") + e.what() + ")");
+  }
+  if (header_status < 0) throw InputError(path, "not a valid PCD file (unreadable header)");
   bool has[3] = {false, false, false};
   size_t values_per_point = 0;
   for (const auto& field : header.fields) {
@@ -93,7 +99,13 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   }
 
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  if (reader.read(path.string(), cloud) < 0 || cloud.size() != points)
+  int read_status = -1;
+  try {
+    read_status = reader.read(path.string(), cloud);
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("PCD body could not be read (") + e.what() + ")");
+  }
+  if (read_status < 0 || cloud.size() != points)
     throw InputError(path, "PCD body could not be read");
   Points out;
   out.reserve(points);

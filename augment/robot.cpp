@@ -204,6 +204,14 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
     for (; link && link->name != root; link = link->getParent()) {
       if (!link->parent_joint) break;
       path.push_back(link->parent_joint);
+      // urdfdom accepts parent cycles away from the root (found by tests/fuzz): without this the
+      // walk never ends.
+      if (path.size() > model->links_.size()) {
+        // The cycle's links own each other (child_links are shared pointers): break it, or the
+        // whole model leaks.
+        for (auto& [name, l] : model->links_) l->child_links.clear();
+        throw InputError(file, "the links above '" + a.tool + "' form a cycle");
+      }
     }
     std::reverse(path.begin(), path.end());
     a.offset = static_cast<int>(m.joints.size());

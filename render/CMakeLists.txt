@@ -11,4 +11,6 @@ target_link_libraries(render
 target_include_directories(render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's fixed-size expressions in the tube
 # builder; keep it a warning there so -Werror builds pass.
-set_source_files_properties(layers.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error=maybe-uninitialized")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang has no such warning (the fuzz build)
+  set_source_files_properties(layers.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error=maybe-uninitialized")
+endif()

@@ -1,9 +1,13 @@
 #include "render/image_io.h"
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -55,6 +59,17 @@ void writeJsonAtomic(const fs::path& path, const nlohmann::json& j) {
   writeFileAtomic(path, std::vector<unsigned char>(text.begin(), text.end()));
 }
 
+// FFmpeg reports no write errors through OpenCV, so when a video fails, say whether its disk is
+// full: ": No space left on device", or nothing.
+std::string diskFullNote(const fs::path& file) {
+  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  struct statvfs disk {};
+  if (::statvfs(dir.c_str(), &disk) == 0 && disk.f_bavail == 0) {
+    return std::string(": ") + std::strerror(ENOSPC);
+  }
+  return "";
+}
+
 void requireType(const fs::path& path, const cv::Mat& m, int type, const char* what) {
   if (m.empty() || m.type() != type) {
     throw std::invalid_argument(path.filename().string() + ": " + what +
@@ -81,23 +96,36 @@ std::uint32_t crc32(const unsigned char* data, std::size_t size, std::uint32_t c
 
 void writeFileAtomic(const fs::path& path, const std::vector<unsigned char>& bytes) {
   const fs::path temp = tempPath(path);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw augment::InputError(path, "cannot open for writing (" + temp.string() + ")");
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw augment::InputError(path, "write failed");
-    }
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw augment::InputError(
+        path, "cannot open for writing (" + temp.string() + "): " + std::strerror(errno));
+  }
+  auto fail = [&](const char* what) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    ::unlink(temp.c_str());
+    throw augment::InputError(path, std::string(what) + ": " + reason);
+  };
+  for (std::size_t written = 0; written < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail("write failed");
+    written += static_cast<std::size_t>(n);
+  }
+  // fsync so a crash after the rename cannot leave an empty file under the final name.
+  if (::fsync(fd) != 0) fail("write failed");
+  if (::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temp.c_str());
+    throw augment::InputError(path, "write failed: " + reason);
   }
   std::error_code ec;
   fs::rename(temp, path, ec);
   if (ec) {
-    fs::remove(temp, ec);
-    throw augment::InputError(path, "cannot rename temporary file into place");
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw augment::InputError(path, "cannot rename temporary file into place: " + ec.message());
   }
 }
 
@@ -250,7 +278,8 @@ VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size)
     fs::remove(temp_, ec);
   }
   if (codec_.empty()) {
-    throw augment::InputError(path_, "cannot open a video writer (tried avc1 and mp4v via FFmpeg)");
+    throw augment::InputError(
+        path_, "cannot open a video writer (tried avc1 and mp4v via FFmpeg)" + diskFullNote(temp_));
   }
 }
 
@@ -287,6 +316,20 @@ void VideoWriter::write(const cv::Mat& frame) {
 void VideoWriter::close() {
   if (!impl_->writer.isOpened()) return;
   impl_->writer.release();
+  // FFmpeg's muxer reports no write errors through OpenCV (a full disk gives a truncated MP4 with
+  // no index), so read the container back before it may take the final name.
+  const int readable = [&] {
+    cv::VideoCapture check(temp_.string(), cv::CAP_FFMPEG);
+    return check.isOpened() ? static_cast<int>(check.get(cv::CAP_PROP_FRAME_COUNT)) : -1;
+  }();
+  if (readable != frames_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+    throw augment::InputError(
+        path_, "the encoded video is incomplete (" +
+                   (readable < 0 ? std::string("unreadable") : std::to_string(readable)) + " of " +
+                   std::to_string(frames_) + " frames)" + diskFullNote(temp_));
+  }
   std::error_code ec;
   fs::rename(temp_, path_, ec);
   if (ec) {

@@ -1,0 +1,222 @@
+// Rendering: the figures of `augscope render` (app/figures.h) as numpy images or PNG bytes. The
+// options are the command's, with the same names and defaults, and are validated by the same
+// functions, so `render(run, layout="objectives")` is the image `augscope render RUN --layout
+// objectives --out F.png` writes (render_png returns exactly that file's bytes, provenance
+// included). OSMesa calls are serialized by one mutex; the GIL is released while drawing.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "augment/input_error.h"
+#include "bindings.h"
+#include "figures.h"
+#include "render/gl_context.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "view_cli.h"
+
+namespace py = pybind11;
+
+namespace augscope_python {
+namespace {
+
+struct RenderArgs {
+  app::ViewCli view;
+  std::string layout = "step";
+  std::string augmentation = "0";
+  std::string step = "last";
+  std::string steps = "first,middle,last";
+  int max = 0;
+};
+
+struct Rendered {
+  cv::Mat image;  // BGRA
+  render::Provenance provenance;
+};
+
+std::mutex& glMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// The compute part of `augscope render` (app/cmd_render.cpp), for the colour image only.
+Rendered renderRun(const RenderArgs& c) {
+  const app::Layout layout = app::layoutFromName(c.layout);
+  if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
+  const app::ViewOptions view =
+      app::viewOptions(c.view, layout == app::Layout::kObjectives ? "auto" : "off");
+  const app::RunData data = app::loadRunData(c.view.source);
+  const augment::Scene& scene = data.resources->scene;
+  app::FigureRequest request;
+  request.layout = layout;
+  request.view = view;
+  request.scale = c.view.scale;
+  request.sheet_max = c.max;
+  request.camera = app::viewCamera(c.view, scene, layout == app::Layout::kStep ? 1 : 2);
+  if (layout != app::Layout::kSheet) {
+    const augment::AugmentationResult& r = app::augmentationNamed(data, c.augmentation);
+    request.augmentation = r.index;
+    if (layout == app::Layout::kProgress) {
+      std::stringstream in(c.steps);
+      std::string s;
+      while (std::getline(in, s, ',')) request.steps.push_back(app::resolveStep(r, s));
+      if (request.steps.empty()) throw augment::InputError("--steps is empty");
+    } else {
+      request.steps = {app::resolveStep(r, c.step)};
+    }
+  }
+  const std::lock_guard<std::mutex> lock(glMutex());
+  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
+  render::RenderSettings settings;
+  settings.background = scene.colors.background;
+  settings.samples = c.view.samples;
+  settings.transparent_background = c.view.transparent;
+  render::Renderer renderer(*context, settings);
+  app::FrameScene frame_scene(data);
+  Rendered out;
+  out.image = app::renderFigure(data, frame_scene, renderer, request).image;
+  out.provenance = app::figureProvenance(data, request, app::cameraName(c.view, scene));
+  return out;
+}
+
+Rendered renderWithoutGil(const RenderArgs& args) {
+  py::gil_scoped_release release;
+  return renderRun(args);
+}
+
+// BGRA -> an HxWx3 RGB (or HxWx4 RGBA) numpy array, converted straight into its buffer.
+py::array_t<std::uint8_t> toNumpy(const cv::Mat& bgra, bool alpha) {
+  const int channels = alpha ? 4 : 3;
+  py::array_t<std::uint8_t> out(std::vector<py::ssize_t>{bgra.rows, bgra.cols, channels});
+  cv::Mat view(bgra.rows, bgra.cols, CV_8UC(channels), out.mutable_data());
+  cv::cvtColor(bgra, view, alpha ? cv::COLOR_BGRA2RGBA : cv::COLOR_BGRA2RGB);
+  return out;
+}
+
+RenderArgs renderArgs(const py::kwargs& kwargs) {
+  RenderArgs a;
+  app::ViewCli& v = a.view;
+  for (const auto& [key_handle, value] : kwargs) {
+    const std::string key = py::str(key_handle);
+    if (value.is_none()) continue;
+    if (key == "run")
+      v.source.run = py::str(value);
+    else if (key == "scene")
+      v.source.scene = py::str(value);
+    else if (key == "example")
+      v.source.example = py::str(value);
+    else if (key == "cache")
+      v.source.cache = py::str(value);
+    else if (key == "layout")
+      a.layout = value.cast<std::string>();
+    else if (key == "aug")
+      a.augmentation = py::str(value);
+    else if (key == "step")
+      a.step = py::str(value);
+    else if (key == "steps")
+      a.steps = value.cast<std::string>();
+    else if (key == "max")
+      a.max = value.cast<int>();
+    else if (key == "camera")
+      v.camera = value.cast<std::string>();
+    else if (key == "azimuth")
+      v.azimuth_deg = value.cast<double>();
+    else if (key == "elevation")
+      v.elevation_deg = value.cast<double>();
+    else if (key == "distance")
+      v.distance = value.cast<double>();
+    else if (key == "size")
+      v.size = value.cast<std::string>();
+    else if (key == "scale")
+      v.scale = value.cast<double>();
+    else if (key == "transparent")
+      v.transparent = value.cast<bool>();
+    else if (key == "samples")
+      v.samples = value.cast<int>();
+    else if (key == "objectives")
+      v.objectives = value.cast<std::string>();
+    else if (key == "sdf_slice")
+      v.sdf_slice = value.cast<std::string>();
+    else if (key == "sdf_range")
+      v.sdf_range = value.cast<double>();
+    else if (key == "rope")
+      v.no_rope = !value.cast<bool>();
+    else if (key == "robot")
+      v.no_robot = !value.cast<bool>();
+    else if (key == "original")
+      v.no_original = !value.cast<bool>();
+    else if (key == "target")
+      v.no_target = !value.cast<bool>();
+    else if (key == "workspace")
+      v.no_workspace = !value.cast<bool>();
+    else if (key == "arrows_depth_tested")
+      v.arrows_depth_tested = value.cast<bool>();
+    else if (key == "robot_state")
+      v.robot_state = value.cast<int>();
+    else if (key == "arrow_length")
+      v.arrow_length = value.cast<double>();
+    else
+      throw py::type_error("render() got an unexpected keyword argument '" + key + "'");
+  }
+  if (v.source.run.empty()) throw py::type_error("render() needs run=");
+  return a;
+}
+
+}  // namespace
+
+void bindRender(py::module_& m) {
+  m.def(
+      "render",
+      [](const py::kwargs& kwargs) {
+        const RenderArgs args = renderArgs(kwargs);
+        const Rendered r = renderWithoutGil(args);
+        return toNumpy(r.image, args.view.transparent);
+      },
+      "The figure as an HxWx3 RGB uint8 array (HxWx4 RGBA with transparent=True)");
+  m.def(
+      "render_png",
+      [](const py::kwargs& kwargs) {
+        const RenderArgs args = renderArgs(kwargs);
+        std::vector<unsigned char> png;
+        {
+          const Rendered r = renderWithoutGil(args);
+          py::gil_scoped_release release;
+          std::vector<unsigned char> encoded;
+          if (!cv::imencode(".png", r.image, encoded)) {
+            throw std::runtime_error("cannot encode the figure as PNG");
+          }
+          png = render::addPngText(encoded, r.provenance);
+        }
+        return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+      },
+      "The figure as the PNG bytes `augscope render --out F.png` writes (with provenance)");
+  m.def(
+      "read_image",
+      [](const std::string& path) {
+        cv::Mat image;
+        {
+          py::gil_scoped_release release;
+          image = cv::imread(path, cv::IMREAD_UNCHANGED);
+        }
+        if (image.empty())
+          throw augment::InputError(std::filesystem::path(path), "cannot be read as an image");
+        if (image.depth() != CV_8U)
+          throw augment::InputError(std::filesystem::path(path), "is not 8-bit");
+        cv::Mat bgra;
+        if (image.channels() == 1)
+          cv::cvtColor(image, bgra, cv::COLOR_GRAY2BGRA);
+        else if (image.channels() == 3)
+          cv::cvtColor(image, bgra, cv::COLOR_BGR2BGRA);
+        else
+          bgra = image;
+        return toNumpy(bgra, false);
+      },
+      py::arg("path"), "An 8-bit image file as an HxWx3 RGB uint8 array");
+}
+
+}  // namespace augscope_python

@@ -1,0 +1,47 @@
+"""augscope.render draws what `augscope render` draws: a non-trivial image equal to the CLI's PNG
+(render_png: the same bytes, provenance included); bad options raise the CLI's message."""
+
+import numpy as np
+import pytest
+
+import augscope
+from conftest import cli_error, example_path, run_cli
+
+
+@pytest.fixture(scope="module")
+def run_dir(scene, tmp_path_factory):
+    out = tmp_path_factory.mktemp("render") / "run"
+    scene.augment(example_path("draped_engine"), n=2, seed=4, trace=True, out=out)
+    return out
+
+
+@pytest.mark.parametrize("layout,options", [
+    ("step", ["--aug", "1", "--step", "middle", "--size", "320x240"]),
+    ("objectives", ["--size", "240x180", "--camera", "front"]),
+])
+def test_render_equals_the_cli(run_dir, tmp_path, layout, options):
+    png = tmp_path / "cli.png"
+    run_cli("render", run_dir, "--layout", layout, *options, "--out", png)
+    kwargs = {options[i].lstrip("-"): options[i + 1] for i in range(0, len(options), 2)}
+    image = augscope.render(run_dir, layout=layout, **kwargs)
+    cli = augscope.read_image(str(png))
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+    assert image.shape == cli.shape
+    # Non-trivial: many colours, not one flat background.
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 200
+    assert image.std() > 20
+    diff = np.abs(image.astype(int) - cli.astype(int))
+    assert (diff > 8).mean() < 0.003, diff.max()
+    assert augscope.render_png(run_dir, layout=layout, **kwargs) == png.read_bytes()
+
+
+def test_bad_options_carry_the_cli_messages(run_dir, tmp_path):
+    with pytest.raises(augscope.InputError) as e:
+        augscope.render(run_dir, layout="poster")
+    assert str(e.value) == cli_error("render", run_dir, "--layout", "poster", "--out",
+                                     tmp_path / "x.png")
+    with pytest.raises(augscope.InputError) as e:
+        augscope.render(run_dir, aug=7)
+    assert str(e.value) == cli_error("render", run_dir, "--aug", "7", "--out", tmp_path / "x.png")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
+        augscope.render(run_dir, colour="red")
