@@ -97,7 +97,10 @@ json settingsToJson(const RunSettings& s) {
        {{"contact_margin", s.occupancy.contact_margin},
         {"penetration_tolerance", s.occupancy.penetration_tolerance},
         {"points_per_segment", s.occupancy.points_per_segment}}},
-      {"valid", {{"max_tilt", s.max_tilt}}},
+      {"valid",
+       {{"max_tilt", s.max_tilt},
+        {"model", s.valid_model.generic_string()},
+        {"threshold", s.valid_threshold}}},
       {"acceptance",
        {{"max_occupancy_flips", s.acceptance.max_occupancy_flips},
         {"max_bbox_violation", s.acceptance.max_bbox_violation},
@@ -143,7 +146,11 @@ RunSettings settingsFromJson(const JsonReader& j) {
   s.occupancy.contact_margin = o.at("contact_margin").number();
   s.occupancy.penetration_tolerance = o.at("penetration_tolerance").number();
   s.occupancy.points_per_segment = o.at("points_per_segment").integer();
-  s.max_tilt = j.at("valid").at("max_tilt").number();
+  const JsonReader v = j.at("valid");
+  s.max_tilt = v.at("max_tilt").number();
+  // Runs written before learned models existed have neither key: the tilt rule.
+  if (v.has("model")) s.valid_model = v.at("model").string();
+  if (v.has("threshold")) s.valid_threshold = v.at("threshold").number();
   const JsonReader a = j.at("acceptance");
   s.acceptance.max_occupancy_flips = a.at("max_occupancy_flips").integer();
   s.acceptance.max_bbox_violation = a.at("max_bbox_violation").number();
@@ -243,6 +250,8 @@ RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
   s.solver = scene.solver;
   s.occupancy = scene.occupancy;
   s.max_tilt = scene.valid.max_tilt;
+  s.valid_model = scene.valid.model;
+  s.valid_threshold = scene.valid.threshold;
   s.acceptance = scene.acceptance;
   s.transform_bounds = scene.transform_bounds;
   s.workspace = scene.workspace;

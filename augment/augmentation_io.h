@@ -31,6 +31,8 @@ struct RunSettings {
   SolverSettings solver;
   OccupancySettings occupancy;
   double max_tilt = 0.35;
+  std::filesystem::path valid_model;  // the learned validity model used (empty: the tilt rule)
+  double valid_threshold = 0.1;
   AcceptanceThresholds acceptance;
   TransformBounds transform_bounds;
   Aabb workspace;
