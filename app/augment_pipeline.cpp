@@ -24,6 +24,9 @@ void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
   sub.add_option("--out", o.out, "Output folder")->required();
   sub.add_option("--cache", o.cache,
                  "SDF cache folder (default $AUGSCOPE_CACHE or ~/.cache/augscope)");
+  sub.add_option("--valid-model", o.valid_model,
+                 "Learned validity model (augscope learn-valid) to use instead of the scene's "
+                 "valid settings; its cost is max(valid.threshold, f(T))");
 }
 
 augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
@@ -46,9 +49,11 @@ augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
 }
 
 std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
-                                                         const std::string& cache) {
+                                                         const std::string& cache,
+                                                         const std::string& valid_model) {
   auto r = std::make_shared<SceneResources>();
   r->scene = augment::loadScene(scene_file);
+  if (!valid_model.empty()) augment::setValidModel(r->scene, valid_model);
   // A mesh with holes has no inside by winding number; the SDF then takes its sign from a 3-ray
   // parity vote (sdf.h). Legal, but worth a warning: depths near the holes are guesses.
   for (const augment::EnvironmentMesh& m : r->scene.environment) {

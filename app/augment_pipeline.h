@@ -29,7 +29,8 @@ struct AugmentOptions {
   std::string method = "optimize";
   bool no_trace = false;
   std::string out;
-  std::string cache;  // SDF cache folder; empty: augment::defaultSdfCacheDir()
+  std::string cache;        // SDF cache folder; empty: augment::defaultSdfCacheDir()
+  std::string valid_model;  // learned validity model replacing the scene's valid settings
 };
 
 // Registers the options both commands share on `sub`.
@@ -43,8 +44,10 @@ struct SceneResources {
   std::optional<augment::RobotModel> robot;  // absent when the scene names no URDF
   augment::SdfBuildStats sdf_stats;
 };
+// valid_model: if set, the learned validity model to use instead of the scene's (loaded once here).
 std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
-                                                         const std::string& cache);
+                                                         const std::string& cache,
+                                                         const std::string& valid_model = "");
 
 // The scene file for an example: `scene_override` if set, else the one the example names
 // (resolved from the example's folder). Throws InputError naming the example file.

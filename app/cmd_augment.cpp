@@ -1,6 +1,6 @@
 // `augscope augment EXAMPLE.json [--scene S] [-n 25] [--seed N] [--attempts K]
-//  [--method optimize|gaussian] [--no-trace] --out DIR`: augments one recording and writes
-// DIR/augmentations.json, DIR/aug_NNN.json (accepted ones) and DIR/trace.csv
+//  [--method optimize|gaussian] [--no-trace] [--valid-model FILE] --out DIR`: augments one
+// recording and writes DIR/augmentations.json, DIR/aug_NNN.json (accepted ones) and DIR/trace.csv
 // (augment/augmentation_io.h), then prints the summary table. Nothing is written unless every
 // input is valid and every augmentation was computed.
 #include <CLI/CLI.hpp>
@@ -25,7 +25,7 @@ int runAugment(const AugmentCommand& c) {
   const std::filesystem::path example_file = c.example;
   const std::filesystem::path scene_file = sceneFileFor(example_file, c.options.scene);
   const std::shared_ptr<const SceneResources> resources =
-      loadSceneResources(scene_file, c.options.cache);
+      loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
   const augment::AugmentationProblem problem =
       makeProblem(*resources, loadExampleFor(example_file, *resources));
 

@@ -20,6 +20,7 @@
 #include "augment_pipeline.h"
 #include "batch_resume.h"
 #include "commands.h"
+#include "progress.h"
 #include "shard.h"
 
 namespace app {
@@ -42,16 +43,6 @@ struct Job {
   int accepted = 0;
   bool finished_before = false;  // --resume: complete in the output folder already
 };
-
-void drawProgress(int done, int total, double seconds) {
-  constexpr int kWidth = 40;
-  const int filled = total > 0 ? done * kWidth / total : kWidth;
-  std::string bar(filled, '#');
-  bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r[%s] %d/%d augmentations, %.1f s", bar.c_str(), done, total, seconds);
-  if (done == total) std::fputc('\n', stderr);
-  std::fflush(stderr);
-}
 
 int runBatch(const BatchCommand& c) {
   // Parse and validate everything first.
@@ -82,7 +73,8 @@ int runBatch(const BatchCommand& c) {
     const std::filesystem::path scene_file =
         std::filesystem::absolute(sceneFileFor(job.file, c.options.scene)).lexically_normal();
     auto& resources = scenes[scene_file];
-    if (!resources) resources = loadSceneResources(scene_file, c.options.cache);
+    if (!resources)
+      resources = loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
     job.resources = resources;
     augment::Example example = loadExampleFor(job.file, *resources);
     if (example.name.find('/') != std::string::npos || example.name == "." ||
@@ -144,7 +136,7 @@ int runBatch(const BatchCommand& c) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
           job_done = ++done_per_job[todo[item / settings.count]] == settings.count;
           if (finished == total || finished % std::max(1, total / 100) == 0) {
-            drawProgress(finished, total, elapsed());
+            drawProgress("augmentations", finished, total, elapsed());
           }
         }
         if (job_done) {

@@ -37,6 +37,7 @@ struct InspectCommand {
   std::string sort = "index";
   std::string report;
   int max = 0;
+  std::vector<int> augs;  // --aug: only these indices (empty: all)
 };
 
 // The sort keys: the final weighted cost of an objective (descending), or index / status.
@@ -61,22 +62,6 @@ struct Row {
   const RunData* run;
   const AugmentationResult* aug;
 };
-
-// The runs named by the argument: a run file or folder, or a folder of run folders.
-std::vector<fs::path> runFiles(const std::string& given) {
-  const fs::path p = given;
-  if (fs::is_regular_file(p) || fs::exists(p / "augmentations.json")) return {p};
-  if (!fs::is_directory(p)) throw augment::InputError(p, "does not exist");
-  std::vector<fs::path> runs;
-  for (const auto& entry : fs::directory_iterator(p)) {
-    if (fs::exists(entry.path() / "augmentations.json")) runs.push_back(entry.path());
-  }
-  std::sort(runs.begin(), runs.end());
-  if (runs.empty()) {
-    throw augment::InputError(p, "holds no augmentations.json, nor folders that do");
-  }
-  return runs;
-}
 
 // The descent objective with the highest final weighted cost, and the step where it peaked.
 std::pair<std::string, int> worstPeak(const AugmentationResult& r) {
@@ -168,7 +153,7 @@ int runInspect(const InspectCommand& c) {
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
   const ViewOptions view = viewOptions(c.view, "auto");
   std::vector<std::unique_ptr<RunData>> runs;
-  for (const fs::path& file : runFiles(c.view.source.run)) {
+  for (const fs::path& file : runFilesIn(c.view.source.run)) {
     RunSource source = c.view.source;
     source.run = file.string();
     runs.push_back(std::make_unique<RunData>(loadRunData(source)));
@@ -179,6 +164,8 @@ int runInspect(const InspectCommand& c) {
   for (const auto& run : runs) {
     for (const AugmentationResult& r : run->run.augmentations) {
       if (c.only != "all" && r.accepted() != (c.only == "accepted")) continue;
+      if (!c.augs.empty() && std::find(c.augs.begin(), c.augs.end(), r.index) == c.augs.end())
+        continue;
       if (!c.reason.empty()) {
         const bool has = std::any_of(r.reasons.begin(), r.reasons.end(), [&](const std::string& s) {
           return s.find(c.reason) != std::string::npos;
@@ -278,6 +265,10 @@ Runner setupInspect(CLI::App& sub) {
   sub.add_option("--sort", c->sort,
                  "index (default), status, or a final weighted cost, highest first: target, bbox, "
                  "valid, occupancy, delta_min_distance, robot, total");
+  sub.add_option("--aug", c->augs,
+                 "Only these augmentation indices, comma-separated (e.g. a line of evaluate's "
+                 "worst.txt)")
+      ->delimiter(',');
   sub.add_option("--max", c->max, "At most this many rows (after sorting; default all)");
   sub.add_option("--report", c->report,
                  "Write a report folder: objectives figures at the final and peak steps, "

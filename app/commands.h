@@ -24,6 +24,8 @@ Runner setupMerge(CLI::App& sub);
 Runner setupRender(CLI::App& sub);
 Runner setupVideo(CLI::App& sub);
 Runner setupInspect(CLI::App& sub);
+Runner setupEvaluate(CLI::App& sub);
 Runner setupView(CLI::App& sub);
+Runner setupLearnValid(CLI::App& sub);
 
 }  // namespace app

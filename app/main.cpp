@@ -32,6 +32,10 @@ constexpr CommandEntry kCommands[] = {
      app::setupView},
     {"inspect", "Table of augmentations with status, reasons and costs; --report writes figures",
      app::setupInspect},
+    {"evaluate", "Score runs for validity (re-simulation), relevance and diversity, per method",
+     app::setupEvaluate},
+    {"learn-valid", "Learn the validity objective f(T) from free-space rope simulation",
+     app::setupLearnValid},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      app::setupCompare},
 };

@@ -1,5 +1,6 @@
 #include "run_data.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -39,6 +40,21 @@ fs::path sceneFile(const RunData& d, const std::string& override_path) {
 }
 
 }  // namespace
+
+std::vector<fs::path> runFilesIn(const std::string& given) {
+  const fs::path p = given;
+  if (fs::is_regular_file(p) || fs::exists(p / "augmentations.json")) return {p};
+  if (!fs::is_directory(p)) throw augment::InputError(p, "does not exist");
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::directory_iterator(p)) {
+    if (fs::exists(entry.path() / "augmentations.json")) runs.push_back(entry.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty()) {
+    throw augment::InputError(p, "holds no augmentations.json, nor folders that do");
+  }
+  return runs;
+}
 
 RunData loadRunData(const RunSource& source) {
   RunData d;

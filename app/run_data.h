@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
@@ -37,6 +38,10 @@ RunData loadRunData(const RunSource& source);
 
 // The augmentation with this index (InputError listing the valid range otherwise).
 const augment::AugmentationResult& augmentationAt(const RunData& data, int index);
+// The runs an argument names: a run file, a run folder, or a batch folder (one run per sub-folder,
+// sorted). Throws InputError when it holds none.
+std::vector<std::filesystem::path> runFilesIn(const std::string& given);
+
 // An augmentation named by its index or by "accepted" / "rejected" (the first such one).
 const augment::AugmentationResult& augmentationNamed(const RunData& data, const std::string& name);
 

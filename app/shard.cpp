@@ -70,7 +70,13 @@ nlohmann::json shardManifest(const Shard& shard, const std::filesystem::path& fo
             {"count", options.count},
             {"attempts", options.attempts},
             {"trace", !options.no_trace},
-            {"scene_override", options.scene}}},
+            {"scene_override", options.scene},
+            // The learned validity model changes every result: shards must agree on its bytes.
+            {"valid_model",
+             options.valid_model.empty()
+                 ? nlohmann::json(nullptr)
+                 : nlohmann::json{{"file", options.valid_model},
+                                  {"fingerprint", fileFingerprint(options.valid_model)}}}}},
           {"examples", example_names},
           {"scenes", scenes}};
 }

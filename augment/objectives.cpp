@@ -1,18 +1,20 @@
 #include "augment/objectives.h"
 
 #include "augment/input_error.h"
+#include "augment/valid_model.h"
 
 namespace augment {
 
 ObjectiveSet makeObjectives(const Scene& scene, const SignedDistanceField& sdf,
                             const MovedPoints& moved) {
-  if (!scene.valid.model.empty()) {
+  if (!scene.valid.model.empty() && !scene.valid.learned) {
     throw InputError(scene.file, "valid.model is set (" + scene.valid.model.string() +
-                                     "), but learned validity models are not supported yet");
+                                     ") but was not loaded (use loadScene or setValidModel)");
   }
   ObjectiveSet set;
   set.bbox = BboxObjective(scene.workspace);
-  set.valid = ValidObjective(scene.valid.max_tilt);
+  set.valid = scene.valid.learned ? ValidObjective(scene.valid.learned, scene.valid.threshold)
+                                  : ValidObjective(scene.valid.max_tilt);
   set.occupancy = OccupancyObjective(sdf, moved, scene.rope.radius + scene.occupancy.contact_margin,
                                      scene.occupancy.penetration_tolerance);
   set.delta_min_distance = DeltaMinDistanceObjective(sdf, moved);

@@ -61,8 +61,8 @@ struct ObjectiveSet {
 };
 
 // Builds the example-fixed objectives from the scene (θ = rope radius + contact margin) and the
-// original moved points; the target is identity until the solver sets it. Throws InputError if the
-// scene asks for a learned validity model (not implemented).
+// original moved points; the target is identity until the solver sets it. The validity objective
+// is the scene's learned model when it has one (scene.valid.learned), else the tilt rule.
 ObjectiveSet makeObjectives(const Scene& scene, const SignedDistanceField& sdf,
                             const MovedPoints& moved);
 

@@ -4,6 +4,7 @@
 
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "augment/valid_model.h"
 
 namespace augment {
 namespace {
@@ -221,6 +222,7 @@ Scene loadScene(const std::filesystem::path& path) {
   if (root.has("solver")) readSolver(root.at("solver"), scene.solver);
   if (root.has("occupancy")) readOccupancy(root.at("occupancy"), scene.occupancy);
   if (root.has("valid")) readValid(root.at("valid"), scene.valid);
+  if (!scene.valid.model.empty()) setValidModel(scene, scene.valid.model);
   if (root.has("acceptance")) readAcceptance(root.at("acceptance"), scene.acceptance);
   if (root.has("sdf")) readSdf(root.at("sdf"), scene.sdf);
   readRobot(root.at("robot"), scene.robot, scene.rope.points);
@@ -236,6 +238,11 @@ Scene loadScene(const std::filesystem::path& path) {
   if (root.has("colors")) readColors(root.at("colors"), scene.colors);
   if (root.has("examples")) scene.examples_dir = resolve(path, root.at("examples").string());
   return scene;
+}
+
+void setValidModel(Scene& scene, const std::filesystem::path& model_file) {
+  scene.valid.model = model_file;
+  scene.valid.learned = std::make_shared<const ValidModel>(loadValidModel(model_file));
 }
 
 }  // namespace augment

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,10 +64,14 @@ struct OccupancySettings {
   int points_per_segment = 5;            // densification of the rope for occupancy
 };
 
+class ValidModel;  // valid_model.h
+
 struct ValidSettings {
   double max_tilt = 0.35;       // rad; rotation about horizontal axes beyond this costs
   std::filesystem::path model;  // optional learned model (empty: the tilt rule)
-  double threshold = 0.1;       // learned model cost is max(threshold, f(T))
+  double threshold = 0.1;       // learned model cost is max(threshold, f(T)) (metres)
+  // The model file, loaded once by loadScene (or setValidModel); null: the tilt rule.
+  std::shared_ptr<const ValidModel> learned;
 };
 
 struct AcceptanceThresholds {
@@ -139,5 +144,8 @@ struct Scene {
 // Reads and validates a scene file; throws InputError naming the file, the key path and the
 // problem.
 Scene loadScene(const std::filesystem::path& path);
+// Makes the scene use the learned validity model in `model_file` (as given, e.g. from
+// --valid-model) instead of what its file says; loads it (InputError naming the model file).
+void setValidModel(Scene& scene, const std::filesystem::path& model_file);
 
 }  // namespace augment

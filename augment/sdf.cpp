@@ -21,7 +21,8 @@ namespace augment {
 namespace {
 
 // Bump when the construction changes, so that old cache files are not reused.
-constexpr uint32_t kSdfAlgorithmVersion = 1;
+constexpr uint32_t kSdfAlgorithmVersion =
+    2;  // 2: caches written before the session-3 mesh and SDF fixes
 constexpr uint32_t kCacheFormatVersion = 1;
 constexpr char kCacheMagic[8] = {'A', 'U', 'G', 'S', 'D', 'F', '\0', '\n'};
 constexpr double kBandVoxels = 2.0;  // exact distances within this many voxels of a triangle

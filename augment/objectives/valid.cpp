@@ -1,5 +1,6 @@
 #include "augment/objectives/valid.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -7,6 +8,19 @@ namespace augment {
 
 void ValidObjective::evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                               std::vector<PointContribution>* /*contributions*/) const {
+  if (model) {
+    const Vector6d x = q.X.tangent();
+    Vector6d g_x;
+    const double f = model->predict(x, gradient ? &g_x : nullptr);
+    if (cost) *cost = std::max(threshold, f);
+    if (!gradient) return;
+    gradient->setZero();
+    if (f <= threshold) return;
+    gradient->head<3>() = g_x.head<3>();
+    gradient->tail<3>() =
+        leftJacobianSo3(x.tail<3>()).transpose().partialPivLu().solve(g_x.tail<3>());
+    return;
+  }
   const double tilt = tiltAngle(q.X.R);
   const double excess = std::max(0.0, tilt - max_tilt);
   if (cost) *cost = excess * excess;

@@ -7,23 +7,31 @@
 //   gradient: translation 0; rotation (left perturbation, se3.h) 2e ∂tilt/∂δω with
 //   ∂tilt/∂δω = −(u × ẑ)/|u × ẑ|, from d(ẑ·u) = δω·(u × ẑ). At tilt = π the axis is undefined and
 //   the x axis is used. No per-point contributions.
-// A learned model f(T) (the original's MLP) would replace the rule with cost max(threshold, f(T))
-// and ∇f; ValidSettings already carries `model` and `threshold` for it; it is not implemented yet,
-// and a scene that names a model is rejected by the solver's setup (makeObjectives).
+// With a learned model f (valid_model.h, scene.valid.model) the rule is replaced by
+//   cost = max(threshold, f(x)),  x = [t; ω] = X.tangent()   (metres of predicted rope error)
+//   gradient (left perturbation, se3.h): 0 while f ≤ threshold, else analytic by the chain rule:
+//   t ← t + δt gives ∂/∂δt = ∂f/∂t; R ← Exp(δω) R gives ω' = Log(Exp(δω) Exp(ω)) ≈ ω + J_l(ω)⁻¹ δω,
+//   so ∂/∂δω = J_l(ω)⁻ᵀ ∂f/∂ω. J_l is invertible for |ω| ≤ π; at |ω| = π, Log jumps, and so may f.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/valid_model.h"
 
 namespace augment {
 
 struct ValidObjective {
   double max_tilt = 0.35;
+  std::shared_ptr<const ValidModel> model;  // null: the tilt rule
+  double threshold = 0.1;
 
   ValidObjective() = default;
   explicit ValidObjective(double max_tilt_rad) : max_tilt(max_tilt_rad) {}
+  ValidObjective(std::shared_ptr<const ValidModel> learned, double threshold_m)
+      : model(std::move(learned)), threshold(threshold_m) {}
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;
 };

@@ -22,7 +22,7 @@ from . import _augscope
 from ._augscope import InputError, __version__, read_image
 
 __all__ = ["Scene", "Augmentations", "InputError", "recording", "render", "render_png",
-           "read_image", "__version__"]
+           "evaluate", "read_image", "__version__"]
 
 
 class Augmentations:
@@ -207,6 +207,23 @@ def render_png(run, out=None, **options):
     if out is not None:
         _write_atomically(out, png)
     return png
+
+
+def evaluate(runs, out, seed=0, bootstrap=1000, worst=10, threads=0, cache="",
+             include_rejected=False, verbose=False):
+    """`augscope evaluate RUNS --out OUT`: scores runs (augmentations.json files, run folders or
+    batch folders, all of one scene) for validity, relevance and diversity per method and writes
+    the same files (evaluation.json/.csv, examples.csv, resim_histogram.png, map.png, worst.txt).
+    Returns evaluation.json as a dict: {"methods": [{"method", "total", "accepted", "used",
+    "metrics": {key: {"value", "lo", "hi", "n", "unit"}}}], ...}. verbose prints the tables."""
+    if isinstance(runs, (str, os.PathLike)):
+        runs = [runs]
+    text = _augscope.evaluate([os.fspath(r) for r in runs], os.fspath(out), seed, bootstrap, worst,
+                              threads, os.fspath(cache), include_rejected)
+    if verbose:
+        print(text, end="")
+    with open(os.path.join(os.fspath(out), "evaluation.json")) as f:
+        return json.load(f)
 
 
 def _write_atomically(path, data):

@@ -15,4 +15,5 @@ PYBIND11_MODULE(_augscope, m) {
   pybind11::register_exception<augment::InputError>(m, "InputError", PyExc_ValueError);
   augscope_python::bindScene(m);
   augscope_python::bindRender(m);
+  augscope_python::bindEvaluate(m);
 }

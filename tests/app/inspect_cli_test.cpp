@@ -16,9 +16,7 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 
-std::string cacheDir() {
-  return AUGSCOPE_TEST_CACHE_PATH;
-}
+using testing_common::testCacheDir;
 
 class InspectCommand : public ::testing::Test {
  protected:
@@ -28,14 +26,14 @@ class InspectCommand : public ::testing::Test {
     for (const char* name : {"draped_engine", "hanging_free"}) {
       const auto r = runAugscope(
           {"augment", (sourceDir() / "assets/examples" / (std::string(name) + ".json")).string(),
-           "-n", "5", "--seed", "3", "--cache", cacheDir(), "--out",
+           "-n", "5", "--seed", "3", "--cache", testCacheDir(), "--out",
            (root_ / "batch" / name).string()});
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
   static testing_common::CommandResult inspect(std::vector<std::string> args) {
-    args.insert(args.begin(), {"inspect", (root_ / "batch").string(), "--cache", cacheDir()});
+    args.insert(args.begin(), {"inspect", (root_ / "batch").string(), "--cache", testCacheDir()});
     return runAugscope(args);
   }
   static augment::AugmentationRun run(const std::string& name) {

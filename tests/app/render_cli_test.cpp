@@ -22,24 +22,22 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 
-std::string cacheDir() {
-  return AUGSCOPE_TEST_CACHE_PATH;
-}
+using testing_common::testCacheDir;
 
 // One run shared by the tests of this process: 4 augmentations with traces, seed 3.
 class RenderCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = testing_common::freshDir("render_cli");
-    const auto r =
-        runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(), "-n",
-                     "4", "--seed", "3", "--cache", cacheDir(), "--out", (root_ / "run").string()});
+    const auto r = runAugscope(
+        {"augment", (sourceDir() / "assets/examples/draped_engine.json").string(), "-n", "4",
+         "--seed", "3", "--cache", testCacheDir(), "--out", (root_ / "run").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
   static testing_common::CommandResult render(std::vector<std::string> args) {
-    args.insert(args.begin(), {"render", (root_ / "run").string(), "--cache", cacheDir()});
+    args.insert(args.begin(), {"render", (root_ / "run").string(), "--cache", testCacheDir()});
     return runAugscope(args);
   }
   static fs::path out(const std::string& name) { return root_ / name; }
@@ -259,11 +257,11 @@ TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
   EXPECT_NE(corrupt.err.find("augmentations.json"), std::string::npos) << corrupt.err;
   ASSERT_EQ(
       runAugscope({"augment", (sourceDir() / "assets/examples/hanging_free.json").string(), "-n",
-                   "1", "--no-trace", "--cache", cacheDir(), "--out", out("untraced").string()})
+                   "1", "--no-trace", "--cache", testCacheDir(), "--out", out("untraced").string()})
           .exit_code,
       0);
   const auto untraced = runAugscope(
-      {"render", out("untraced").string(), "--cache", cacheDir(), "--out", target.string()});
+      {"render", out("untraced").string(), "--cache", testCacheDir(), "--out", target.string()});
   EXPECT_EQ(untraced.exit_code, 2);
   EXPECT_NE(untraced.err.find("no trace"), std::string::npos) << untraced.err;
   EXPECT_FALSE(fs::exists(target));
@@ -275,7 +273,7 @@ TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
   EXPECT_NE(wrong_scene.err.find("is not the scene"), std::string::npos) << wrong_scene.err;
   EXPECT_FALSE(fs::exists(target));
   // The sheet needs no trace.
-  EXPECT_EQ(runAugscope({"render", out("untraced").string(), "--cache", cacheDir(), "--layout",
+  EXPECT_EQ(runAugscope({"render", out("untraced").string(), "--cache", testCacheDir(), "--layout",
                          "sheet", "--out", target.string()})
                 .exit_code,
             0);

@@ -13,17 +13,15 @@ namespace fs = std::filesystem;
 using testing_common::runAugscope;
 using testing_common::sourceDir;
 
-std::string cacheDir() {
-  return AUGSCOPE_TEST_CACHE_PATH;
-}
+using testing_common::testCacheDir;
 
 class VideoCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = testing_common::freshDir("video_cli");
-    const auto r =
-        runAugscope({"augment", (sourceDir() / "assets/examples/hanging_free.json").string(), "-n",
-                     "2", "--seed", "5", "--cache", cacheDir(), "--out", (root_ / "run").string()});
+    const auto r = runAugscope(
+        {"augment", (sourceDir() / "assets/examples/hanging_free.json").string(), "-n", "2",
+         "--seed", "5", "--cache", testCacheDir(), "--out", (root_ / "run").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const augment::AugmentationRun run =
         augment::loadAugmentations(root_ / "run/augmentations.json");
@@ -33,8 +31,8 @@ class VideoCommand : public ::testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
   static testing_common::CommandResult video(std::vector<std::string> args) {
-    args.insert(args.begin(), {"video", (root_ / "run").string(), "--cache", cacheDir(), "--size",
-                               "320x180", "--samples", "1"});
+    args.insert(args.begin(), {"video", (root_ / "run").string(), "--cache", testCacheDir(),
+                               "--size", "320x180", "--samples", "1"});
     return runAugscope(args);
   }
   static fs::path root_;

@@ -31,9 +31,7 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 
-std::string cacheDir() {
-  return AUGSCOPE_TEST_CACHE_PATH;
-}
+using testing_common::testCacheDir;
 
 std::optional<fs::path> findProgram(const std::string& name) {
   const char* path = std::getenv("PATH");
@@ -141,9 +139,9 @@ class ViewCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = testing_common::freshDir("view_cli");
-    const auto r =
-        runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(), "-n",
-                     "2", "--seed", "3", "--cache", cacheDir(), "--out", (root_ / "run").string()});
+    const auto r = runAugscope(
+        {"augment", (sourceDir() / "assets/examples/draped_engine.json").string(), "-n", "2",
+         "--seed", "3", "--cache", testCacheDir(), "--out", (root_ / "run").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const augment::AugmentationRun run =
         augment::loadAugmentations(root_ / "run/augmentations.json");
@@ -156,7 +154,7 @@ class ViewCommand : public ::testing::Test {
     if (!getenv("AUGSCOPE_KEEP_TEST_OUTPUT")) fs::remove_all(root_);
   }
   static std::vector<std::string> viewArgs(std::vector<std::string> extra) {
-    std::vector<std::string> args{"view", (root_ / "run").string(), "--cache", cacheDir()};
+    std::vector<std::string> args{"view", (root_ / "run").string(), "--cache", testCacheDir()};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -316,9 +314,9 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
 
   // The saved figure is what `augscope render` draws for that step and view.
   const fs::path rendered = dir_ / "render_last.png";
-  const auto r = runAugscope({"render", (root_ / "run").string(), "--cache", cacheDir(), "--aug",
-                              "1", "--step", "last", "--size", "640x360", "--samples", "1", "--out",
-                              rendered.string()});
+  const auto r = runAugscope({"render", (root_ / "run").string(), "--cache", testCacheDir(),
+                              "--aug", "1", "--step", "last", "--size", "640x360", "--samples", "1",
+                              "--out", rendered.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const cv::Mat expected = cv::imread(rendered.string(), cv::IMREAD_COLOR);
   const cv::Mat saved = cv::imread(shotPath(last_step_).string(), cv::IMREAD_COLOR);

@@ -652,3 +652,18 @@ TEST(SdfCacheDir, EnvironmentPrecedence) {
 }
 
 }  // namespace
+
+// The engine bay's field, fingerprinted. A change to the construction that changes these numbers
+// must bump kSdfAlgorithmVersion in augment/sdf.cpp (so caches built by older code are not reused:
+// a stale cache once gave different evaluation numbers from a fresh build) and then update them.
+TEST_F(EngineBaySdf, FingerprintMatchesTheAlgorithmVersion) {
+  double sum = 0, weighted = 0;
+  for (size_t i = 0; i < sdf_->values.size(); ++i) {
+    sum += sdf_->values[i];
+    weighted += sdf_->values[i] * static_cast<double>(i % 97 + 1);
+  }
+  std::printf("fingerprint: sum %.17g weighted %.17g\n", sum, weighted);
+  constexpr double kSum = 326273.8472800976, kWeighted = 15987505.874309603;  // version 2
+  EXPECT_NEAR(sum, kSum, 1e-9 * std::abs(kSum) + 1e-6);
+  EXPECT_NEAR(weighted, kWeighted, 1e-9 * std::abs(kWeighted) + 1e-6);
+}

@@ -82,6 +82,13 @@ inline CommandResult runAugscope(const std::vector<std::string>& args) {
   return runProgram(augscopeBinary(), args);
 }
 
+#ifdef AUGSCOPE_TEST_CACHE_PATH
+// The SDF cache folder every test shares (build/test-cache), so the bay's field is built once.
+inline std::string testCacheDir() {
+  return AUGSCOPE_TEST_CACHE_PATH;
+}
+#endif
+
 // A fresh empty folder under the temp dir, removed by the caller.
 inline std::filesystem::path freshDir(const std::string& name) {
   const auto d =

@@ -38,9 +38,7 @@ fs::path workDir() {
 fs::path failureDir() {
   return fs::path(AUGSCOPE_TEST_CACHE_PATH).parent_path() / "golden-failures";
 }
-std::string cacheDir() {
-  return AUGSCOPE_TEST_CACHE_PATH;
-}
+using testing_common::testCacheDir;
 
 const json& cases() {
   static const json j = json::parse(slurp(goldenDir() / "cases.json"));
@@ -68,7 +66,7 @@ fs::path runFolder(const std::string& name) {
       {"augment",
        (sourceDir() / "assets/examples" / (r["example"].get<std::string>() + ".json")).string(),
        "-n", std::to_string(r["n"].get<int>()), "--seed", std::to_string(r["seed"].get<int>()),
-       "--cache", cacheDir(), "--out", dir.string()});
+       "--cache", testCacheDir(), "--out", dir.string()});
   EXPECT_EQ(result.exit_code, 0) << result.err;
   return made[name] = dir;
 }
@@ -83,7 +81,8 @@ const json& caseNamed(const std::string& name) {
 // Renders a case (with extra arguments) to `out`; returns the command's result.
 testing_common::CommandResult renderCase(const json& c, const fs::path& out,
                                          const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"render", runFolder(c["run"]).string(), "--cache", cacheDir()};
+  std::vector<std::string> args = {"render", runFolder(c["run"]).string(), "--cache",
+                                   testCacheDir()};
   for (const json& a : c["args"]) args.push_back(a);
   args.insert(args.end(), extra.begin(), extra.end());
   args.insert(args.end(), {"--out", out.string()});

@@ -1,0 +1,131 @@
+// `augscope evaluate`: the comparison table per method from real runs (optimize and gaussian of
+// two bundled recordings), byte-identical outputs (numbers and pixels) for a fixed seed, and one
+// line with exit code 2 and no output for bad input (no runs, runs of another scene).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "common/run_command.h"
+#include "common/scene_copy.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using testing_common::runAugscope;
+using testing_common::slurp;
+using testing_common::sourceDir;
+
+using testing_common::testCacheDir;
+
+class EvaluateCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = testing_common::freshDir("evaluate");
+    for (const char* method : {"optimize", "gaussian"}) {
+      for (const char* name : {"draped_engine"}) {
+        const auto r = runAugscope(
+            {"augment", (sourceDir() / "assets/examples" / (std::string(name) + ".json")).string(),
+             "-n", "6", "--seed", "2", "--method", method, "--no-trace", "--cache", testCacheDir(),
+             "--out", (root_ / method / name).string()});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+      }
+    }
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static testing_common::CommandResult evaluate(const fs::path& out,
+                                                std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"evaluate",
+                                     (root_ / "optimize").string(),
+                                     (root_ / "gaussian").string(),
+                                     "--cache",
+                                     testCacheDir(),
+                                     "--bootstrap",
+                                     "200",
+                                     "--out",
+                                     out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runAugscope(args);
+  }
+
+  static fs::path root_;
+};
+fs::path EvaluateCommand::root_;
+
+TEST_F(EvaluateCommand, WritesTheTablePerMethodAndItsFigures) {
+  const auto r = evaluate(root_ / "eval", {"--include-rejected"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| none |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| gaussian |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| optimize |"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(root_ / "eval/evaluation.json"));
+  ASSERT_EQ(j["methods"].size(), 3u);
+  EXPECT_EQ(j["methods"][0]["method"], "none");
+  EXPECT_EQ(j["methods"][0]["total"], 1);
+  EXPECT_EQ(j["methods"][1]["total"], 6);
+  EXPECT_EQ(j["methods"][1]["used"], 6);  // --include-rejected
+  // The originals are the floor; the Gaussian baseline is not.
+  EXPECT_LT(j["methods"][0]["metrics"]["resim_mean"]["value"].get<double>(), 1e-6);
+  EXPECT_GT(j["methods"][1]["metrics"]["resim_mean"]["value"].get<double>(), 0.01);
+  // Only optimize moves the examples rigidly.
+  EXPECT_EQ(j["methods"][1]["metrics"]["spread_tx"]["value"].get<double>(), 0.0);
+  EXPECT_GT(j["methods"][2]["metrics"]["spread_tx"]["value"].get<double>(), 0.01);
+  for (const char* f : {"evaluation.csv", "examples.csv", "resim_histogram.png", "map.png"})
+    EXPECT_GT(fs::file_size(root_ / "eval" / f), 100u) << f;
+  // 1 header + 1 original + 12 augmentations.
+  const std::string examples = slurp(root_ / "eval/examples.csv");
+  EXPECT_EQ(std::count(examples.begin(), examples.end(), '\n'), 14);
+  // worst.txt: lines that render and inspect take as they are.
+  const std::string worst = slurp(root_ / "eval/worst.txt");
+  ASSERT_FALSE(worst.empty());
+  const std::string first = worst.substr(0, worst.find('\n'));
+  const std::string run = first.substr(0, first.find(" --aug "));
+  const std::string aug = first.substr(first.find(" --aug ") + 7);
+  const auto inspect = runAugscope({"inspect", run, "--aug", aug, "--cache", testCacheDir()});
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("1 of 6 augmentations selected"), std::string::npos) << inspect.out;
+}
+
+TEST_F(EvaluateCommand, IsDeterministicForAFixedSeed) {
+  ASSERT_EQ(evaluate(root_ / "a", {"--seed", "5", "-j", "1"}).exit_code, 0);
+  ASSERT_EQ(evaluate(root_ / "b", {"--seed", "5", "-j", "2"}).exit_code, 0);
+  ASSERT_EQ(evaluate(root_ / "c", {"--seed", "6"}).exit_code, 0);
+  for (const char* f : {"evaluation.json", "evaluation.csv", "examples.csv", "worst.txt",
+                        "resim_histogram.png", "map.png"})
+    EXPECT_EQ(slurp(root_ / "a" / f), slurp(root_ / "b" / f)) << f;
+  EXPECT_NE(slurp(root_ / "a/evaluation.json"), slurp(root_ / "c/evaluation.json"));
+}
+
+TEST_F(EvaluateCommand, RejectsRunsOfAnotherScene) {
+  // The bundled scene under another name (its paths absolute, so it loads from elsewhere).
+  const fs::path scene_dir = root_ / "other_scene";
+  const fs::path copy = testing_common::writeSceneCopy(
+      scene_dir, [](nlohmann::json& scene) { scene["name"] = "engine_bay_copy"; });
+  const auto made =
+      runAugscope({"augment", (sourceDir() / "assets/examples/hanging_free.json").string(), "-n",
+                   "2", "--scene", copy.string(), "--no-trace", "--cache", testCacheDir(), "--out",
+                   (scene_dir / "run").string()});
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const fs::path out = root_ / "mixed";
+  const auto r =
+      runAugscope({"evaluate", (root_ / "optimize").string(), (scene_dir / "run").string(),
+                   "--cache", testCacheDir(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("evaluate compares runs of one scene"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(EvaluateCommandInput, RejectsAMissingRun) {
+  const fs::path root = testing_common::freshDir("evaluate_missing");
+  const fs::path out = root / "out";
+  const auto r = runAugscope({"evaluate", (root / "no_such_run").string(), "--cache",
+                              testCacheDir(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no_such_run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(root);
+}
+
+}  // namespace
