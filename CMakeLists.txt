@@ -53,7 +53,9 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/augscope_version
 add_subdirectory(augment)
 add_subdirectory(render)
 add_subdirectory(app)
-add_subdirectory(tools)
+if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)  # asset generators: no test runs them
+  add_subdirectory(tools)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

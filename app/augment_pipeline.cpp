@@ -1,6 +1,7 @@
 #include "augment_pipeline.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -81,6 +82,20 @@ std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
   augment::Example only_scene;
   only_scene.scene = root.at("scene").string();
   return augment::scenePathOf(only_scene, example_file);
+}
+
+std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& folder) {
+  if (!std::filesystem::is_directory(folder)) {
+    throw augment::InputError(folder.string() + ": not a folder of recordings");
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  return files;
 }
 
 augment::Example loadExampleFor(const std::filesystem::path& example_file,

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
@@ -53,6 +54,10 @@ std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::
 // (resolved from the example's folder). Throws InputError naming the example file.
 std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
                                    const std::string& scene_override);
+
+// The recordings (*.json) of a folder, sorted by name. Throws InputError for a missing folder or
+// one without recordings.
+std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& folder);
 
 // Reads an example and checks it against the scene (rope point count, joint names).
 augment::Example loadExampleFor(const std::filesystem::path& example_file,

@@ -50,16 +50,7 @@ int runBatch(const BatchCommand& c) {
   if (c.threads < 0)
     throw augment::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
   const std::filesystem::path folder = c.folder;
-  if (!std::filesystem::is_directory(folder)) {
-    throw augment::InputError(folder.string() + ": not a folder of recordings");
-  }
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json")
-      files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  std::vector<std::filesystem::path> files = recordingFiles(folder);
   const Shard shard = parseShard(c.shard);
   const std::vector<std::filesystem::path> all_files = files;
   if (shard.enabled) files = shardFiles(all_files, shard);

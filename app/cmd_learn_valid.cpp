@@ -16,6 +16,7 @@
 
 #include "augment/input_error.h"
 #include "augment/valid_labels.h"
+#include "augment_pipeline.h"
 #include "commands.h"
 #include "progress.h"
 
@@ -34,15 +35,7 @@ struct LearnValidCommand {
 };
 
 std::vector<augment::Example> loadRecordings(const std::filesystem::path& folder, int rope_points) {
-  if (!std::filesystem::is_directory(folder))
-    throw augment::InputError(folder.string() + ": not a folder of recordings");
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json")
-      files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  const std::vector<std::filesystem::path> files = recordingFiles(folder);
   std::vector<augment::Example> examples;
   for (const auto& file : files) examples.push_back(augment::loadExample(file, rope_points));
   return examples;

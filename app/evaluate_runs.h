@@ -1,5 +1,5 @@
-// The work of `augscope evaluate` (cmd_evaluate.cpp) as one call, shared by the command line and the
-// Python module: scores the runs, writes every output into options.out and returns the text the
+// The work of `augscope evaluate` (cmd_evaluate.cpp) as one call, shared by the command line and
+// the Python module: scores the runs, writes every output into options.out and returns the text the
 // command prints (the two tables and the worst list). Throws InputError for bad input.
 #pragma once
 

@@ -54,8 +54,25 @@ void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node.mNumChildren; ++c) collectNode(scene, *node.mChildren[c], X, out);
 }
 
-// assimp 5.2's PLY reader never returns on a header without "end_header" (found by tests/fuzz), so
-// a PLY file (by extension or by its "ply" magic, as assimp decides) must show one first.
+// Whether some line of `head` is the token end_header (after spaces or tabs, before a space, tab,
+// CR or the line's end), the way assimp's PLY header parser matches it.
+bool hasEndHeaderLine(const std::string& head) {
+  for (size_t pos = 0; pos < head.size();) {
+    const size_t eol = std::min(head.find('\n', pos), head.size());
+    const size_t b = head.find_first_not_of(" \t", pos);
+    if (b < eol && head.compare(b, 10, "end_header") == 0) {
+      const char next = b + 10 < head.size() ? head[b + 10] : '\n';
+      if (next == '\n' || next == '\r' || next == ' ' || next == '\t') return true;
+    }
+    pos = eol + 1;
+  }
+  return false;
+}
+
+// assimp 5.2's PLY reader never returns on a header without an end_header line (found by
+// tests/fuzz: regressions/mesh/ply_without_end_header, and ply_end_header_not_a_token, whose
+// "pend_header" a substring search took for one), so a PLY file (by extension or by its "ply"
+// magic, as assimp decides) must show one first.
 void checkPlyHeader(const std::filesystem::path& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return;  // assimp reports it
@@ -65,7 +82,7 @@ void checkPlyHeader(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool ply = ext == ".ply" || head.rfind("ply", 0) == 0;
-  if (ply && head.find("end_header") == std::string::npos) {
+  if (ply && !hasEndHeaderLine(head)) {
     throw InputError(path, "PLY header has no end_header (within its first 64 KiB)");
   }
 }
@@ -129,9 +146,19 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   // Keep lines and points out of the way; we only want surfaces.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                           aiProcess_JoinIdenticalVertices);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (scene != nullptr) {
+    // assimp 5.2's PLY reader can make faces of no vertices from a malformed face list, which its
+    // validation passes and its triangulation then aborts on (an ai_assert: found by tests/fuzz,
+    // regressions/mesh/ply_faces_without_vertices); so triangulation runs only after this check.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) {
+        if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
+          throw InputError(path, "malformed mesh: face " + std::to_string(f) + " has no vertices");
+      }
+    }
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  }
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown error";

@@ -1,15 +1,18 @@
 #include "augment/pcd_reader.h"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "augment/input_error.h"
 
@@ -32,7 +35,8 @@ void validateAsciiBody(const std::filesystem::path& path, size_t data_idx, size_
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0')
+      // Compared with the token's end, not its first NUL: PCL would read "0.5\0\0" as 0.5.
+      if (end == token.c_str() || end != token.c_str() + token.size())
         throw InputError(
             path, "point " + std::to_string(line_no) + ": \"" + token + "\" is not a number");
       if (!std::isfinite(v))
@@ -49,6 +53,99 @@ void validateAsciiBody(const std::filesystem::path& path, size_t data_idx, size_
                                std::to_string(points) + " points");
 }
 
+bool startsWith(const std::string& s, const char* prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
+
+// PCL's readHeader sizes the cloud's buffer on its POINTS line as points * point step, the step
+// summed in int from SIZE and COUNT, all read unchecked: "SIZE 4 47777...7 4 4" asked ASan for
+// 50 GiB on a 500-byte file (found by tests/fuzz: regressions/pcd/huge_field_size). So before PCL
+// sees the file, its header lines are read here the way PCL reads them (whitespace-split, keyword
+// matched by prefix, up to the DATA line): SIZE values must be 1, 2, 4 or 8, COUNT values 1 to
+// kMaxCount, WIDTH, HEIGHT and POINTS plain unsigned 32-bit integers, and the largest buffer PCL
+// can size from them at most kMaxBodyRatio times the file (binary: 1, ASCII: at most 4, since a
+// value takes 2 bytes of text or more and 8 bytes or less; binary_compressed: LZF expands at
+// most ~88 times).
+constexpr size_t kMaxCount = 1 << 16;
+constexpr size_t kMaxBodyRatio = 100;
+
+void preflightHeader(const std::filesystem::path& path, size_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  size_t fields = 0, points = 0, sum_sizes = 0, sum_steps = 0;
+  std::vector<size_t> sizes;
+  while (std::getline(in, line)) {
+    std::istringstream tokens(line);
+    std::string key, token;
+    if (!(tokens >> key) || startsWith(key, "#")) continue;
+    if (startsWith(key, "DATA")) break;
+    std::vector<size_t> values;
+    auto readValues = [&](size_t lo, size_t hi) {
+      while (tokens >> token) {
+        const bool digits =
+            token.size() <= 10 && token.find_first_not_of("0123456789") == std::string::npos;
+        const unsigned long long v = digits ? std::strtoull(token.c_str(), nullptr, 10) : 0;
+        if (!digits || v < lo || v > hi)
+          throw InputError(path, "PCD header " + key.substr(0, 16) + ": \"" + token.substr(0, 16) +
+                                     "\" is not a whole number from " + std::to_string(lo) +
+                                     " to " + std::to_string(hi));
+        values.push_back(static_cast<size_t>(v));
+      }
+    };
+    if (startsWith(key, "FIELDS") || startsWith(key, "COLUMNS")) {
+      while (tokens >> token) ++fields;
+    } else if (startsWith(key, "SIZE")) {
+      readValues(1, 8);
+      for (const size_t v : values)
+        if (v != 1 && v != 2 && v != 4 && v != 8)
+          throw InputError(path, "PCD header SIZE " + std::to_string(v) + " is not 1, 2, 4 or 8");
+      sizes = values;
+      sum_sizes = 0;
+      for (const size_t v : values) sum_sizes += v;
+    } else if (startsWith(key, "COUNT")) {
+      readValues(1, kMaxCount);
+      sum_steps = 0;
+      for (size_t i = 0; i < values.size() && i < sizes.size(); ++i)
+        sum_steps += values[i] * sizes[i];
+    } else if (startsWith(key, "WIDTH") || startsWith(key, "HEIGHT") || startsWith(key, "POINTS")) {
+      readValues(0, 0xffffffffu);
+      if (values.size() != 1)
+        throw InputError(path, "PCD header " + key.substr(0, 16) + " needs one value");
+      if (startsWith(key, "POINTS")) points = std::max(points, values[0]);
+    }
+  }
+  // The largest point step PCL can hold when it reads POINTS: from FIELDS, SIZE or COUNT.
+  const size_t step = std::max({4 * fields, sum_sizes, sum_steps, size_t{1}});
+  if (points > kMaxBodyRatio * file_size / step)
+    throw InputError(path, "PCD header says " + std::to_string(points) + " points of " +
+                               std::to_string(step) + " bytes, more than a file of " +
+                               std::to_string(file_size) + " bytes holds");
+}
+
+// PCL's readHeader takes each field's offset from SIZE and COUNT but its type from TYPE (float when
+// absent), and its body readers and PointXYZ conversion trust both: "SIZE 4 0 0" gives y and z
+// offset 4 in a 4-byte point, and the copy of z writes and reads past the cloud's buffer (found by
+// tests/fuzz: regressions/pcd/field_size_disagrees_with_type). So every field's offset must be
+// the sum of count * size-of-type of the fields before it, the point step their total, and x, y,
+// z single floats (PCL fills a PointXYZ coordinate of another type silently with 0).
+void validateFields(const std::filesystem::path& path, const pcl::PCLPointCloud2& header) {
+  size_t offset = 0;
+  for (const auto& field : header.fields) {
+    const int size = pcl::getFieldSize(field.datatype);
+    if (size == 0 || field.count < 1)
+      throw InputError(path, "PCD field \"" + field.name + "\" has an invalid SIZE, TYPE or COUNT");
+    if (field.offset != offset)
+      throw InputError(path, "PCD field \"" + field.name + "\": SIZE disagrees with TYPE");
+    offset += static_cast<size_t>(field.count) * static_cast<size_t>(size);
+    const bool coordinate = field.name == "x" || field.name == "y" || field.name == "z";
+    if (coordinate && (field.datatype != pcl::PCLPointField::FLOAT32 || field.count != 1))
+      throw InputError(path, "PCD field \"" + field.name + "\" must be TYPE F, SIZE 4, COUNT 1");
+  }
+  if (offset != header.point_step)
+    throw InputError(path, "PCD point size " + std::to_string(header.point_step) +
+                               " disagrees with its fields (" + std::to_string(offset) + " bytes)");
+}
+
 }  // namespace
 
 Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
@@ -58,6 +155,7 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   const auto file_size = std::filesystem::file_size(path, ec);
   if (ec || file_size == 0) throw InputError(path, "PCD file is empty");
 
+  preflightHeader(path, file_size);
   // PCL prints its own diagnostics to stderr; ours are the one-line errors below.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PCDReader reader;
@@ -82,6 +180,7 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
     for (int a = 0; a < 3; ++a) has[a] = has[a] || field.name == std::string(1, "xyz"[a]);
   }
   if (!has[0] || !has[1] || !has[2]) throw InputError(path, "PCD file lacks x, y, z fields");
+  validateFields(path, header);
   const size_t points = static_cast<size_t>(header.width) * header.height;
   if (points == 0) throw InputError(path, "PCD file has no points");
   if (expected_points >= 0 && points != static_cast<size_t>(expected_points))
@@ -91,7 +190,7 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   if (data_type == 0) {
     validateAsciiBody(path, data_idx, points, values_per_point);
   } else if (data_type == 1) {
-    if (file_size < data_idx + points * header.point_step)
+    if ((file_size - data_idx) / header.point_step < points)
       throw InputError(path, "PCD binary body is truncated");
   } else {
     // binary_compressed: the body starts with compressed/uncompressed sizes that PCL checks.

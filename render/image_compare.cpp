@@ -365,6 +365,12 @@ cv::Mat readImageForCompare(const fs::path& path) {
   constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8, bytes.begin()))
     checkPngStructure(path, bytes);
+  // OpenCV hands a DICOM file ("DICM" at byte 128) to GDCM, whose reader aborts on an assert for a
+  // malformed one (found by tests/fuzz: regressions/compare/dicom_aborts_in_gdcm); compare never
+  // needs DICOM, so it is refused first.
+  constexpr unsigned char kDicomMagic[4] = {'D', 'I', 'C', 'M'};
+  if (bytes.size() >= 132 && std::equal(kDicomMagic, kDicomMagic + 4, bytes.begin() + 128))
+    throw augment::InputError(path, "DICOM images are not supported, expected PNG, TIFF or JPEG");
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);

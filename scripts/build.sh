@@ -5,6 +5,12 @@ cd "$(dirname "$0")/.."
 dir=${1:-build}
 shift || true
 werror=OFF
-[ "${CI:-}" = "true" ] && werror=ON
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror "$@" >/dev/null
+ci_flags=()
+# In CI: warnings are errors, and no debug info: the same -O2 code (GCC's -g never changes it) at
+# about 20% less compile time (tests/app/compare_cli_test.cpp: 11.0 CPU-s with -g, 8.8 without).
+if [ "${CI:-}" = "true" ]; then
+  werror=ON
+  ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")
+fi
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror "${ci_flags[@]}" "$@" >/dev/null
 cmake --build "$dir" -j"$(nproc)"

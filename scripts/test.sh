@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up everything (Debian packages), builds, and runs the whole test suite through ctest:
-# first the normal build, then an AddressSanitizer + UndefinedBehaviorSanitizer build.
+# first the normal build, then a clang AddressSanitizer + UndefinedBehaviorSanitizer build, then
+# short libFuzzer runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -8,49 +9,70 @@ start=$(date +%s)
 bash scripts/build.sh build
 ctest --test-dir build --output-on-failure -j2 --timeout 600
 echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
-# Then an AddressSanitizer + UndefinedBehaviorSanitizer build of the tests (skip it with
-# AUGSCOPE_SANITIZE_TESTS=0). Warnings stay warnings there: GCC 12 with -fsanitize reports false
-# -Wmaybe-uninitialized inside libstdc++'s <regex> and <functional>. Tests that render with
-# OSMesa are left out of this stage: Debian's libOSMesa.so.8 carries its own allocation paths
-# (statically linked LLVM) that ASan's interceptors mismatch, reporting alloc-dealloc-mismatch and
-# double frees inside OSMesaDestroyContext on a trivial quad render; the normal build runs them.
+# Then one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; skip it with
+# AUGSCOPE_SANITIZE_TESTS=0). It carries libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so the
+# libraries compile once for both the sanitized test suite and the fuzz targets. clang at -O1 with
+# line tables only (ASan's reports keep file:line) compiles a file in about a third of the CPU time
+# of GCC's -O2 -g ASan build (augment/sdf.cpp: 12 CPU-s against 42). The build leaves out what this
+# stage does not run (the Python module, bench/, tools/, tests/golden/).
+# Tests that render with OSMesa are left out of this stage: Debian's libOSMesa.so.8 carries its own
+# allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
+# alloc-dealloc-mismatch and double frees inside OSMesaDestroyContext on a trivial quad render; the
+# normal build runs them. Warnings stay warnings here (the normal build has them as errors).
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
-  bash scripts/build.sh build-asan -DAUGSCOPE_SANITIZE=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_WERROR=OFF
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+    -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF >/dev/null
+  cmake --build build-asan -j"$(nproc)"
+  echo "test.sh: sanitizer build took $(( $(date +%s) - start )) s"
   # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot free.
+  # FuzzRegression.* replays every committed fuzz finding and seed through its fuzz target.
+  # EvaluateCommand.* draws its map through OSMesa (see above); EvaluateCommandInput.* runs here.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
     ctest --test-dir build-asan --output-on-failure -j2 --timeout 900 \
-      -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk"
+      -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\."
   echo "test.sh: sanitizer build and tests took $(( $(date +%s) - start )) s"
 fi
-# Then the libFuzzer targets (tests/fuzz/: clang, ASan+UBSan, build-fuzz/; skip with
-# AUGSCOPE_FUZZ_TESTS=0): every committed regression input and seed through ctest, then each target
-# for AUGSCOPE_FUZZ_SECONDS (25 s) on a scratch copy of its seed corpus. A finding is left in
-# build-fuzz/findings/ and fails the stage; commit it under tests/fuzz/regressions/<target>/.
-# Off by default until the open PCD finding (tests/fuzz/open_findings/pcd/: an ASan
-# heap-buffer-overflow in a memmove under the guarded PCD reader, found by the 25 s smoke run) is
-# fixed and moved to regressions/; AUGSCOPE_FUZZ_TESTS=1 runs the stage.
-if [ "${AUGSCOPE_FUZZ_TESTS:-0}" = "1" ]; then
+# Then each libFuzzer target (tests/fuzz/, built above) for AUGSCOPE_FUZZ_SECONDS (25 s) on a
+# scratch copy of its seed corpus, nproc targets at a time (skip with AUGSCOPE_FUZZ_TESTS=0). A
+# finding is left in build-asan/findings/ and fails the stage; commit it under
+# tests/fuzz/regressions/<target>/.
+fuzzSmoke() {
+  local target=$1 corpus
+  corpus=$(mktemp -d)
+  cp -r "tests/fuzz/corpus/$target/." "$corpus/"
+  LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
+    build-asan/tests/fuzz/${target}_fuzz "$corpus" -max_total_time="${AUGSCOPE_FUZZ_SECONDS:-25}" \
+    -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="build-asan/findings/$target-" >"build-asan/findings/$target.log" 2>&1 || true
+  rm -rf "$corpus"
+}
+if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ] && [ "${AUGSCOPE_FUZZ_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
-  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_WERROR=OFF >/dev/null
-  cmake --build build-fuzz -j"$(nproc)" --target fuzz_targets
-  ctest --test-dir build-fuzz --output-on-failure -R FuzzRegression
-  rm -rf build-fuzz/findings
-  mkdir -p build-fuzz/findings
-  for target in scene recording pcd mesh urdf augmentations compare; do
-    corpus=$(mktemp -d)
-    cp -r "tests/fuzz/corpus/$target/." "$corpus/"
-    LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
-      build-fuzz/tests/fuzz/${target}_fuzz "$corpus" -max_total_time="${AUGSCOPE_FUZZ_SECONDS:-25}" \
-      -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
-      -artifact_prefix="build-fuzz/findings/$target-" 2>&1 | grep -E "^(stat::number_of_executed_units|==|SUMMARY)" || true
-    rm -rf "$corpus"
-    if ls build-fuzz/findings/"$target"-* >/dev/null 2>&1; then
-      echo "test.sh: fuzz target $target found a crash: build-fuzz/findings/$target-*" >&2
-      exit 1
+  rm -rf build-asan/findings
+  mkdir -p build-asan/findings
+  targets=(scene recording pcd mesh urdf augmentations compare)
+  running=0
+  for target in "${targets[@]}"; do
+    if [ "$running" -ge "$(nproc)" ]; then
+      wait -n
+      running=$((running - 1))
+    fi
+    fuzzSmoke "$target" &
+    running=$((running + 1))
+  done
+  wait
+  found=0
+  for target in "${targets[@]}"; do
+    echo "fuzz $target: $(grep -E "^stat::number_of_executed_units" "build-asan/findings/$target.log")"
+    grep -E "^(==|SUMMARY)" "build-asan/findings/$target.log" || true
+    if ls build-asan/findings/"$target"-* >/dev/null 2>&1; then
+      echo "test.sh: fuzz target $target found a crash: build-asan/findings/$target-*" >&2
+      found=1
     fi
   done
-  echo "test.sh: fuzz build and smoke runs took $(( $(date +%s) - start )) s"
+  [ "$found" = "0" ] || exit 1
+  echo "test.sh: fuzz smoke runs took $(( $(date +%s) - start )) s"
 fi

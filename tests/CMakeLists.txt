@@ -2,7 +2,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(folder augment render app golden)
+# Sanitizer builds leave out golden/: every test there renders through OSMesa, which ASan cannot run
+# (scripts/test.sh, sanitizer stage), so building it would be wasted time.
+set(test_folders augment render app golden)
+if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
+  list(REMOVE_ITEM test_folders golden)
+endif()
+foreach(folder ${test_folders})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(tests)
     add_executable(${folder}_tests ${tests})

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per parser of outside input (AUGSCOPE_FUZZ=ON; clang only). The whole
 # build then carries -fsanitize=address,undefined,fuzzer-no-link (top-level CMakeLists.txt); the
-# targets add libFuzzer's main. Run one: build-fuzz/tests/fuzz/scene_fuzz -max_total_time=30
+# targets add libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
 # tests/fuzz/corpus/scene (scripts/test.sh's fuzz stage runs them all). Crashes found become
 # regression inputs in tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
 set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations compare)
