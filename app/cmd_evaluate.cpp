@@ -17,9 +17,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -130,12 +130,11 @@ std::string summaryCsv(const std::vector<MethodSummary>& summaries) {
   return c.str();
 }
 
-std::string examplesCsv(const std::vector<Job>& jobs) {
+std::string examplesCsv(const std::vector<ScoredExample>& scored) {
   std::ostringstream c;
   c << "method,run,example,index,accepted,used,resim_mean,resim_max,settled,contact_kept,"
        "original_contacts,delta_min_distance,in_workspace,tx,ty,tz,rx,ry,rz\n";
-  for (const Job& j : jobs) {
-    const ScoredExample& e = j.score;
+  for (const ScoredExample& e : scored) {
     c << e.method << "," << e.run << "," << e.example << "," << e.index << ","
       << (e.accepted ? 1 : 0) << "," << (e.used ? 1 : 0) << "," << csvNumber(e.resim.mean) << ","
       << csvNumber(e.resim.max) << "," << (e.resim.settled ? 1 : 0) << ","
@@ -207,10 +206,10 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   // The jobs: each original once (method none), then every augmentation.
   std::vector<Job> jobs;
   // Originals are keyed by example name: one recording per name in a batch.
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   for (const auto& run : runs) {
     const std::string key = run->run.example_name;
-    if (seen.emplace(key, true).second) {
+    if (seen.insert(key).second) {
       Job j{run.get(), &run->original, {}};
       j.score.method = "none";
       j.score.example = key;
@@ -237,7 +236,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   scoreAll(jobs, threads);
   std::vector<ScoredExample> scored;
-  for (const Job& j : jobs) scored.push_back(j.score);
+  for (Job& j : jobs) scored.push_back(std::move(j.score));  // the ropes are not copied
   augment::SummaryOptions options;
   options.bounds = runs.front()->run.settings.transform_bounds;
   options.workspace = runs.front()->resources->scene.workspace;
@@ -285,7 +284,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   render::writePng(dir / "resim_histogram.png", histogram, provenance);
   render::writePng(dir / "map.png", map, provenance);
   augment::writeFileAtomically(dir / "worst.txt", worst_text);
-  augment::writeFileAtomically(dir / "examples.csv", examplesCsv(jobs));
+  augment::writeFileAtomically(dir / "examples.csv", examplesCsv(scored));
   augment::writeFileAtomically(dir / "evaluation.csv", summaryCsv(summaries));
   augment::writeFileAtomically(dir / "evaluation.json", summaryJson(summaries, c).dump(2) + "\n");
 
