@@ -63,7 +63,23 @@ void TransformedPoints::set(const MovedPoints& m, const RigidTransform& x) {
   centroid = m.centroid + x.t;
   points.resize(m.points.size());
   const Eigen::Vector3d offset = m.centroid + x.t - x.R * m.centroid;
-  for (size_t i = 0; i < m.points.size(); ++i) points[i] = x.R * m.points[i] + offset;
+  // R p + offset written out with R in locals (Eigen's expression reloads R per point through the
+  // aliasing it cannot rule out). The sums are in Eigen's order, so the same bits as R * p +
+  // offset: rows 0 and 1 as one packet, (a0 + a1) + a2; row 2 by its scalar reduction, a0 + (a1 +
+  // a2).
+  const Eigen::Matrix3d& R = x.R;
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
+  const double r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const double o0 = offset.x(), o1 = offset.y(), o2 = offset.z();
+  const Eigen::Vector3d* in = m.points.data();
+  Eigen::Vector3d* out = points.data();
+  for (size_t i = 0, n = m.points.size(); i < n; ++i) {
+    const double px = in[i].x(), py = in[i].y(), pz = in[i].z();
+    out[i] =
+        Eigen::Vector3d(r00 * px + r01 * py + r02 * pz + o0, r10 * px + r11 * py + r12 * pz + o1,
+                        r20 * px + (r21 * py + r22 * pz) + o2);
+  }
 }
 
 Example transformExample(const Example& example, const RigidTransform& X,

@@ -661,6 +661,24 @@ SignedDistanceField buildSdf(const std::vector<const TriangleMesh*>& meshes,
   return sdf;
 }
 
+double cellGradientBoundSquared(const SignedDistanceField& sdf, int i, int j, int k) {
+  // Within a trilinear cell, ∂f/∂x is a bilinear blend of the cell's four x-edge differences over
+  // h, so |∂f/∂x| ≤ m_x / h with m_x the largest of them; likewise for y and z.
+  const int sy = sdf.dims.x(), sz = sdf.dims.x() * sdf.dims.y();
+  const float* v = sdf.values.data() + i + sy * j + sz * k;
+  const float c[8] = {v[0], v[1], v[sy], v[1 + sy], v[sz], v[1 + sz], v[sy + sz], v[1 + sy + sz]};
+  double m[3] = {0, 0, 0};
+  for (int corner = 0; corner < 8; ++corner) {
+    for (int a = 0; a < 3; ++a) {
+      const int bit = 1 << a;
+      if (corner & bit) continue;
+      m[a] = std::max(m[a], std::abs(static_cast<double>(c[corner | bit]) - c[corner]));
+    }
+  }
+  const double inv_h2 = 1.0 / (sdf.resolution * sdf.resolution);  // as lipschitzBounds
+  return (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) * inv_h2;
+}
+
 SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf) {
   constexpr int block = SdfLipschitz::kBlock;
   AUGSCOPE_CHECK(sdf.dims.minCoeff() >= 2, "dims %d %d %d", sdf.dims.x(), sdf.dims.y(),
@@ -669,39 +687,54 @@ SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf) {
   const Eigen::Vector3i cells = sdf.dims - Eigen::Vector3i::Ones();
   for (int a = 0; a < 3; ++a) out.blocks[a] = (cells[a] + block - 1) / block;
   const Eigen::Vector3i nb = out.blocks;
-  const double h = sdf.resolution;
-  auto bound = [h](const double m[3]) {
-    return std::sqrt((m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) / (h * h) + 1.0);
-  };
   auto blockIndex = [&nb](int bi, int bj, int bk) {
     return bi + static_cast<size_t>(nb.x()) * (bj + static_cast<size_t>(nb.y()) * bk);
   };
-  std::vector<double> own(static_cast<size_t>(nb.x()) * nb.y() * nb.z());
-  double global_m[3] = {0, 0, 0};
-  for (int bk = 0; bk < nb.z(); ++bk) {
-    for (int bj = 0; bj < nb.y(); ++bj) {
-      for (int bi = 0; bi < nb.x(); ++bi) {
-        // The voxels of the block's cells: corners from b·block to (b + 1)·block, clamped.
-        const int i0 = bi * block, i1 = std::min((bi + 1) * block, cells.x());
-        const int j0 = bj * block, j1 = std::min((bj + 1) * block, cells.y());
-        const int k0 = bk * block, k1 = std::min((bk + 1) * block, cells.z());
-        double m[3] = {0, 0, 0};
-        for (int k = k0; k <= k1; ++k) {
-          for (int j = j0; j <= j1; ++j) {
-            for (int i = i0; i <= i1; ++i) {
-              const double v = sdf.at(i, j, k);
-              if (i < i1) m[0] = std::max(m[0], std::abs(sdf.at(i + 1, j, k) - v));
-              if (j < j1) m[1] = std::max(m[1], std::abs(sdf.at(i, j + 1, k) - v));
-              if (k < k1) m[2] = std::max(m[2], std::abs(sdf.at(i, j, k + 1) - v));
-            }
-          }
-        }
-        for (int a = 0; a < 3; ++a) global_m[a] = std::max(global_m[a], m[a]);
-        own[blockIndex(bi, bj, bk)] = bound(m);
+  // Per block: the largest squared gradient bound of its cells (a bound per cell, not per axis over
+  // the block, which mixes the slopes of differently oriented surfaces and is up to √3 looser).
+  std::vector<double> own(static_cast<size_t>(nb.x()) * nb.y() * nb.z(), 0.0);
+  double global = 0;
+  // cellGradientBoundSquared for every cell, written out over the four x-rows of a row of cells
+  // (the cache loader runs this; the general function is ~3× slower). Differences in double, exact.
+  const int sy = sdf.dims.x(), sz = sdf.dims.x() * sdf.dims.y();
+  const double inv_h2 = 1.0 / (sdf.resolution * sdf.resolution);
+  for (int k = 0; k < cells.z(); ++k) {
+    for (int j = 0; j < cells.y(); ++j) {
+      const float* r00 = sdf.values.data() + sy * j + sz * k;
+      const float* r10 = r00 + sy;
+      const float* r01 = r00 + sz;
+      const float* r11 = r01 + sy;
+      double* row_own = &own[blockIndex(0, j / block, k / block)];
+      for (int i = 0; i < cells.x(); ++i) {
+        const double a0 = r00[i], a1 = r00[i + 1], b0 = r10[i], b1 = r10[i + 1];
+        const double c0 = r01[i], c1 = r01[i + 1], d0 = r11[i], d1 = r11[i + 1];
+        const double mx = std::max(std::max(std::abs(a1 - a0), std::abs(b1 - b0)),
+                                   std::max(std::abs(c1 - c0), std::abs(d1 - d0)));
+        const double my = std::max(std::max(std::abs(b0 - a0), std::abs(b1 - a1)),
+                                   std::max(std::abs(d0 - c0), std::abs(d1 - c1)));
+        const double mz = std::max(std::max(std::abs(c0 - a0), std::abs(c1 - a1)),
+                                   std::max(std::abs(d0 - b0), std::abs(d1 - b1)));
+        const double L2 = (mx * mx + my * my + mz * mz) * inv_h2;
+        double& b = row_own[i / block];
+        b = std::max(b, L2);
       }
     }
   }
-  out.global = bound(global_m);
+  for (const double b : own) global = std::max(global, b);
+  // Outside the grid the clamped axes' slopes are replaced by a unit vector orthogonal to the rest,
+  // which adds 1 to the squared bound; only blocks on the grid's faces hold the clamped cells.
+  for (int bk = 0; bk < nb.z(); ++bk) {
+    for (int bj = 0; bj < nb.y(); ++bj) {
+      for (int bi = 0; bi < nb.x(); ++bi) {
+        const bool face = bi == 0 || bj == 0 || bk == 0 || bi == nb.x() - 1 || bj == nb.y() - 1 ||
+                          bk == nb.z() - 1;
+        double& b = own[blockIndex(bi, bj, bk)];
+        b = std::sqrt(b + (face ? 1.0 : 0.0));
+      }
+    }
+  }
+  out.global = std::sqrt(global + 1.0);
+  out.inv_global = 1.0 / out.global;
   out.inv_dilated.assign(own.size(), 0.0);
   for (int bk = 0; bk < nb.z(); ++bk) {
     for (int bj = 0; bj < nb.y(); ++bj) {
@@ -714,7 +747,8 @@ SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf) {
             }
           }
         }
-        out.inv_dilated[blockIndex(bi, bj, bk)] = 1.0 / L;
+        // A flat field (L = 0) changes nowhere: any reach is safe within the block's reach.
+        out.inv_dilated[blockIndex(bi, bj, bk)] = L > 0 ? 1.0 / L : 1e300;
       }
     }
   }

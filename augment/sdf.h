@@ -51,16 +51,21 @@
 namespace augment {
 
 // Lipschitz bounds of the interpolant including its extension outside the grid (see the file
-// comment), globally and per block of `block`³ cells. Over a region, each gradient component of a
-// trilinear cell is at most the largest neighbour difference m_a along that axis over h, and
-// outside the grid the clamped axes are replaced by a unit vector, so the region's bound is
-// sqrt(m_x² + m_y² + m_z² + 1) with m_a = max |Δ_a v| / h over the voxel pairs of its cells.
-// Computed once per field (buildSdf and the cache loader fill SignedDistanceField::lipschitz);
-// OccupancyObjective uses it to skip queries whose outcome cannot have changed.
+// comment), globally and per block of `block`³ cells. Within one trilinear cell each gradient
+// component is a bilinear blend of the cell's four edge differences along that axis over h, so
+// |∇f|² ≤ Σ_a m_a² / h² with m_a the cell's largest edge difference along a
+// (cellGradientBoundSquared); a region's bound is the largest over its cells (≈ 1 for an exact
+// distance field away from medial surfaces). Outside the grid the clamped axes' components are
+// replaced by a unit vector orthogonal to the rest, adding 1 under the root; only the blocks on
+// the grid's faces hold the cells that points outside clamp to, so only they (and the global bound)
+// carry it. Computed once per field (buildSdf and the cache loader fill
+// SignedDistanceField::lipschitz); OccupancyObjective uses it to skip queries whose outcome cannot
+// have changed.
 struct SdfLipschitz {
   static constexpr int kBlockShift = 2;
   static constexpr int kBlock = 1 << kBlockShift;  // cells per block edge
-  double global = 0;  // over the whole grid (≈ 2 for an exact distance field); 0: not computed
+  double global = 0;      // over the whole grid, with the outside term (≤ 2); 0: not computed
+  double inv_global = 0;  // 1 / global (a multiply in the hot path instead of a division)
   Eigen::Vector3i blocks = Eigen::Vector3i::Zero();
   // Per block (x fastest): 1 / the largest bound of it and its neighbours.
   std::vector<double> inv_dilated;
@@ -87,15 +92,25 @@ struct SignedDistanceField {
 // reloads them from memory on every call (the compiler cannot prove the caller's stores do not
 // alias them) and divides by the resolution each time. Same arithmetic, so the same results bit
 // for bit. Valid while the field lives and its values are not resized.
+//
+// value() has a fast path for points strictly inside the centre box (nearly every query of the
+// solver): no clamping, no outside term, one branch. It does the same operations in the same order
+// as the general path (valueClamped), so both give the same bits there.
+// `cell`, when given, receives the lower corner of the cell interpolated in (of the clamped point
+// outside the box), as lipschitzRadius needs it.
 struct SdfSampler {
   explicit SdfSampler(const SignedDistanceField& sdf);
-  double value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
+  [[gnu::always_inline]] double value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr,
+                                      int* cell = nullptr) const;
+  // The general path: any p, including outside the centre box and NaN.
+  double valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d* gradient, int* cell) const;
 
   const float* values;
   double origin[3];
   double resolution, inv;
   int dims[3];
-  int sy, sz;  // strides of y and z
+  double hi[3];  // dims − 1: the centre box is 0 < u < hi in voxel units
+  int sy, sz;    // strides of y and z
 };
 
 struct SdfBuildStats {
@@ -109,6 +124,8 @@ struct SdfBuildStats {
 
 // The bounds of SdfLipschitz for the field's values.
 SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf);
+// Σ_a m_a² / h² of cell (i, j, k) (corners i..i+1 etc.; see SdfLipschitz).
+double cellGradientBoundSquared(const SignedDistanceField& sdf, int i, int j, int k);
 
 // A radius r > 0 such that |SDF(q) − SDF(p)| < reach for every q with |q − p| < r, up to rounding
 // (callers keep a slack in reach; OccupancyObjective's is 1e-9 m): reach over the bound of the
@@ -116,25 +133,26 @@ SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf);
 // bounds.global > 0. Why it is safe: a segment from p shorter than one block stays, after clamping
 // to the grid (1-Lipschitz per axis), within the blocks next to the block of p's clamped cell,
 // where every cell's gradient (with the outside term) is at most the dilated bound.
-inline double lipschitzRadius(const SdfSampler& sdf, const SdfLipschitz& bounds,
-                              const Eigen::Vector3d& p, double reach) {
-  const double r_global = reach / bounds.global;
+// lipschitzRadiusAtCell takes p's cell from SdfSampler::value instead of p.
+inline double lipschitzRadiusAtCell(const SdfSampler& sdf, const SdfLipschitz& bounds,
+                                    const int cell[3], double reach) {
+  const double r_global = reach * bounds.inv_global;
   if (bounds.inv_dilated.empty()) return r_global;
-  const double inv = sdf.inv;
-  int b[3];
-  for (int a = 0; a < 3; ++a) {
-    const double u = (p[a] - sdf.origin[a]) * inv;
-    const double hi = sdf.dims[a] - 1;
-    const double c = u > 0 ? (u < hi ? u : hi) : 0;  // NaN clamps to 0
-    int i = static_cast<int>(c);
-    if (i > sdf.dims[a] - 2) i = sdf.dims[a] - 2;
-    b[a] = i >> SdfLipschitz::kBlockShift;
-  }
-  const size_t index = b[0] + static_cast<size_t>(bounds.blocks.x()) *
-                                  (b[1] + static_cast<size_t>(bounds.blocks.y()) * b[2]);
+  constexpr int shift = SdfLipschitz::kBlockShift;
+  const size_t index =
+      (cell[0] >> shift) +
+      static_cast<size_t>(bounds.blocks.x()) *
+          ((cell[1] >> shift) + static_cast<size_t>(bounds.blocks.y()) * (cell[2] >> shift));
   const double r_local =
       std::min(reach * bounds.inv_dilated[index], SdfLipschitz::kBlock * sdf.resolution);
   return std::max(r_global, r_local);
+}
+
+inline double lipschitzRadius(const SdfSampler& sdf, const SdfLipschitz& bounds,
+                              const Eigen::Vector3d& p, double reach) {
+  int cell[3];
+  sdf.value(p, nullptr, cell);
+  return lipschitzRadiusAtCell(sdf, bounds, cell, reach);
 }
 
 // Builds the SDF of the union of the meshes (world frame) over the settings' extent.
@@ -174,12 +192,49 @@ inline SdfSampler::SdfSampler(const SignedDistanceField& sdf)
       resolution(sdf.resolution),
       inv(1.0 / sdf.resolution),
       dims{sdf.dims.x(), sdf.dims.y(), sdf.dims.z()},
+      hi{sdf.dims.x() - 1.0, sdf.dims.y() - 1.0, sdf.dims.z() - 1.0},
       sy(sdf.dims.x()),
       sz(sdf.dims.x() * sdf.dims.y()) {
   AUGSCOPE_CHECK(!sdf.values.empty(), "sampling an empty SignedDistanceField");
 }
 
-inline double SdfSampler::value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+inline double SdfSampler::value(const Eigen::Vector3d& p, Eigen::Vector3d* gradient,
+                                int* cell) const {
+  const double ux = (p.x() - origin[0]) * inv;
+  const double uy = (p.y() - origin[1]) * inv;
+  const double uz = (p.z() - origin[2]) * inv;
+  // False for NaN too, which takes the general path.
+  if (!(ux > 0 && ux < hi[0] && uy > 0 && uy < hi[1] && uz > 0 && uz < hi[2]))
+    return valueClamped(p, gradient, cell);
+  // 0 < u < dims − 1, so the cell index is at most dims − 2 without clamping.
+  const int ix = static_cast<int>(ux), iy = static_cast<int>(uy), iz = static_cast<int>(uz);
+  if (cell != nullptr) {
+    cell[0] = ix;
+    cell[1] = iy;
+    cell[2] = iz;
+  }
+  const double tx = ux - ix, ty = uy - iy, tz = uz - iz;
+  const float* v = values + ix + sy * iy + sz * iz;
+  const double v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[1 + sy];
+  const double v001 = v[sz], v101 = v[1 + sz], v011 = v[sy + sz], v111 = v[1 + sy + sz];
+  const double c00 = v000 + tx * (v100 - v000), c10 = v010 + tx * (v110 - v010);
+  const double c01 = v001 + tx * (v101 - v001), c11 = v011 + tx * (v111 - v011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  // "+ 0.0": the general path adds its zero outside term, which turns −0 into +0.
+  const double d = (c0 + tz * (c1 - c0)) + 0.0;
+  if (gradient != nullptr) {
+    const double gz = c1 - c0;
+    const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
+    const double dx0 = (1 - ty) * (v100 - v000) + ty * (v110 - v010);
+    const double dx1 = (1 - ty) * (v101 - v001) + ty * (v111 - v011);
+    const double gx = (1 - tz) * dx0 + tz * dx1;
+    *gradient = Eigen::Vector3d(gx * inv, gy * inv, gz * inv);
+  }
+  return d;
+}
+
+inline double SdfSampler::valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d* gradient,
+                                       int* cell) const {
   double t[3];     // fractional position in the cell
   int i0[3];       // lower corner of the cell
   double off[3];   // p - clamp(p), metres
@@ -197,6 +252,7 @@ inline double SdfSampler::value(const Eigen::Vector3d& p, Eigen::Vector3d* gradi
     inside[a] = u == c;
     off2 += off[a] * off[a];
   }
+  if (cell != nullptr) std::copy(i0, i0 + 3, cell);
   const int sx = 1;
   const float* v = values + i0[0] + sy * i0[1] + sz * i0[2];
   const double v000 = v[0], v100 = v[sx], v010 = v[sy], v110 = v[sx + sy];

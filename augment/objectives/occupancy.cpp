@@ -7,20 +7,14 @@
 namespace augment {
 
 double interpolantLipschitzBound(const SignedDistanceField& sdf) {
-  const Eigen::Vector3i n = sdf.dims;
-  double m[3] = {0, 0, 0};
-  for (int k = 0; k < n.z(); ++k) {
-    for (int j = 0; j < n.y(); ++j) {
-      for (int i = 0; i < n.x(); ++i) {
-        const double v = sdf.at(i, j, k);
-        if (i + 1 < n.x()) m[0] = std::max(m[0], std::abs(sdf.at(i + 1, j, k) - v));
-        if (j + 1 < n.y()) m[1] = std::max(m[1], std::abs(sdf.at(i, j + 1, k) - v));
-        if (k + 1 < n.z()) m[2] = std::max(m[2], std::abs(sdf.at(i, j, k + 1) - v));
-      }
+  double L2 = 0;
+  for (int k = 0; k + 1 < sdf.dims.z(); ++k) {
+    for (int j = 0; j + 1 < sdf.dims.y(); ++j) {
+      for (int i = 0; i + 1 < sdf.dims.x(); ++i)
+        L2 = std::max(L2, cellGradientBoundSquared(sdf, i, j, k));
     }
   }
-  const double h = sdf.resolution;
-  return std::sqrt((m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) / (h * h) + 1.0);
+  return std::sqrt(L2 + 1.0);
 }
 
 OccupancyObjective::OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved,
@@ -57,7 +51,8 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
     if (memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k]) {
       continue;  // contributed nothing there and cannot have changed since
     }
-    const double d = sampler.value(p, &grad_sdf);
+    int cell[3];
+    const double d = sampler.value(p, &grad_sdf, cell);
     const double d0 = original_sdf[k];
     const bool was = d0 < threshold, is = d < threshold;
     const bool guarded = d0 >= -tolerance;  // the penetration guard applies to this point
@@ -86,7 +81,7 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
                                guarded ? d + tolerance : std::numeric_limits<double>::infinity()) -
                           slack;
     if (reach > 0) {
-      const double r = lipschitzRadius(sampler, *bounds, p, reach);
+      const double r = lipschitzRadiusAtCell(sampler, *bounds, cell, reach);
       memo.radius2[k] = r * r;
     } else {
       memo.radius2[k] = -1.0;

@@ -52,10 +52,8 @@ struct OccupancyObjective {
 };
 
 // A bound L with |SDF(a) − SDF(b)| ≤ L |a − b| for the interpolated field including its extension
-// outside the grid (sdf.h): each gradient component of a trilinear cell is at most the largest
-// neighbour difference along that axis over h, and outside the grid the clamped axes are replaced
-// by a unit vector, so L = sqrt(m_x² + m_y² + m_z² + 1) with m_a = max |Δ_a v| / h (≈ 2 for an
-// exact distance field).
+// outside the grid (sdf.h): the largest cellGradientBoundSquared over the cells, plus 1 for the
+// unit vector of the outside term, under a square root (≈ 1.4 to 2 for an exact distance field).
 double interpolantLipschitzBound(const SignedDistanceField& sdf);
 
 }  // namespace augment

@@ -218,6 +218,22 @@ TEST_F(ObjectivesTest, LipschitzBoundHoldsEverywhereIncludingOutsideTheGrid) {
   EXPECT_LE(worst, L);
 }
 
+// TransformedPoints::set writes R p + offset out by hand for speed; it must give Eigen's bits.
+TEST_F(ObjectivesTest, TransformedPointsGiveEigensBits) {
+  Rng rng(23);
+  for (int n = 0; n < 50; ++n) {
+    Vector6d xi;
+    for (int a = 0; a < 6; ++a) xi[a] = a < 3 ? 0.3 * rng.normal() : rng.normal();
+    const RigidTransform X = RigidTransform::fromTangent(xi);
+    const TransformedPoints q(moved_, X);
+    const Eigen::Vector3d offset = moved_.centroid + X.t - X.R * moved_.centroid;
+    for (size_t i = 0; i < moved_.points.size(); ++i) {
+      const Eigen::Vector3d expected = X.R * moved_.points[i] + offset;
+      ASSERT_EQ(q.points[i], expected) << "point " << i;
+    }
+  }
+}
+
 TEST_F(ObjectivesTest, QueryMemoNeverChangesTheResult) {
   // A random walk like the solver's: the reused points (with memo) against fresh ones.
   TransformedPoints reused;

@@ -232,6 +232,36 @@ TEST(Sdf, BoxMatchesAnalyticDistance) {
   }
 }
 
+// The sampler's fast path (points strictly inside the centre box) must give the general path's
+// bits, value and gradient, so that taking it changed no result of the solver.
+TEST(Sdf, FastPathGivesTheGeneralPathsBits) {
+  const TriangleMesh cube = box({-0.31, -0.22, -0.4}, {0.27, 0.35, 0.12});
+  SdfSettings s;
+  s.resolution = 0.02;
+  s.min = Vector3d::Constant(-0.7);
+  s.max = Vector3d::Constant(0.7);
+  const SignedDistanceField sdf = augment::buildSdf({&cube}, s);
+  const augment::SdfSampler sampler(sdf);
+  std::mt19937_64 rng(11);
+  int inside = 0;
+  for (int n = 0; n < 50000; ++n) {
+    // Mostly inside, some on and beyond the box's faces (the general path).
+    const Vector3d p = uniformIn(rng, sdf.origin - Vector3d::Constant(0.05),
+                                 centreMax(sdf) + Vector3d::Constant(0.05));
+    Vector3d g_fast, g_general;
+    int cell_fast[3], cell_general[3];
+    const double fast = sampler.value(p, &g_fast, cell_fast);
+    const double general = sampler.valueClamped(p, &g_general, cell_general);
+    const Vector3d u = (p - sdf.origin) / sdf.resolution;
+    inside += (u.array() > 0).all() && (u.array() < (sdf.dims.cast<double>().array() - 1)).all();
+    ASSERT_EQ(std::memcmp(&fast, &general, sizeof fast), 0) << p.transpose();
+    ASSERT_EQ(g_fast, g_general) << p.transpose();
+    ASSERT_TRUE(std::equal(cell_fast, cell_fast + 3, cell_general)) << p.transpose();
+  }
+  EXPECT_GT(inside, 40000);
+  EXPECT_LT(inside, 50000);
+}
+
 TEST(Sdf, OverlappingShellsGiveTheUnionsDepth) {
   // Two boxes overlapping on x in [-0.1, 0.1]; their union is the box [-0.5, 0.5] x [-0.3, 0.3]^2.
   // The buried faces at x = +-0.1 must not make the centre look shallow.
