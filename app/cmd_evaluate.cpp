@@ -1,4 +1,5 @@
-// `augscope evaluate RUN_DIR… --out DIR [--seed S] [--bootstrap N] [--worst N] [-j threads]`:
+// `augscope evaluate RUN_DIR… --out DIR [--seed S] [--bootstrap N] [--worst N] [-j threads]
+//  [--shard I/N]`:
 // scores every augmentation of the given runs (augmentations.json, run folders or batch folders)
 // and the original examples they came from for validity (re-simulation error), relevance (contacts
 // kept, min-distance change, workspace) and diversity (transform spread and coverage, map
@@ -11,7 +12,15 @@
 //   DIR/worst.txt                            the worst scored augmentations, one "RUN --aug N"
 //                                            per line: `augscope render $(sed -n 1p worst.txt)
 //                                            --out w.png` or `augscope inspect … --aug N` opens one
-// and prints the table. All runs must be of one scene. Every file goes through a temporary name.
+// and prints the table (evaluation_report.h). All runs must be of one scene. Every file goes
+// through a temporary name.
+//
+// With --shard I/N only shard I's runs are scored (every N-th of the run list, the runs of the
+// arguments in order, each batch folder's sorted, starting at the I-th; with the originals of
+// those runs), and DIR gets their scores (scores.json, evaluation_scores.h) and DIR/shard.json
+// (kind "evaluate": seed, bootstrap, worst, include_rejected and the run list, which merge requires
+// equal; shard.h) instead. `augscope merge` of shards 1..N summarizes the union in the unsharded
+// order and writes the same bytes as one `evaluate` (mergeEvaluation below).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -28,19 +37,16 @@
 #include "augment/json_reader.h"
 #include "commands.h"
 #include "evaluate_runs.h"
-#include "evaluation_figures.h"
-#include "render/image_io.h"
+#include "evaluation_report.h"
+#include "evaluation_scores.h"
 #include "run_data.h"
+#include "shard.h"
 
 namespace app {
 namespace {
 
 namespace fs = std::filesystem;
-using augment::Interval;
-using augment::MethodSummary;
 using augment::ScoredExample;
-
-const std::vector<std::string> kMethodOrder = {"none", "gaussian", "optimize", "optimize+learned"};
 
 std::string methodOf(const augment::RunSettings& s) {
   if (s.augment.method == augment::Method::kGaussian) return "gaussian";
@@ -50,6 +56,7 @@ std::string methodOf(const augment::RunSettings& s) {
 // A job: score one example against its original.
 struct Job {
   const RunData* run;
+  size_t run_index;                 // into the loaded runs
   const augment::Example* example;  // the original itself for "none"
   ScoredExample score;
 };
@@ -73,109 +80,6 @@ void scoreAll(std::vector<Job>& jobs, int threads) {
   for (std::thread& t : pool) t.join();
 }
 
-// Display: metres as mm, radians as rad, shares as shares.
-std::string cell(const augment::MetricInfo& m, const Interval& in) {
-  if (std::isnan(in.value)) return "n/a";
-  const double k = m.unit == "m" ? 1000 : 1;
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.3g [%.3g, %.3g]", k * in.value, k * in.lo, k * in.hi);
-  return buf;
-}
-
-std::string header(const augment::MetricInfo& m) {
-  const std::string unit = m.unit == "m" ? " (mm)" : m.unit == "rad" ? " (rad)" : "";
-  return std::string(m.title) + unit;
-}
-
-// A Markdown table of some metrics, one row per method.
-std::string table(const std::vector<MethodSummary>& summaries, const std::vector<int>& metrics) {
-  std::ostringstream t;
-  t << "| method | n |";
-  for (int id : metrics) t << " " << header(augment::kMetrics[id]) << " |";
-  t << "\n|---|---|";
-  for (size_t i = 0; i < metrics.size(); ++i) t << "---|";
-  t << "\n";
-  for (const MethodSummary& s : summaries) {
-    t << "| " << s.method << " | " << s.used << " |";
-    for (int id : metrics) t << " " << cell(augment::kMetrics[id], s.metrics[id]) << " |";
-    t << "\n";
-  }
-  return t.str();
-}
-
-nlohmann::json numberOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nullptr;
-}
-
-std::string csvNumber(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
-std::string summaryCsv(const std::vector<MethodSummary>& summaries) {
-  std::ostringstream c;
-  c << "method,total,accepted,used";
-  for (const augment::MetricInfo& m : augment::kMetrics)
-    c << "," << m.key << "," << m.key << "_lo," << m.key << "_hi," << m.key << "_n";
-  c << "\n";
-  for (const MethodSummary& s : summaries) {
-    c << s.method << "," << s.total << "," << s.accepted << "," << s.used;
-    for (const Interval& in : s.metrics)
-      c << "," << csvNumber(in.value) << "," << csvNumber(in.lo) << "," << csvNumber(in.hi) << ","
-        << in.n;
-    c << "\n";
-  }
-  return c.str();
-}
-
-std::string examplesCsv(const std::vector<ScoredExample>& scored) {
-  std::ostringstream c;
-  c << "method,run,example,index,accepted,used,resim_mean,resim_max,settled,contact_kept,"
-       "original_contacts,delta_min_distance,in_workspace,tx,ty,tz,rx,ry,rz\n";
-  for (const ScoredExample& e : scored) {
-    c << e.method << "," << e.run << "," << e.example << "," << e.index << ","
-      << (e.accepted ? 1 : 0) << "," << (e.used ? 1 : 0) << "," << csvNumber(e.resim.mean) << ","
-      << csvNumber(e.resim.max) << "," << (e.resim.settled ? 1 : 0) << ","
-      << csvNumber(e.relevance.contact_kept) << "," << e.relevance.original_contacts << ","
-      << csvNumber(e.relevance.delta_min_distance) << "," << csvNumber(e.relevance.in_workspace);
-    for (int a = 0; a < 6; ++a) c << "," << csvNumber(e.tangent[a]);
-    c << "\n";
-  }
-  return c.str();
-}
-
-nlohmann::json summaryJson(const std::vector<MethodSummary>& summaries, const EvaluateOptions& c) {
-  nlohmann::json methods = nlohmann::json::array();
-  for (const MethodSummary& s : summaries) {
-    nlohmann::json metrics = nlohmann::json::object();
-    for (int id = 0; id < augment::kMetricCount; ++id) {
-      const Interval& in = s.metrics[id];
-      metrics[std::string(augment::kMetrics[id].key)] = {{"value", numberOrNull(in.value)},
-                                                         {"lo", numberOrNull(in.lo)},
-                                                         {"hi", numberOrNull(in.hi)},
-                                                         {"n", in.n},
-                                                         {"unit", augment::kMetrics[id].unit}};
-    }
-    methods.push_back({{"method", s.method},
-                       {"total", s.total},
-                       {"accepted", s.accepted},
-                       {"used", s.used},
-                       {"metrics", metrics}});
-  }
-  return {{"format", "augscope.evaluation"},
-          {"version", 1},
-          {"seed", c.seed},
-          {"bootstrap", c.bootstrap},
-          {"include_rejected", c.include_rejected},
-          {"interval", "95% bootstrap percentile interval"},
-          {"impossible_error", augment::kImpossibleError},
-          {"transform_bins", augment::kTransformBins},
-          {"map_cell", augment::kMapCell},
-          {"methods", methods}};
-}
-
 }  // namespace
 
 std::string evaluateRuns(const EvaluateOptions& c) {
@@ -184,15 +88,21 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   if (c.bootstrap < 0) throw augment::InputError("--bootstrap must be ≥ 0");
   if (c.worst < 0) throw augment::InputError("--worst must be ≥ 0");
   if (c.threads < 0) throw augment::InputError("-j must be ≥ 0 (0: all cores)");
+  const Shard shard = parseShard(c.shard);
   std::vector<fs::path> files;
   for (const std::string& given : c.runs)
     for (const fs::path& f : runFilesIn(given)) files.push_back(f);
+  std::vector<int> positions;  // of the runs to score, in `files`
+  for (size_t i = static_cast<size_t>(shard.index - 1); i < files.size();
+       i += static_cast<size_t>(shard.count))
+    positions.push_back(static_cast<int>(i));
   std::vector<std::unique_ptr<RunData>> runs;
-  for (const fs::path& f : files) {
+  SceneCache scenes;  // the runs are of one scene: loaded once
+  for (const int position : positions) {
     RunSource source;
-    source.run = f.string();
+    source.run = files[position].string();
     source.cache = c.cache;
-    runs.push_back(std::make_unique<RunData>(loadRunData(source)));
+    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
     const RunData& first = *runs.front();
     const RunData& last = *runs.back();
     const fs::path a = fs::weakly_canonical(first.resources->scene.file);
@@ -207,18 +117,20 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   std::vector<Job> jobs;
   // Originals are keyed by example name: one recording per name in a batch.
   std::set<std::string> seen;
-  for (const auto& run : runs) {
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunData* run = runs[i].get();
     const std::string key = run->run.example_name;
     if (seen.insert(key).second) {
-      Job j{run.get(), &run->original, {}};
+      Job j{run, i, &run->original, {}};
       j.score.method = "none";
       j.score.example = key;
       jobs.push_back(std::move(j));
     }
   }
-  for (const auto& run : runs) {
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunData* run = runs[i].get();
     for (const augment::AugmentationResult& r : run->run.augmentations) {
-      Job j{run.get(), &r.augmented, {}};
+      Job j{run, i, &r.augmented, {}};
       j.score.method = methodOf(run->run.settings);
       j.score.run = run->file.string();
       j.score.example = run->run.example_name;
@@ -237,69 +149,117 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   scoreAll(jobs, threads);
   std::vector<ScoredExample> scored;
   for (Job& j : jobs) scored.push_back(std::move(j.score));  // the ropes are not copied
-  augment::SummaryOptions options;
-  options.bounds = runs.front()->run.settings.transform_bounds;
-  options.workspace = runs.front()->resources->scene.workspace;
-  options.bootstrap = c.bootstrap;
-  std::vector<MethodSummary> summaries;
-  std::vector<std::string> methods;
-  for (size_t m = 0; m < kMethodOrder.size(); ++m) {
-    std::vector<const ScoredExample*> of;
-    for (const ScoredExample& e : scored)
-      if (e.method == kMethodOrder[m]) of.push_back(&e);
-    if (of.empty()) continue;
-    options.seed = c.seed + m;  // one stream per method: adding a method changes no other row
-    summaries.push_back(augment::summarize(of, options));
-    methods.push_back(kMethodOrder[m]);
+  if (!shard.enabled) {
+    return writeEvaluation(scored, runs.front()->run.settings.transform_bounds,
+                           runs.front()->resources->scene, c);
   }
-  std::vector<const ScoredExample*> worst;
-  for (const ScoredExample& e : scored)
-    if (e.method != "none" && e.used) worst.push_back(&e);
-  std::stable_sort(worst.begin(), worst.end(), [](const ScoredExample* a, const ScoredExample* b) {
-    return a->resim.mean > b->resim.mean;
-  });
-  if (static_cast<int>(worst.size()) > c.worst) worst.resize(c.worst);
-  const augment::Scene& scene = runs.front()->resources->scene;
-  const cv::Mat histogram = resimHistogramFigure(methods, scored);
-  const cv::Mat map = topDownMapFigure(scene, methods, scored);
 
-  // Write (the JSON table last: a complete evaluation.json means complete outputs).
+  // A shard: its scores, losslessly, and the manifest merge checks (written last: a complete
+  // shard.json means a complete shard).
+  std::vector<ScoredRun> scored_runs(runs.size());
+  for (size_t i = 0; i < runs.size(); ++i) {
+    scored_runs[i].position = positions[i];
+    scored_runs[i].file = files[positions[i]].string();
+    scored_runs[i].bounds = runs[i]->run.settings.transform_bounds;
+  }
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    ScoredRun& run = scored_runs[jobs[k].run_index];
+    if (scored[k].method == "none") {
+      run.original = std::move(scored[k]);
+    } else {
+      run.augmentations.push_back(std::move(scored[k]));
+    }
+  }
   const fs::path dir = c.out;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw augment::InputError(dir, "cannot create the output folder: " + ec.message());
-  const std::string quality =
-      table(summaries, {augment::kAcceptedShare, augment::kResimMean, augment::kResimMax,
-                        augment::kImpossibleShare, augment::kContactKept,
-                        augment::kDeltaMinDistance, augment::kInWorkspace});
-  const std::string diversity =
-      table(summaries, {augment::kSpreadTx, augment::kSpreadTy, augment::kSpreadTz,
-                        augment::kSpreadRx, augment::kSpreadRy, augment::kSpreadRz,
-                        augment::kTransformCoverage, augment::kMapCoverage});
-  std::string worst_text;
-  for (const ScoredExample* e : worst)
-    worst_text += e->run + " --aug " + std::to_string(e->index) + "\n";
-  const render::Provenance provenance = {{"augscope:command", "evaluate"},
-                                         {"augscope:seed", std::to_string(c.seed)}};
-  render::writePng(dir / "resim_histogram.png", histogram, provenance);
-  render::writePng(dir / "map.png", map, provenance);
-  augment::writeFileAtomically(dir / "worst.txt", worst_text);
-  augment::writeFileAtomically(dir / "examples.csv", examplesCsv(scored));
-  augment::writeFileAtomically(dir / "evaluation.csv", summaryCsv(summaries));
-  augment::writeFileAtomically(dir / "evaluation.json", summaryJson(summaries, c).dump(2) + "\n");
-
-  const char* which = c.include_rejected ? "all examples" : "accepted examples";
-  std::ostringstream text;
-  text << "Validity and relevance (" << which << "; value [95% interval]):\n"
-       << quality << "\nDiversity (" << which << "):\n"
-       << diversity << "\nworst by re-simulation error (" << (dir / "worst.txt").string() << "):\n";
-  for (const ScoredExample* e : worst) {
-    char line[64];
-    std::snprintf(line, sizeof line, "  %.1f mm  ", 1000 * e->resim.mean);
-    text << line << e->method << "  " << e->run << " --aug " << e->index << "\n";
+  augment::writeFileAtomically(dir / kScoresFileName, scoresJson(scored_runs).dump() + "\n");
+  nlohmann::json all = nlohmann::json::array();
+  for (const fs::path& f : files) all.push_back(f.string());
+  const nlohmann::json settings = {{"files", all},
+                                   {"seed", c.seed},
+                                   {"bootstrap", c.bootstrap},
+                                   {"worst", c.worst},
+                                   {"include_rejected", c.include_rejected}};
+  std::vector<std::string> mine;
+  for (const int position : positions) mine.push_back(files[position].string());
+  std::vector<fs::path> scene_files;
+  if (!runs.empty()) {
+    scene_files.push_back(fs::absolute(runs.front()->resources->scene.file).lexically_normal());
   }
-  text << "wrote " << dir.string() << "\n";
+  writeShardManifest(dir, shardManifest("evaluate", shard, settings, mine, scene_files));
+  std::ostringstream text;
+  text << "evaluate: shard " << shard.index << "/" << shard.count << ": scored " << jobs.size()
+       << " examples of " << runs.size() << " of " << files.size() << " runs -> "
+       << (dir / kScoresFileName).string() << " (combine the shards with augscope merge)\n";
   return text.str();
+}
+
+std::string mergeEvaluation(const std::vector<fs::path>& score_files,
+                            const nlohmann::json& settings, const fs::path& scene_file,
+                            const std::string& out) {
+  // The settings, as `evaluate` had them (merge checked every shard has the same).
+  EvaluateOptions c;
+  c.out = out;
+  const auto get = [&](const char* key) -> const nlohmann::json& {
+    if (!settings.contains(key)) {
+      throw augment::InputError("merge: the evaluate shards' run has no " + std::string(key));
+    }
+    return settings.at(key);
+  };
+  try {
+    c.seed = get("seed").get<std::uint64_t>();
+    c.bootstrap = get("bootstrap").get<int>();
+    c.worst = get("worst").get<int>();
+    c.include_rejected = get("include_rejected").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw augment::InputError(std::string("merge: the evaluate shards' settings: ") + e.what());
+  }
+  std::vector<std::string> files;
+  for (const nlohmann::json& f : get("files"))
+    files.push_back(f.is_string() ? f.get<std::string>() : "");
+
+  // Every run exactly once, at its place in the run list.
+  std::vector<ScoredRun> runs;
+  std::vector<const fs::path*> source_of;
+  for (const fs::path& file : score_files) {
+    for (ScoredRun& run : readScores(file)) {
+      runs.push_back(std::move(run));
+      source_of.push_back(&file);
+    }
+  }
+  std::vector<const ScoredRun*> ordered(files.size(), nullptr);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const ScoredRun& run = runs[i];
+    if (run.position < 0 || static_cast<size_t>(run.position) >= files.size() ||
+        files[run.position] != run.file) {
+      throw augment::InputError(source_of[i]->string() + ": run " + run.file + " at position " +
+                                std::to_string(run.position) + " is not in the shards' run list");
+    }
+    if (ordered[run.position]) {
+      throw augment::InputError(source_of[i]->string() + ": run " + run.file +
+                                " is scored by two shards");
+    }
+    ordered[run.position] = &run;
+  }
+  for (size_t p = 0; p < files.size(); ++p) {
+    if (!ordered[p]) throw augment::InputError("merge: no shard scored run " + files[p]);
+  }
+  const augment::Scene scene = augment::loadScene(scene_file);
+
+  // The unsharded order: each example's original once (from its first run), then every run's
+  // augmentations.
+  std::vector<ScoredExample> scored;
+  std::set<std::string> seen;
+  for (const ScoredRun* run : ordered) {
+    if (run->original && seen.insert(run->original->example).second) {
+      scored.push_back(*run->original);
+    }
+  }
+  for (const ScoredRun* run : ordered)
+    for (const ScoredExample& e : run->augmentations) scored.push_back(e);
+  return writeEvaluation(scored, ordered.front()->bounds, scene, c);
 }
 
 namespace {
@@ -325,6 +285,9 @@ Runner setupEvaluate(CLI::App& sub) {
                "counts accepted ones)");
   sub.add_option("-j", c->threads, "Threads (default 0: all cores)");
   sub.add_option("--cache", c->cache, "SDF cache folder (default: the user cache)");
+  sub.add_option("--shard", c->shard,
+                 "I/N: score only every N-th run starting at the I-th and write DIR/scores.json "
+                 "and DIR/shard.json; `augscope merge` of shards 1..N writes the full evaluation");
   return [c] { return runEvaluate(*c); };
 }
 

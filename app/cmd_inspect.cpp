@@ -153,10 +153,11 @@ int runInspect(const InspectCommand& c) {
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
   const ViewOptions view = viewOptions(c.view, "auto");
   std::vector<std::unique_ptr<RunData>> runs;
+  SceneCache scenes;  // a batch folder's runs share their scene: loaded once
   for (const fs::path& file : runFilesIn(c.view.source.run)) {
     RunSource source = c.view.source;
     source.run = file.string();
-    runs.push_back(std::make_unique<RunData>(loadRunData(source)));
+    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
   }
 
   // Select and sort.

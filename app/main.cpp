@@ -24,7 +24,7 @@ constexpr CommandEntry kCommands[] = {
     {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
      app::setupAugment},
     {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},
-    {"merge", "Merge the outputs of batch --shard I/N into one batch folder", app::setupMerge},
+    {"merge", "Merge the outputs of batch/render/evaluate --shard I/N into one folder", app::setupMerge},
     {"render", "Draw a figure of an augmentation run: step, objectives, progress or sheet",
      app::setupRender},
     {"video", "Make an MP4 of an augmentation's optimization, step by step", app::setupVideo},

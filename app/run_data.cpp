@@ -56,11 +56,26 @@ std::vector<fs::path> runFilesIn(const std::string& given) {
   return runs;
 }
 
+std::shared_ptr<const SceneResources> SceneCache::get(const fs::path& scene_file,
+                                                      const std::string& cache_dir) {
+  std::error_code ec;
+  fs::path key = fs::weakly_canonical(scene_file, ec);
+  if (ec) key = fs::absolute(scene_file).lexically_normal();
+  std::shared_ptr<const SceneResources>& resources = scenes_[{key, cache_dir}];
+  if (!resources) resources = loadSceneResources(scene_file, cache_dir);
+  return resources;
+}
+
 RunData loadRunData(const RunSource& source) {
+  SceneCache scenes;
+  return loadRunData(source, scenes);
+}
+
+RunData loadRunData(const RunSource& source, SceneCache& scenes) {
   RunData d;
   d.file = runFile(source.run);
   d.run = augment::loadAugmentations(d.file);
-  d.resources = loadSceneResources(sceneFile(d, source.scene), source.cache);
+  d.resources = scenes.get(sceneFile(d, source.scene), source.cache);
   const fs::path example_file = sourceFile(d, source.example);
   d.original = loadExampleFor(example_file, *d.resources);
 

@@ -1,10 +1,13 @@
 // RunData: an augmentation run (augmentations.json) together with everything needed to draw any
 // step of it without re-running the method: its scene (meshes, SDF, robot), the original example
 // and the original moved points rebuilt from it (augment/moved_points.h), which the trace's
-// transforms and point contributions refer to. Glue for `render`, `video` and `view`.
+// transforms and point contributions refer to. Glue for `render`, `video`, `view`, `inspect` and
+// `evaluate`. Commands over many runs pass a SceneCache, so a batch folder's scene (meshes, SDF,
+// robot) is loaded once rather than once per run.
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,10 +34,25 @@ struct RunSource {
   std::string cache;    // SDF cache folder; empty: the default
 };
 
+// The scenes loaded so far, keyed by (canonical scene file, SDF cache folder): runs naming one
+// scene through different relative paths share it. A shared scene's `file` is the path it was
+// first loaded by (runs of one batch folder all name it the same way).
+class SceneCache {
+ public:
+  std::shared_ptr<const SceneResources> get(const std::filesystem::path& scene_file,
+                                            const std::string& cache_dir);
+  size_t size() const { return scenes_.size(); }
+
+ private:
+  std::map<std::pair<std::filesystem::path, std::string>, std::shared_ptr<const SceneResources>>
+      scenes_;
+};
+
 // Loads and cross-checks a run: the rebuilt moved points must match the run's layout and centroid
 // (else the example or scene is not the one the run was made from). Throws InputError naming the
-// file and the problem.
+// file and the problem. The second form takes its scene from (and adds it to) `scenes`.
 RunData loadRunData(const RunSource& source);
+RunData loadRunData(const RunSource& source, SceneCache& scenes);
 
 // The augmentation with this index (InputError listing the valid range otherwise).
 const augment::AugmentationResult& augmentationAt(const RunData& data, int index);

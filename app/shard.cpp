@@ -60,6 +60,7 @@ nlohmann::json shardManifest(const Shard& shard, const std::filesystem::path& fo
   for (const std::filesystem::path& s : scene_files) scenes[s.string()] = fileFingerprint(s);
   return {{"format", kShardFormat},
           {"version", 1},
+          {"kind", "batch"},
           {"shard", shard.index},
           {"of", shard.count},
           {"run",
@@ -79,6 +80,20 @@ nlohmann::json shardManifest(const Shard& shard, const std::filesystem::path& fo
                                   {"fingerprint", fileFingerprint(options.valid_model)}}}}},
           {"examples", example_names},
           {"scenes", scenes}};
+}
+
+nlohmann::json shardManifest(const std::string& kind, const Shard& shard, nlohmann::json run,
+                             const std::vector<std::string>& items,
+                             const std::vector<std::filesystem::path>& scene_files) {
+  nlohmann::json scenes = nlohmann::json::object();
+  for (const std::filesystem::path& s : scene_files) scenes[s.string()] = fileFingerprint(s);
+  return {{"format", kShardFormat},     {"version", 1},      {"kind", kind},
+          {"shard", shard.index},       {"of", shard.count}, {"run", std::move(run)},
+          {shardItemsKey(kind), items}, {"scenes", scenes}};
+}
+
+const char* shardItemsKey(const std::string& kind) {
+  return kind == "evaluate" ? "runs" : "examples";
 }
 
 void writeShardManifest(const std::filesystem::path& dir, const nlohmann::json& manifest) {

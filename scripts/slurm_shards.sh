@@ -6,6 +6,10 @@
 #   sbatch --dependency=afterok:<array job id> --wrap \
 #     "build/app/augscope merge out/batch.shards/* --out out/batch"            # after all of them
 #
+# KIND=render or KIND=evaluate shards `augscope render BATCH_DIR` (a gallery) or `augscope evaluate
+# RUN_DIR` the same way instead (INPUT is then the batch folder of runs; merge the same way):
+#   KIND=evaluate sbatch --array=1-4 scripts/slurm_shards.sh out/batch out/eval --include-rejected
+#
 # Every task runs the same command line (same seed and options), so the shards belong together;
 # `augscope merge` checks that (shard.json) and refuses shards of different runs.
 #SBATCH --job-name=augscope-shard
@@ -20,5 +24,13 @@ augscope=${AUGSCOPE:-build/app/augscope}
 count=${SLURM_ARRAY_TASK_COUNT:?run me with sbatch --array=1-N}
 index=${SLURM_ARRAY_TASK_ID:?run me with sbatch --array=1-N}
 # Array ids must run 1..N (sbatch --array=1-N) so that shard I of N is task I.
-"$augscope" batch "$examples" --shard "$index/$count" -j "${SLURM_CPUS_PER_TASK:-0}" \
-  --seed "${SEED:-0}" "$@" --out "$out.shards/$index"
+case "${KIND:-batch}" in
+  batch)
+    "$augscope" batch "$examples" --shard "$index/$count" -j "${SLURM_CPUS_PER_TASK:-0}" \
+      --seed "${SEED:-0}" "$@" --out "$out.shards/$index" ;;
+  render) "$augscope" render "$examples" --shard "$index/$count" "$@" --out "$out.shards/$index" ;;
+  evaluate)
+    "$augscope" evaluate "$examples" --shard "$index/$count" -j "${SLURM_CPUS_PER_TASK:-0}" \
+      --seed "${SEED:-0}" "$@" --out "$out.shards/$index" ;;
+  *) echo "slurm_shards.sh: KIND is '$KIND', expected batch, render or evaluate" >&2; exit 2 ;;
+esac
