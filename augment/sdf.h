@@ -104,6 +104,9 @@ struct SdfSampler {
                                       int* cell = nullptr) const;
   // The general path: any p, including outside the centre box and NaN.
   double valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d* gradient, int* cell) const;
+  // The trilinear interpolant in the cell with lower corner v at fraction t (x, then y, then z),
+  // and when g is given its gradient in voxel units; both paths share it, so the same bits.
+  [[gnu::always_inline]] double trilinear(const float* v, const double t[3], double* g) const;
 
   const float* values;
   double origin[3];
@@ -213,24 +216,30 @@ inline double SdfSampler::value(const Eigen::Vector3d& p, Eigen::Vector3d* gradi
     cell[1] = iy;
     cell[2] = iz;
   }
-  const double tx = ux - ix, ty = uy - iy, tz = uz - iz;
-  const float* v = values + ix + sy * iy + sz * iz;
+  const double t[3] = {ux - ix, uy - iy, uz - iz};
+  double g[3];
+  // "+ 0.0": the general path adds its zero outside term, which turns −0 into +0.
+  const double d =
+      trilinear(values + ix + sy * iy + sz * iz, t, gradient != nullptr ? g : nullptr) + 0.0;
+  if (gradient != nullptr) *gradient = Eigen::Vector3d(g[0] * inv, g[1] * inv, g[2] * inv);
+  return d;
+}
+
+inline double SdfSampler::trilinear(const float* v, const double t[3], double* g) const {
   const double v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[1 + sy];
   const double v001 = v[sz], v101 = v[1 + sz], v011 = v[sy + sz], v111 = v[1 + sy + sz];
+  const double tx = t[0], ty = t[1], tz = t[2];
   const double c00 = v000 + tx * (v100 - v000), c10 = v010 + tx * (v110 - v010);
   const double c01 = v001 + tx * (v101 - v001), c11 = v011 + tx * (v111 - v011);
   const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  // "+ 0.0": the general path adds its zero outside term, which turns −0 into +0.
-  const double d = (c0 + tz * (c1 - c0)) + 0.0;
-  if (gradient != nullptr) {
-    const double gz = c1 - c0;
-    const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
+  if (g != nullptr) {
     const double dx0 = (1 - ty) * (v100 - v000) + ty * (v110 - v010);
     const double dx1 = (1 - ty) * (v101 - v001) + ty * (v111 - v011);
-    const double gx = (1 - tz) * dx0 + tz * dx1;
-    *gradient = Eigen::Vector3d(gx * inv, gy * inv, gz * inv);
+    g[0] = (1 - tz) * dx0 + tz * dx1;
+    g[1] = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
+    g[2] = c1 - c0;
   }
-  return d;
+  return c0 + tz * (c1 - c0);
 }
 
 inline double SdfSampler::valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d* gradient,
@@ -253,29 +262,17 @@ inline double SdfSampler::valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d
     off2 += off[a] * off[a];
   }
   if (cell != nullptr) std::copy(i0, i0 + 3, cell);
-  const int sx = 1;
-  const float* v = values + i0[0] + sy * i0[1] + sz * i0[2];
-  const double v000 = v[0], v100 = v[sx], v010 = v[sy], v110 = v[sx + sy];
-  const double v001 = v[sz], v101 = v[sx + sz], v011 = v[sy + sz], v111 = v[sx + sy + sz];
-  const double tx = t[0], ty = t[1], tz = t[2];
-  // Interpolate along x, then y, then z.
-  const double c00 = v000 + tx * (v100 - v000), c10 = v010 + tx * (v110 - v010);
-  const double c01 = v001 + tx * (v101 - v001), c11 = v011 + tx * (v111 - v011);
-  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  double d = c0 + tz * (c1 - c0);
+  double g[3];
   // 0 inside the centre box (the common case: no square root), NaN for a NaN p.
   const double out = off2 == 0 ? 0.0 : std::sqrt(off2);
-  d += out;
+  const double d =
+      trilinear(values + i0[0] + sy * i0[1] + sz * i0[2], t, gradient != nullptr ? g : nullptr) +
+      out;
   if (gradient != nullptr) {
-    const double gz = c1 - c0;
-    const double gy = (1 - tz) * (c10 - c00) + tz * (c11 - c01);
-    const double dx0 = (1 - ty) * (v100 - v000) + ty * (v110 - v010);
-    const double dx1 = (1 - ty) * (v101 - v001) + ty * (v111 - v011);
-    const double gx = (1 - tz) * dx0 + tz * dx1;
-    Eigen::Vector3d g(inside[0] ? gx * inv : 0.0, inside[1] ? gy * inv : 0.0,
-                      inside[2] ? gz * inv : 0.0);
-    if (out > 0) g += Eigen::Vector3d(off[0], off[1], off[2]) / out;
-    *gradient = g;
+    Eigen::Vector3d grad(inside[0] ? g[0] * inv : 0.0, inside[1] ? g[1] * inv : 0.0,
+                         inside[2] ? g[2] * inv : 0.0);
+    if (out > 0) grad += Eigen::Vector3d(off[0], off[1], off[2]) / out;
+    *gradient = grad;
   }
   return d;
 }

@@ -12,6 +12,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::filesIn;
 using testing_common::runAugscope;
 
 cv::Mat picture() {
@@ -19,13 +20,6 @@ cv::Mat picture() {
   cv::circle(m, cv::Point(60, 60), 35, cv::Scalar(30, 200, 230), cv::FILLED, cv::LINE_AA);
   cv::rectangle(m, cv::Rect(100, 20, 40, 70), cv::Scalar(200, 60, 40), cv::FILLED);
   return m;
-}
-
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 class CompareCli : public ::testing::Test {

@@ -11,11 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "common/expect_refused.h"
 #include "common/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::filesIn;
+using testing_common::lineCount;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
@@ -23,17 +26,6 @@ using testing_common::testCacheDir;
 
 const std::vector<std::string> kOutputs = {"evaluation.json", "evaluation.csv",      "examples.csv",
                                            "worst.txt",       "resim_histogram.png", "map.png"};
-
-int lineCount(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-}
-
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 // Two batches (optimize and the Gaussian baseline) of every bundled recording, 2 augmentations
 // each: 18 runs, each recording in two of them.
@@ -151,14 +143,8 @@ TEST_F(ShardedEvaluateCommand, MergeRefusesShardsOfOtherSettingsAndWritesNothing
       {{good[0]}, "shard(s) 2 of 2 are missing"},
       {{good[0], good[1], good[0]}, "given twice"},
   };
-  for (const Case& c : cases) {
-    const fs::path out = *root_ / "refused";
-    const auto r = merge(c.shards, out);
-    EXPECT_EQ(r.exit_code, 2) << c.message;
-    EXPECT_EQ(lineCount(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << c.message;
-  }
+  for (const Case& c : cases)
+    testing_common::expectMergeRefused(c.shards, c.message, *root_ / "refused");
   // A shard whose scores are damaged: refused before anything is written.
   const fs::path damaged = *root_ / "damaged2";
   fs::create_directories(damaged);
@@ -166,12 +152,8 @@ TEST_F(ShardedEvaluateCommand, MergeRefusesShardsOfOtherSettingsAndWritesNothing
   nlohmann::json scores = nlohmann::json::parse(slurp(fs::path(good[1]) / "scores.json"));
   scores["runs"][0]["position"] = 0;  // shard 2's first run is at position 1
   { std::ofstream(damaged / "scores.json") << scores.dump(); }
-  const fs::path out = *root_ / "refused_damaged";
-  const auto r = merge({good[0], damaged.string()}, out);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(lineCount(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("is not in the shards' run list"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
+  testing_common::expectMergeRefused({good[0], damaged.string()}, "is not in the shards' run list",
+                                     *root_ / "refused_damaged");
 }
 
 TEST(ShardedEvaluateInput, BadShardExitsTwoWithOneLine) {

@@ -15,6 +15,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::lineCount;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
@@ -27,10 +28,6 @@ fs::path engineBay() {
 }
 fs::path example(const std::string& name) {
   return sourceDir() / "assets/examples" / (name + ".json");
-}
-
-int lineCount(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 TEST(LearnValidCommand, SameSeedSameBytesForAnyThreadCount) {

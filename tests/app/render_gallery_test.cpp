@@ -8,26 +8,18 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "common/expect_refused.h"
 #include "common/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::filesIn;
+using testing_common::lineCount;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 using testing_common::testCacheDir;
-
-int lineCount(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-}
-
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 // A traced batch of every bundled recording (2 augmentations each), shared by the tests.
 class GalleryRenderCommand : public ::testing::Test {
@@ -133,17 +125,8 @@ TEST_F(GalleryRenderCommand, MergeRefusesShardsThatDoNotBelongTogether) {
       {{good[1]}, "shard(s) 1 of 2 are missing"},
       {{good[0], good[1], good[1]}, "given twice"},
   };
-  for (const Case& c : cases) {
-    const fs::path out = *root_ / "refused";
-    std::vector<std::string> args{"merge"};
-    args.insert(args.end(), c.shards.begin(), c.shards.end());
-    args.insert(args.end(), {"--out", out.string()});
-    const auto r = runAugscope(args);
-    EXPECT_EQ(r.exit_code, 2) << c.message;
-    EXPECT_EQ(lineCount(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << c.message;
-  }
+  for (const Case& c : cases)
+    testing_common::expectMergeRefused(c.shards, c.message, *root_ / "refused");
 }
 
 TEST_F(GalleryRenderCommand, BadGalleryInputExitsTwoAndWritesNothing) {

@@ -6,18 +6,16 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "common/expect_refused.h"
 #include "common/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::lineCount;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
-
-int lineCount(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-}
 
 // Every file under `dir`, as paths relative to it, sorted.
 std::vector<fs::path> filesUnder(const fs::path& dir) {
@@ -129,17 +127,8 @@ TEST_F(ShardedBatch, MergeRejectsShardsOfDifferentRunsAndWritesNothing) {
       {{good[0], good[0], good[1]}, "given twice"},
       {{good[0], (sourceDir() / "assets").string()}, "has no shard.json"},
   };
-  for (const Case& c : cases) {
-    const fs::path out = *root_ / "rejected";
-    std::vector<std::string> args{"merge"};
-    args.insert(args.end(), c.shards.begin(), c.shards.end());
-    args.insert(args.end(), {"--out", out.string()});
-    const auto r = runAugscope(args);
-    EXPECT_EQ(r.exit_code, 2) << c.message;
-    EXPECT_EQ(lineCount(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << c.message;
-  }
+  for (const Case& c : cases)
+    testing_common::expectMergeRefused(c.shards, c.message, *root_ / "rejected");
 }
 
 TEST(BatchShardOption, BadValuesExitTwoWithOneLine) {

@@ -15,6 +15,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::lineCount;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
@@ -28,10 +29,6 @@ nlohmann::json withoutTiming(const fs::path& file) {
   nlohmann::json j = nlohmann::json::parse(slurp(file));
   j.erase("timing");
   return j;
-}
-
-int lineCount(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 TEST(AugmentCommand, WritesAugmentationsRecordingsAndTrace) {

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +89,20 @@ inline std::string testCacheDir() {
   return AUGSCOPE_TEST_CACHE_PATH;
 }
 #endif
+
+// Lines in a command's output (the one-line error rule).
+inline int lineCount(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+// The names in a folder (not recursive), sorted.
+inline std::vector<std::string> filesIn(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 // A fresh empty folder under the temp dir, removed by the caller.
 inline std::filesystem::path freshDir(const std::string& name) {
