@@ -110,9 +110,7 @@ int runBatch(const BatchCommand& c) {
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  auto elapsed = [&] { return secondsSince(start); };
   std::vector<int> done_per_job(jobs.size(), 0);
   std::exception_ptr failure;  // the first error of any worker (e.g. a full disk), rethrown below
   auto worker = [&] {

@@ -14,6 +14,7 @@
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "commands.h"
+#include "progress.h"
 
 namespace app {
 namespace {
@@ -24,10 +25,6 @@ struct InfoOptions {
   std::string cache;
   bool no_sdf = false;
 };
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string vec(const Eigen::Vector3d& v) {
   char buf[96];

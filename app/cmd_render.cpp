@@ -24,6 +24,7 @@
 #include "augment/input_error.h"
 #include "commands.h"
 #include "figures.h"
+#include "progress.h"
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
@@ -98,10 +99,6 @@ Figure drawFigure(const RunFigure& f, render::Renderer& renderer, unsigned parts
   renderer.settings().background = f.data->resources->scene.colors.background;
   FrameScene frame_scene(*f.data);
   return renderFigure(*f.data, frame_scene, renderer, f.request, parts);
-}
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // The options that change a gallery's pixels (a shard manifest's "run"; merge requires them equal).

@@ -1,11 +1,18 @@
 // The progress bar of the long commands (batch, learn-valid) on stderr: "[####....] 12/225 <unit>,
-// 3.4 s", redrawn in place; the caller serializes calls and throttles them (e.g. every 1%).
+// 3.4 s", redrawn in place; the caller serializes calls and throttles them (e.g. every 1%). Also
+// the elapsed-time helper the commands' reports use.
 #pragma once
 
+#include <chrono>
 #include <cstdio>
 #include <string>
 
 namespace app {
+
+// Seconds of wall time since `start` (steady clock).
+inline double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 inline void drawProgress(const char* unit, int done, int total, double seconds) {
   constexpr int kWidth = 40;

@@ -56,30 +56,21 @@ nlohmann::json shardManifest(const Shard& shard, const std::filesystem::path& fo
                              const std::vector<std::filesystem::path>& scene_files) {
   nlohmann::json files = nlohmann::json::array();
   for (const std::filesystem::path& f : all_files) files.push_back(f.filename().string());
-  nlohmann::json scenes = nlohmann::json::object();
-  for (const std::filesystem::path& s : scene_files) scenes[s.string()] = fileFingerprint(s);
-  return {{"format", kShardFormat},
-          {"version", 1},
-          {"kind", "batch"},
-          {"shard", shard.index},
-          {"of", shard.count},
-          {"run",
-           {{"folder", folder.string()},
-            {"files", files},
-            {"seed", options.seed},
-            {"method", options.method},
-            {"count", options.count},
-            {"attempts", options.attempts},
-            {"trace", !options.no_trace},
-            {"scene_override", options.scene},
-            // The learned validity model changes every result: shards must agree on its bytes.
-            {"valid_model",
-             options.valid_model.empty()
-                 ? nlohmann::json(nullptr)
-                 : nlohmann::json{{"file", options.valid_model},
-                                  {"fingerprint", fileFingerprint(options.valid_model)}}}}},
-          {"examples", example_names},
-          {"scenes", scenes}};
+  nlohmann::json run = {
+      {"folder", folder.string()},
+      {"files", files},
+      {"seed", options.seed},
+      {"method", options.method},
+      {"count", options.count},
+      {"attempts", options.attempts},
+      {"trace", !options.no_trace},
+      {"scene_override", options.scene},
+      // The learned validity model changes every result: shards must agree on its bytes.
+      {"valid_model", options.valid_model.empty()
+                          ? nlohmann::json(nullptr)
+                          : nlohmann::json{{"file", options.valid_model},
+                                           {"fingerprint", fileFingerprint(options.valid_model)}}}};
+  return shardManifest("batch", shard, std::move(run), example_names, scene_files);
 }
 
 nlohmann::json shardManifest(const std::string& kind, const Shard& shard, nlohmann::json run,
