@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "augment/example.h"
+#include "augment/sdf_batch.h"
 #include "augment/se3.h"
 
 namespace augment {
@@ -65,6 +66,9 @@ struct SdfQueryMemo {
   std::vector<Eigen::Vector3d> at;  // where each point was last queried
   std::vector<double> radius2;      // squared distance from `at` within which its outcome cannot
                                     // change (OccupancyObjective); ≤ 0: query it
+  std::vector<int> pending;         // this evaluation's points to query: positions in `at`
+  std::vector<int> pending_points;  // and their indices in TransformedPoints::points
+  SdfSamples samples;               // their SDF samples
 };
 
 // The moved points under a transform X, plus the current centroid c' = c + t that gradients refer

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "augment/robot.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
+#include "augment/sdf_batch.h"
 #include "augment/seeds.h"
 #include "augment/solver.h"
 
@@ -128,5 +130,34 @@ void BM_AugmentSdfQuery(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
 }
 BENCHMARK(BM_AugmentSdfQuery);
+
+// The same points through sampleSdf, 256 per call (about one evaluation's pending rope points):
+// arg 0 the scalar path, 1 the AVX2 path. Items are points.
+void BM_AugmentSdfBatch(benchmark::State& state) {
+  Bundled* b = bundled();
+  augment::Rng rng(1);
+  std::vector<Eigen::Vector3d> points(4096);
+  for (auto& p : points) {
+    p = Eigen::Vector3d(rng.uniform(-0.5, 0.5), rng.uniform(0.2, 1.2), rng.uniform(0.0, 0.6));
+  }
+  std::vector<int> index(points.size());
+  std::iota(index.begin(), index.end(), 0);
+  const augment::SdfSampler sampler(b->sdf);
+  augment::SdfSamples samples;
+  const size_t batch = 256;
+  size_t i = 0;
+  for (auto _ : state) {
+    const int* at = index.data() + (i++ * batch) % points.size();
+    if (state.range(0) == 0) {
+      augment::sampleSdfScalar(sampler, points.data(), at, batch, &samples);
+    } else if (!augment::sampleSdfAvx2(sampler, points.data(), at, batch, &samples)) {
+      state.SkipWithError("this CPU has no AVX2");
+      return;
+    }
+    benchmark::DoNotOptimize(samples.value.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * batch));
+}
+BENCHMARK(BM_AugmentSdfBatch)->ArgName("avx2")->Arg(0)->Arg(1);
 
 }  // namespace

@@ -44,15 +44,30 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
   const double slack = 1e-9;
   const SdfSampler sampler(*sdf);
-  Eigen::Vector3d grad_sdf;
-  for (size_t k = 0; k < dense.size(); ++k) {
-    const int i = dense[k];
+  // Pass 1: the points the memo cannot skip, in order (no branch on the outcome).
+  const size_t n = dense.size();
+  memo.pending.resize(n);
+  memo.pending_points.resize(n);
+  size_t m = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d& p = q.points[dense[k]];
+    const bool skip = (memo.radius2[k] > 0) & ((p - memo.at[k]).squaredNorm() < memo.radius2[k]);
+    memo.pending[m] = static_cast<int>(k);
+    memo.pending_points[m] = dense[k];
+    m += !skip;
+  }
+  // Pass 2: their SDF values, gradients and cells, four at a time where the CPU allows.
+  const SdfSamples& samples = memo.samples;
+  sampleSdf(sampler, q.points.data(), memo.pending_points.data(), m, &memo.samples);
+  // Pass 3: costs and gradients in point order, so the sums are the same as one point at a time.
+  for (size_t s = 0; s < m; ++s) {
+    const size_t k = memo.pending[s];
+    const int i = memo.pending_points[s];
     const Eigen::Vector3d& p = q.points[i];
-    if (memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k]) {
-      continue;  // contributed nothing there and cannot have changed since
-    }
+    const double d = samples.value[s];
+    const Eigen::Vector3d grad_sdf = samples.gradient(s);
     int cell[3];
-    const double d = sampler.value(p, &grad_sdf, cell);
+    samples.cell(s, cell);
     const double d0 = original_sdf[k];
     const bool was = d0 < threshold, is = d < threshold;
     const bool guarded = d0 >= -tolerance;  // the penetration guard applies to this point

@@ -15,7 +15,9 @@
 // value s_k is skipped while |q − q_k| < r_k, the radius within which the SDF changes by less
 // than its margin min(|s_k − θ|, s_k + tol) (lipschitzRadius: the margin over a Lipschitz bound of
 // the interpolated SDF around q_k, sdf.h), because then neither its class nor its guard can have
-// changed. Memo in TransformedPoints::memo; results are identical without it.
+// changed. Memo in TransformedPoints::memo; results are identical without it. The points left
+// are sampled four at a time (sampleSdf, sdf_batch.h: the same bits as one at a time), then their
+// costs and gradients are summed in point order.
 #pragma once
 
 #include <memory>
