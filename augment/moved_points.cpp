@@ -2,6 +2,10 @@
 
 #include "augment/input_error.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace augment {
 
 MovedPointRef MovedPointLayout::ref(int index) const {
@@ -57,29 +61,97 @@ MovedPoints collectMovedPoints(const Example& example, int points_per_segment) {
   return m;
 }
 
+namespace {
+
+// Rotation rows and offset of q = R p + offset, in locals.
+struct PointTransform {
+  double r[3][3];
+  double o[3];
+};
+
+// R p + offset written out (Eigen's expression reloads R per point through the aliasing it cannot
+// rule out). The sums are in Eigen's order, so the same bits as R * p + offset: rows 0 and 1 as
+// one packet, (a0 + a1) + a2; row 2 by its scalar reduction, a0 + (a1 + a2).
+void transformScalar(const PointTransform& T, const Eigen::Vector3d* in, Eigen::Vector3d* out,
+                     size_t begin, size_t end) {
+  for (size_t i = begin; i < end; ++i) {
+    const double px = in[i].x(), py = in[i].y(), pz = in[i].z();
+    out[i] = Eigen::Vector3d(T.r[0][0] * px + T.r[0][1] * py + T.r[0][2] * pz + T.o[0],
+                             T.r[1][0] * px + T.r[1][1] * py + T.r[1][2] * pz + T.o[1],
+                             T.r[2][0] * px + (T.r[2][1] * py + T.r[2][2] * pz) + T.o[2]);
+  }
+}
+
+#if defined(__x86_64__)
+// The same arithmetic, four points per step. Three loads hold four x, y, z triples
+// ([x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]); blends and permutes regroup them per axis, and
+// the inverse (the permutes are their own inverses) writes them back.
+[[gnu::target("avx2")]] size_t transformAvx2(const PointTransform& T, const Eigen::Vector3d* in,
+                                             Eigen::Vector3d* out, size_t n) {
+  const __m256d r00 = _mm256_set1_pd(T.r[0][0]), r01 = _mm256_set1_pd(T.r[0][1]),
+                r02 = _mm256_set1_pd(T.r[0][2]);
+  const __m256d r10 = _mm256_set1_pd(T.r[1][0]), r11 = _mm256_set1_pd(T.r[1][1]),
+                r12 = _mm256_set1_pd(T.r[1][2]);
+  const __m256d r20 = _mm256_set1_pd(T.r[2][0]), r21 = _mm256_set1_pd(T.r[2][1]),
+                r22 = _mm256_set1_pd(T.r[2][2]);
+  const __m256d o0 = _mm256_set1_pd(T.o[0]), o1 = _mm256_set1_pd(T.o[1]),
+                o2 = _mm256_set1_pd(T.o[2]);
+  const double* src = in[0].data();
+  double* dst = out[0].data();
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d a = _mm256_loadu_pd(src + 3 * i), b = _mm256_loadu_pd(src + 3 * i + 4),
+                  c = _mm256_loadu_pd(src + 3 * i + 8);
+    const __m256d x = _mm256_permute4x64_pd(
+        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010), 0b01101100);
+    const __m256d y = _mm256_permute4x64_pd(
+        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100), 0b10110001);
+    const __m256d z = _mm256_permute4x64_pd(
+        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001), 0b11000110);
+    const __m256d qx =
+        _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r00, x), _mm256_mul_pd(r01, y)),
+                                    _mm256_mul_pd(r02, z)),
+                      o0);
+    const __m256d qy =
+        _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r10, x), _mm256_mul_pd(r11, y)),
+                                    _mm256_mul_pd(r12, z)),
+                      o1);
+    const __m256d qz =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r20, x),
+                                    _mm256_add_pd(_mm256_mul_pd(r21, y), _mm256_mul_pd(r22, z))),
+                      o2);
+    // [x0 x3 x2 x1], [y1 y0 y3 y2], [z2 z1 z0 z3]
+    const __m256d xp = _mm256_permute4x64_pd(qx, 0b01101100);
+    const __m256d yp = _mm256_permute4x64_pd(qy, 0b10110001);
+    const __m256d zp = _mm256_permute4x64_pd(qz, 0b11000110);
+    _mm256_storeu_pd(dst + 3 * i, _mm256_blend_pd(_mm256_blend_pd(xp, yp, 0b0010), zp, 0b0100));
+    _mm256_storeu_pd(dst + 3 * i + 4, _mm256_blend_pd(_mm256_blend_pd(yp, zp, 0b0010), xp, 0b0100));
+    _mm256_storeu_pd(dst + 3 * i + 8, _mm256_blend_pd(_mm256_blend_pd(zp, xp, 0b0010), yp, 0b0100));
+  }
+  return i;
+}
+#endif
+
+}  // namespace
+
 void TransformedPoints::set(const MovedPoints& m, const RigidTransform& x) {
   moved = &m;
   X = x;
   centroid = m.centroid + x.t;
   points.resize(m.points.size());
   const Eigen::Vector3d offset = m.centroid + x.t - x.R * m.centroid;
-  // R p + offset written out with R in locals (Eigen's expression reloads R per point through the
-  // aliasing it cannot rule out). The sums are in Eigen's order, so the same bits as R * p +
-  // offset: rows 0 and 1 as one packet, (a0 + a1) + a2; row 2 by its scalar reduction, a0 + (a1 +
-  // a2).
-  const Eigen::Matrix3d& R = x.R;
-  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
-  const double r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-  const double o0 = offset.x(), o1 = offset.y(), o2 = offset.z();
-  const Eigen::Vector3d* in = m.points.data();
-  Eigen::Vector3d* out = points.data();
-  for (size_t i = 0, n = m.points.size(); i < n; ++i) {
-    const double px = in[i].x(), py = in[i].y(), pz = in[i].z();
-    out[i] =
-        Eigen::Vector3d(r00 * px + r01 * py + r02 * pz + o0, r10 * px + r11 * py + r12 * pz + o1,
-                        r20 * px + (r21 * py + r22 * pz) + o2);
+  PointTransform T;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.r[r][c] = x.R(r, c);
+    T.o[r] = offset[r];
   }
+  const size_t n = m.points.size();
+  size_t done = 0;
+#if defined(__x86_64__)
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  if (has_avx2) done = transformAvx2(T, m.points.data(), points.data(), n);
+#endif
+  transformScalar(T, m.points.data(), points.data(), done, n);
 }
 
 Example transformExample(const Example& example, const RigidTransform& X,

@@ -50,8 +50,9 @@ struct MovedPoints {
   MovedPointLayout layout;
   std::vector<Eigen::Vector3d> points;  // original positions, world frame, in layout order
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::vector<int> rope;   // the recorded rope points of all states (bbox)
-  std::vector<int> dense;  // every rope point incl. densified ones (occupancy, delta-min-distance)
+  std::vector<int> rope;  // the recorded rope points of all states (bbox)
+  // Every rope point incl. densified ones (occupancy, delta-min-distance): 0 .. denseCount − 1.
+  std::vector<int> dense;
   std::vector<int> grippers;  // both grippers of all states
 };
 
@@ -67,7 +68,7 @@ struct SdfQueryMemo {
   std::vector<double> radius2;      // squared distance from `at` within which its outcome cannot
                                     // change (OccupancyObjective); ≤ 0: query it
   std::vector<int> pending;         // this evaluation's points to query: positions in `at`
-  std::vector<int> pending_points;  // and their indices in TransformedPoints::points
+  std::vector<int> pending_points;  // their indices in TransformedPoints::points, when not the same
   SdfSamples samples;               // their SDF samples
 };
 
@@ -82,7 +83,9 @@ struct TransformedPoints {
 
   TransformedPoints() = default;
   TransformedPoints(const MovedPoints& m, const RigidTransform& x) { set(m, x); }
-  void set(const MovedPoints& m, const RigidTransform& x);  // reuses the storage
+  // Reuses the storage. q_i = R p_i + (c + t − R c), with Eigen's sums (the same bits as that
+  // expression in Eigen), four points per step where the CPU has AVX2.
+  void set(const MovedPoints& m, const RigidTransform& x);
 };
 
 // Adds a point gradient g_q of point i to the 6-D gradient in the left-perturbation frame:

@@ -113,14 +113,20 @@ void BM_AugmentGaussian(benchmark::State& state) {
 }
 BENCHMARK(BM_AugmentGaussian)->Unit(benchmark::kMicrosecond);
 
-// One SDF query with gradient at points spread over the bay (the solver's hot path).
-void BM_AugmentSdfQuery(benchmark::State& state) {
-  Bundled* b = bundled();
+// 4096 points spread uniformly over the bay, the same for every run.
+std::vector<Eigen::Vector3d> pointsOverTheBay() {
   augment::Rng rng(1);
   std::vector<Eigen::Vector3d> points(4096);
   for (auto& p : points) {
     p = Eigen::Vector3d(rng.uniform(-0.5, 0.5), rng.uniform(0.2, 1.2), rng.uniform(0.0, 0.6));
   }
+  return points;
+}
+
+// One SDF query with gradient at points spread over the bay (the solver's hot path).
+void BM_AugmentSdfQuery(benchmark::State& state) {
+  Bundled* b = bundled();
+  const std::vector<Eigen::Vector3d> points = pointsOverTheBay();
   size_t i = 0;
   Eigen::Vector3d g;
   for (auto _ : state) {
@@ -135,11 +141,7 @@ BENCHMARK(BM_AugmentSdfQuery);
 // arg 0 the scalar path, 1 the AVX2 path. Items are points.
 void BM_AugmentSdfBatch(benchmark::State& state) {
   Bundled* b = bundled();
-  augment::Rng rng(1);
-  std::vector<Eigen::Vector3d> points(4096);
-  for (auto& p : points) {
-    p = Eigen::Vector3d(rng.uniform(-0.5, 0.5), rng.uniform(0.2, 1.2), rng.uniform(0.0, 0.6));
-  }
+  const std::vector<Eigen::Vector3d> points = pointsOverTheBay();
   std::vector<int> index(points.size());
   std::iota(index.begin(), index.end(), 0);
   const augment::SdfSampler sampler(b->sdf);

@@ -1,10 +1,87 @@
 #include "augment/objectives/occupancy.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace augment {
+
+namespace {
+
+// The memo's test: the point has not moved farther from where it was last queried than the radius
+// within which its outcome cannot change. It only decides what to skip, never a result.
+bool canSkip(const Eigen::Vector3d& p, const SdfQueryMemo& memo, size_t k) {
+  return memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k];
+}
+
+size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& memo) {
+  size_t m = 0;
+  for (size_t k = 0; k < n; ++k) {
+    memo.pending[m] = static_cast<int>(k);
+    m += !canSkip(points[k], memo, k);
+  }
+  return m;
+}
+
+#if defined(__x86_64__)
+// Four points per step: points and memo.at are both arrays of x, y, z triples, so three loads of
+// each hold four points in the same layout; the squared components are regrouped per axis with
+// blends and permutes. (A sum in another order than squaredNorm's can only move a skip decision
+// by rounding, which changes no result.)
+[[gnu::target("avx2")]] size_t listPendingAvx2(const Eigen::Vector3d* points, size_t n,
+                                               SdfQueryMemo& memo) {
+  const double* p = points[0].data();
+  const double* at = memo.at[0].data();
+  const double* r2 = memo.radius2.data();
+  int* pending = memo.pending.data();
+  size_t m = 0, k = 0;
+  for (; k + 4 <= n; k += 4) {
+    __m256d s[3];
+    for (int j = 0; j < 3; ++j) {
+      const __m256d d =
+          _mm256_sub_pd(_mm256_loadu_pd(p + 3 * k + 4 * j), _mm256_loadu_pd(at + 3 * k + 4 * j));
+      s[j] = _mm256_mul_pd(d, d);
+    }
+    // s = [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]
+    const __m256d x = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b0100), s[2], 0b0010);
+    const __m256d y = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b1001), s[2], 0b0100);
+    const __m256d z = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b0010), s[2], 0b1001);
+    // x = [x0 x3 x2 x1], y = [y1 y0 y3 y2], z = [z2 z1 z0 z3]
+    const __m256d norm2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_permute4x64_pd(x, 0b01101100), _mm256_permute4x64_pd(y, 0b10110001)),
+        _mm256_permute4x64_pd(z, 0b11000110));
+    const __m256d r = _mm256_loadu_pd(r2 + k);
+    const __m256d skip = _mm256_and_pd(_mm256_cmp_pd(r, _mm256_setzero_pd(), _CMP_GT_OQ),
+                                       _mm256_cmp_pd(norm2, r, _CMP_LT_OQ));
+    const int lanes = _mm256_movemask_pd(skip);
+    for (int lane = 0; lane < 4; ++lane) {
+      pending[m] = static_cast<int>(k) + lane;
+      m += !(lanes >> lane & 1);
+    }
+  }
+  for (; k < n; ++k) {
+    pending[m] = static_cast<int>(k);
+    m += !canSkip(points[k], memo, k);
+  }
+  return m;
+}
+#endif
+
+// The positions k < n of points[k] that the memo cannot skip, in order, into memo.pending (room for
+// n). Returns how many.
+size_t listPending(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& memo) {
+#if defined(__x86_64__)
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  if (has_avx2) return listPendingAvx2(points, n, memo);
+#endif
+  return listPendingScalar(points, n, memo);
+}
+
+}  // namespace
 
 double interpolantLipschitzBound(const SignedDistanceField& sdf) {
   double L2 = 0;
@@ -44,25 +121,31 @@ void OccupancyObjective::evaluate(const TransformedPoints& q, double* cost, Vect
   // 1e-9: rounding of the distance and of the interpolant, far below any margin that matters.
   const double slack = 1e-9;
   const SdfSampler sampler(*sdf);
-  // Pass 1: the points the memo cannot skip, in order (no branch on the outcome).
+  // Pass 1: the points the memo cannot skip, in order: positions k in memo.pending, their points
+  // in point_index.
   const size_t n = dense.size();
   memo.pending.resize(n);
-  memo.pending_points.resize(n);
   size_t m = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d& p = q.points[dense[k]];
-    const bool skip = (memo.radius2[k] > 0) & ((p - memo.at[k]).squaredNorm() < memo.radius2[k]);
-    memo.pending[m] = static_cast<int>(k);
-    memo.pending_points[m] = dense[k];
-    m += !skip;
+  const int* point_index = memo.pending.data();
+  if (n > 0 && dense.front() == 0 && dense.back() == static_cast<int>(n) - 1) {
+    m = listPending(q.points.data(), n, memo);  // dense is 0..n−1, the layout's first block
+  } else {
+    memo.pending_points.resize(n);
+    for (size_t k = 0; k < n; ++k) {
+      const bool skip = canSkip(q.points[dense[k]], memo, k);
+      memo.pending[m] = static_cast<int>(k);
+      memo.pending_points[m] = dense[k];
+      m += !skip;
+    }
+    point_index = memo.pending_points.data();
   }
   // Pass 2: their SDF values, gradients and cells, four at a time where the CPU allows.
   const SdfSamples& samples = memo.samples;
-  sampleSdf(sampler, q.points.data(), memo.pending_points.data(), m, &memo.samples);
+  sampleSdf(sampler, q.points.data(), point_index, m, &memo.samples);
   // Pass 3: costs and gradients in point order, so the sums are the same as one point at a time.
   for (size_t s = 0; s < m; ++s) {
     const size_t k = memo.pending[s];
-    const int i = memo.pending_points[s];
+    const int i = point_index[s];
     const Eigen::Vector3d& p = q.points[i];
     const double d = samples.value[s];
     const Eigen::Vector3d grad_sdf = samples.gradient(s);
