@@ -106,9 +106,6 @@ nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::pat
   nlohmann::json files = nlohmann::json::array();
   for (const fs::path& f : runs) files.push_back(f.filename().string());
   const ViewCli& v = c.view;
-  const auto optional = [](const std::optional<double>& x) {
-    return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
-  };
   return {{"folder", v.source.run},
           {"files", files},
           {"scene_override", v.source.scene},
@@ -118,26 +115,7 @@ nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::pat
           {"step", c.step},
           {"steps", c.steps},
           {"max", c.max},
-          {"view",
-           {{"camera", v.camera},
-            {"azimuth", optional(v.azimuth_deg)},
-            {"elevation", optional(v.elevation_deg)},
-            {"distance", optional(v.distance)},
-            {"size", v.size},
-            {"scale", v.scale},
-            {"transparent", v.transparent},
-            {"samples", v.samples},
-            {"objectives", v.objectives},
-            {"sdf_slice", v.sdf_slice},
-            {"sdf_range", v.sdf_range},
-            {"no_rope", v.no_rope},
-            {"no_robot", v.no_robot},
-            {"no_original", v.no_original},
-            {"no_target", v.no_target},
-            {"no_workspace", v.no_workspace},
-            {"arrows_depth_tested", v.arrows_depth_tested},
-            {"robot_state", v.robot_state},
-            {"arrow_length", v.arrow_length}}}};
+          {"view", viewSettingsJson(v)}};
 }
 
 int renderGallery(const RenderCommand& c, Layout layout, const ViewOptions& view,

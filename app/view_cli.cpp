@@ -43,6 +43,31 @@ void addViewOptions(CLI::App& sub, ViewCli& o) {
                  "Length of the longest arrow, metres (default 0.12)");
 }
 
+nlohmann::json viewSettingsJson(const ViewCli& o) {
+  const auto optional = [](const std::optional<double>& x) {
+    return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
+  };
+  return {{"camera", o.camera},
+          {"azimuth", optional(o.azimuth_deg)},
+          {"elevation", optional(o.elevation_deg)},
+          {"distance", optional(o.distance)},
+          {"size", o.size},
+          {"scale", o.scale},
+          {"transparent", o.transparent},
+          {"samples", o.samples},
+          {"objectives", o.objectives},
+          {"sdf_slice", o.sdf_slice},
+          {"sdf_range", o.sdf_range},
+          {"no_rope", o.no_rope},
+          {"no_robot", o.no_robot},
+          {"no_original", o.no_original},
+          {"no_target", o.no_target},
+          {"no_workspace", o.no_workspace},
+          {"arrows_depth_tested", o.arrows_depth_tested},
+          {"robot_state", o.robot_state},
+          {"arrow_length", o.arrow_length}};
+}
+
 std::vector<ArrowGroup> parseGroups(const std::string& list) {
   std::vector<ArrowGroup> groups;
   if (list == "none") return groups;

@@ -3,6 +3,7 @@
 // other functions validate and convert (InputError for bad values).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,12 @@ struct ViewCli {
 };
 
 void addViewOptions(CLI::App& sub, ViewCli& o);
+
+// Every option of addViewOptions that changes what is drawn, by name (the run source's options are
+// left to the caller: --scene and --example may, --cache does not). Shard manifests record it, so
+// shards drawn with different views are not merged. Kept next to addViewOptions so that a new
+// option lands in both (tests/app/view_settings_test.cpp fails for an option missing here).
+nlohmann::json viewSettingsJson(const ViewCli& o);
 
 // The arrow groups named by a comma list ("all": every objective, robot and total).
 std::vector<ArrowGroup> parseGroups(const std::string& list);

@@ -15,6 +15,9 @@ foreach(folder ${test_folders})
     target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${folder}_tests PRIVATE augment render GTest::gtest_main GTest::gmock augscope_warnings)
     add_dependencies(${folder}_tests augscope)
+    if(folder STREQUAL "app")
+      target_link_libraries(app_tests PRIVATE augscope_app)  # unit tests of the command line glue
+    endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
     target_compile_definitions(${folder}_tests PRIVATE
       AUGSCOPE_BINARY_PATH="$<TARGET_FILE:augscope>" AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
