@@ -2,9 +2,7 @@
 
 #include "augment/input_error.h"
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
+#include "augment/simd_points.h"
 
 namespace augment {
 
@@ -83,9 +81,7 @@ void transformScalar(const PointTransform& T, const Eigen::Vector3d* in, Eigen::
 }
 
 #if defined(__x86_64__)
-// The same arithmetic, four points per step. Three loads hold four x, y, z triples
-// ([x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]); blends and permutes regroup them per axis, and
-// the inverse (the permutes are their own inverses) writes them back.
+// The same arithmetic, four points per step, regrouped per axis (simd_points.h).
 [[gnu::target("avx2")]] size_t transformAvx2(const PointTransform& T, const Eigen::Vector3d* in,
                                              Eigen::Vector3d* out, size_t n) {
   const __m256d r00 = _mm256_set1_pd(T.r[0][0]), r01 = _mm256_set1_pd(T.r[0][1]),
@@ -102,12 +98,8 @@ void transformScalar(const PointTransform& T, const Eigen::Vector3d* in, Eigen::
   for (; i + 4 <= n; i += 4) {
     const __m256d a = _mm256_loadu_pd(src + 3 * i), b = _mm256_loadu_pd(src + 3 * i + 4),
                   c = _mm256_loadu_pd(src + 3 * i + 8);
-    const __m256d x = _mm256_permute4x64_pd(
-        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010), 0b01101100);
-    const __m256d y = _mm256_permute4x64_pd(
-        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100), 0b10110001);
-    const __m256d z = _mm256_permute4x64_pd(
-        _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001), 0b11000110);
+    const FourPoints p = toLanes(a, b, c);
+    const __m256d x = p.x, y = p.y, z = p.z;
     const __m256d qx =
         _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r00, x), _mm256_mul_pd(r01, y)),
                                     _mm256_mul_pd(r02, z)),
@@ -120,13 +112,7 @@ void transformScalar(const PointTransform& T, const Eigen::Vector3d* in, Eigen::
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r20, x),
                                     _mm256_add_pd(_mm256_mul_pd(r21, y), _mm256_mul_pd(r22, z))),
                       o2);
-    // [x0 x3 x2 x1], [y1 y0 y3 y2], [z2 z1 z0 z3]
-    const __m256d xp = _mm256_permute4x64_pd(qx, 0b01101100);
-    const __m256d yp = _mm256_permute4x64_pd(qy, 0b10110001);
-    const __m256d zp = _mm256_permute4x64_pd(qz, 0b11000110);
-    _mm256_storeu_pd(dst + 3 * i, _mm256_blend_pd(_mm256_blend_pd(xp, yp, 0b0010), zp, 0b0100));
-    _mm256_storeu_pd(dst + 3 * i + 4, _mm256_blend_pd(_mm256_blend_pd(yp, zp, 0b0010), xp, 0b0100));
-    _mm256_storeu_pd(dst + 3 * i + 8, _mm256_blend_pd(_mm256_blend_pd(zp, xp, 0b0010), yp, 0b0100));
+    fromLanes({qx, qy, qz}, dst + 3 * i);
   }
   return i;
 }
@@ -148,8 +134,7 @@ void TransformedPoints::set(const MovedPoints& m, const RigidTransform& x) {
   const size_t n = m.points.size();
   size_t done = 0;
 #if defined(__x86_64__)
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  if (has_avx2) done = transformAvx2(T, m.points.data(), points.data(), n);
+  if (cpuHasAvx2()) done = transformAvx2(T, m.points.data(), points.data(), n);
 #endif
   transformScalar(T, m.points.data(), points.data(), done, n);
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "augment/sdf.h"
+#include "augment/simd_points.h"
 
 namespace augment {
 
@@ -213,8 +214,7 @@ void sampleSdfScalar(const SdfSampler& sampler, const Eigen::Vector3d* points, c
 bool sampleSdfAvx2(const SdfSampler& sampler, const Eigen::Vector3d* points, const int* index,
                    size_t n, SdfSamples* out) {
 #if defined(__x86_64__)
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  if (!has_avx2) return false;
+  if (!cpuHasAvx2()) return false;
   out->resize(n);
   sampleFourAtATime(sampler, points, index, n, *out);
   return true;

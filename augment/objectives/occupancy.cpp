@@ -1,12 +1,10 @@
 #include "augment/objectives/occupancy.h"
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "augment/simd_points.h"
 
 namespace augment {
 
@@ -18,9 +16,10 @@ bool canSkip(const Eigen::Vector3d& p, const SdfQueryMemo& memo, size_t k) {
   return memo.radius2[k] > 0 && (p - memo.at[k]).squaredNorm() < memo.radius2[k];
 }
 
-size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& memo) {
-  size_t m = 0;
-  for (size_t k = 0; k < n; ++k) {
+// From position k on, with m points listed so far.
+size_t listPendingScalar(const Eigen::Vector3d* points, size_t k, size_t n, SdfQueryMemo& memo,
+                         size_t m) {
+  for (; k < n; ++k) {
     memo.pending[m] = static_cast<int>(k);
     m += !canSkip(points[k], memo, k);
   }
@@ -29,9 +28,9 @@ size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& 
 
 #if defined(__x86_64__)
 // Four points per step: points and memo.at are both arrays of x, y, z triples, so three loads of
-// each hold four points in the same layout; the squared components are regrouped per axis with
-// blends and permutes. (A sum in another order than squaredNorm's can only move a skip decision
-// by rounding, which changes no result.)
+// each hold four points in the same layout; the squared components are regrouped per axis
+// (toLanes, simd_points.h). (A sum in another order than squaredNorm's can only move a skip
+// decision by rounding, which changes no result.)
 [[gnu::target("avx2")]] size_t listPendingAvx2(const Eigen::Vector3d* points, size_t n,
                                                SdfQueryMemo& memo) {
   const double* p = points[0].data();
@@ -46,14 +45,8 @@ size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& 
           _mm256_sub_pd(_mm256_loadu_pd(p + 3 * k + 4 * j), _mm256_loadu_pd(at + 3 * k + 4 * j));
       s[j] = _mm256_mul_pd(d, d);
     }
-    // s = [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]
-    const __m256d x = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b0100), s[2], 0b0010);
-    const __m256d y = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b1001), s[2], 0b0100);
-    const __m256d z = _mm256_blend_pd(_mm256_blend_pd(s[0], s[1], 0b0010), s[2], 0b1001);
-    // x = [x0 x3 x2 x1], y = [y1 y0 y3 y2], z = [z2 z1 z0 z3]
-    const __m256d norm2 = _mm256_add_pd(
-        _mm256_add_pd(_mm256_permute4x64_pd(x, 0b01101100), _mm256_permute4x64_pd(y, 0b10110001)),
-        _mm256_permute4x64_pd(z, 0b11000110));
+    const FourPoints sq = toLanes(s[0], s[1], s[2]);
+    const __m256d norm2 = _mm256_add_pd(_mm256_add_pd(sq.x, sq.y), sq.z);
     const __m256d r = _mm256_loadu_pd(r2 + k);
     const __m256d skip = _mm256_and_pd(_mm256_cmp_pd(r, _mm256_setzero_pd(), _CMP_GT_OQ),
                                        _mm256_cmp_pd(norm2, r, _CMP_LT_OQ));
@@ -63,11 +56,7 @@ size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& 
       m += !(lanes >> lane & 1);
     }
   }
-  for (; k < n; ++k) {
-    pending[m] = static_cast<int>(k);
-    m += !canSkip(points[k], memo, k);
-  }
-  return m;
+  return listPendingScalar(points, k, n, memo, m);  // the last partial group
 }
 #endif
 
@@ -75,10 +64,9 @@ size_t listPendingScalar(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& 
 // n). Returns how many.
 size_t listPending(const Eigen::Vector3d* points, size_t n, SdfQueryMemo& memo) {
 #if defined(__x86_64__)
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  if (has_avx2) return listPendingAvx2(points, n, memo);
+  if (cpuHasAvx2()) return listPendingAvx2(points, n, memo);
 #endif
-  return listPendingScalar(points, n, memo);
+  return listPendingScalar(points, 0, n, memo, 0);
 }
 
 }  // namespace
