@@ -25,6 +25,11 @@ void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
   sub.add_option("--out", o.out, "Output folder")->required();
   sub.add_option("--cache", o.cache,
                  "SDF cache folder (default $AUGSCOPE_CACHE or ~/.cache/augscope)");
+  sub.add_option("--solver", o.solver,
+                 "Part-1 solver: contact (keeps contacts; the default) or paper (the paper's "
+                 "projected gradient descent); default: the scene's solver.kind");
+  sub.add_flag("--no-resim", o.no_resim,
+               "Skip the re-simulation check (faster; accepted then means geometry only)");
   sub.add_option("--valid-model", o.valid_model,
                  "Learned validity model (augscope learn-valid) to use instead of the scene's "
                  "valid settings; its cost is max(valid.threshold, f(T))");
@@ -46,6 +51,14 @@ augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
   s.seed = o.seed;
   s.method = o.method == "gaussian" ? augment::Method::kGaussian : augment::Method::kOptimize;
   s.trace = !o.no_trace;
+  s.resimulate = !o.no_resim;
+  if (!o.solver.empty()) {
+    augment::SolverKind kind;
+    if (!augment::parseSolverKind(o.solver, &kind)) {
+      throw augment::InputError("--solver is '" + o.solver + "', expected paper or contact");
+    }
+    s.solver = kind;
+  }
   return s;
 }
 
@@ -70,7 +83,11 @@ std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::
   r->sdf = augment::sceneSdf(
       r->scene, cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(cache),
       &r->sdf_stats);
-  if (!r->scene.robot.urdf.empty()) r->robot.emplace(augment::RobotModel::load(r->scene.robot));
+  r->geometry = std::make_unique<augment::EnvironmentGeometry>(r->scene);
+  if (!r->scene.robot.urdf.empty()) {
+    r->robot.emplace(augment::RobotModel::load(r->scene.robot));
+    r->robot_collision = std::make_unique<augment::RobotCollision>(*r->robot, *r->geometry);
+  }
   return r;
 }
 
@@ -108,11 +125,14 @@ augment::Example loadExampleFor(const std::filesystem::path& example_file,
   return example;
 }
 
-augment::AugmentationProblem makeProblem(const SceneResources& resources,
-                                         augment::Example example) {
-  return augment::AugmentationProblem(resources.scene, resources.sdf,
-                                      resources.robot ? &*resources.robot : nullptr,
-                                      std::move(example));
+augment::AugmentationProblem makeProblem(const SceneResources& resources, augment::Example example,
+                                         const augment::AugmentSettings& settings) {
+  augment::AugmentationProblem problem(resources.scene, resources.sdf,
+                                       resources.robot ? &*resources.robot : nullptr,
+                                       std::move(example));
+  problem.enableExactChecks(*resources.geometry, resources.robot_collision.get());
+  if (settings.resimulate) problem.enableResimulation();
+  return problem;
 }
 
 augment::AugmentationRun runHeader(const std::filesystem::path& example_file,

@@ -10,8 +10,10 @@
 #include <vector>
 
 #include "augment/augmentation_io.h"
+#include "augment/environment_geometry.h"
 #include "augment/example.h"
 #include "augment/robot.h"
+#include "augment/robot_collision.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "augment/solver.h"
@@ -32,6 +34,8 @@ struct AugmentOptions {
   std::string out;
   std::string cache;        // SDF cache folder; empty: augment::defaultSdfCacheDir()
   std::string valid_model;  // learned validity model replacing the scene's valid settings
+  std::string solver;       // paper or contact; empty: the scene's solver.kind
+  bool no_resim = false;    // skip the re-simulation check
 };
 
 // Registers the options both commands share on `sub`.
@@ -44,6 +48,9 @@ struct SceneResources {
   augment::SignedDistanceField sdf;
   std::optional<augment::RobotModel> robot;  // absent when the scene names no URDF
   augment::SdfBuildStats sdf_stats;
+  // Exact geometry for the acceptance check (FCL), and the robot's links on it.
+  std::unique_ptr<augment::EnvironmentGeometry> geometry;
+  std::unique_ptr<augment::RobotCollision> robot_collision;
 };
 // valid_model: if set, the learned validity model to use instead of the scene's (loaded once here).
 std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
@@ -63,7 +70,9 @@ std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& f
 augment::Example loadExampleFor(const std::filesystem::path& example_file,
                                 const SceneResources& resources);
 
-augment::AugmentationProblem makeProblem(const SceneResources& resources, augment::Example example);
+// The problem with the exact checks on, and re-simulation when settings.resimulate.
+augment::AugmentationProblem makeProblem(const SceneResources& resources, augment::Example example,
+                                         const augment::AugmentSettings& settings = {});
 
 // The run record (everything but the augmentations, which the caller fills).
 augment::AugmentationRun runHeader(const std::filesystem::path& example_file,

@@ -27,7 +27,7 @@ int runAugment(const AugmentCommand& c) {
   const std::shared_ptr<const SceneResources> resources =
       loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
   const augment::AugmentationProblem problem =
-      makeProblem(*resources, loadExampleFor(example_file, *resources));
+      makeProblem(*resources, loadExampleFor(example_file, *resources), settings);
 
   // Compute.
   augment::AugmentationRun run = runHeader(example_file, *resources, problem, settings);

@@ -77,7 +77,8 @@ int runBatch(const BatchCommand& c) {
                                 "name '" + example.name + "' is used by another recording");
     }
     job.problem =
-        std::make_unique<augment::AugmentationProblem>(makeProblem(*resources, std::move(example)));
+        std::make_unique<augment::AugmentationProblem>(
+        makeProblem(*resources, std::move(example), settings));
     job.run = runHeader(job.file, *resources, *job.problem, settings);
     job.run.augmentations.resize(settings.count);
     if (c.resume) {

@@ -4,7 +4,8 @@
 // and the original examples they came from for validity (re-simulation error), relevance (contacts
 // kept, min-distance change, workspace) and diversity (transform spread and coverage, map
 // coverage), as defined in augment/evaluation.h. One row per method: none (the originals),
-// gaussian, optimize, optimize+learned (optimize with a learned validity model). Writes
+// gaussian, paper and contact (the two solvers of optimize), each +learned with a learned validity
+// model. Writes
 //   DIR/evaluation.csv, DIR/evaluation.json  the comparison table (value, 95% interval, n)
 //   DIR/examples.csv                         every scored example
 //   DIR/resim_histogram.png                  re-simulation error per method
@@ -50,7 +51,8 @@ using augment::ScoredExample;
 
 std::string methodOf(const augment::RunSettings& s) {
   if (s.augment.method == augment::Method::kGaussian) return "gaussian";
-  return s.valid_model.empty() ? "optimize" : "optimize+learned";
+  const std::string solver(augment::solverKindName(s.solver.kind));
+  return s.valid_model.empty() ? solver : solver + "+learned";
 }
 
 // A job: score one example against its original.

@@ -119,19 +119,24 @@ std::string figureStem(const std::string& example, int index, size_t row) {
 std::string tableText(const std::vector<Row>& rows) {
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-24s %4s %3s %-8s %9s %9s %9s %9s %9s %9s  %s\n", "example",
-                "aug", "try", "status", "target", "bbox", "valid", "occupancy", "dmin", "robot",
-                "reasons");
+  std::snprintf(line, sizeof line, "%-24s %4s %3s %-8s %9s %9s %9s %9s %9s %9s %8s  %s\n",
+                "example", "aug", "try", "status", "target", "bbox", "valid", "occupancy", "dmin",
+                "robot", "resim_mm", "reasons");
   out << line;
   for (const Row& row : rows) {
     const AugmentationResult& r = *row.aug;
     std::string reasons;
     for (const std::string& s : r.reasons) reasons += (reasons.empty() ? "" : "; ") + s;
-    std::snprintf(line, sizeof line, "%-24s %4d %3d %-8s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e  %s\n",
+    // The re-simulation error where the check ran (it runs only on candidates that passed the
+    // rest), else "-".
+    char resim[16] = "-";
+    if (r.check.resim_ran) std::snprintf(resim, sizeof resim, "%.1f", 1000 * r.check.resim_error);
+    std::snprintf(line, sizeof line,
+                  "%-24s %4d %3d %-8s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8s  %s\n",
                   row.run->run.example_name.c_str(), r.index, r.attempt,
                   std::string(augment::statusName(r.status)).c_str(), finalCost(r, "target"),
                   finalCost(r, "bbox"), finalCost(r, "valid"), finalCost(r, "occupancy"),
-                  finalCost(r, "delta_min_distance"), r.robot_cost, reasons.c_str());
+                  finalCost(r, "delta_min_distance"), r.robot_cost, resim, reasons.c_str());
     out << line;
   }
   return out.str();

@@ -16,11 +16,9 @@
 #include "augment/example.h"
 #include "augment/input_error.h"
 #include "augment/recording_script.h"
-#include "augment/robot.h"
-#include "augment/rope_sim.h"
-#include "augment/scene.h"
 #include "augment/sdf.h"
 #include "commands.h"
+#include "recording_simulation.h"
 
 namespace app {
 namespace {
@@ -31,13 +29,6 @@ struct SimulateOptions {
   std::optional<int> seed;
   std::string out;
   std::string cache;
-};
-
-// What one scene needs for simulation, loaded once per scene file.
-struct SceneContext {
-  augment::Scene scene;
-  augment::SignedDistanceField sdf;
-  std::unique_ptr<augment::RobotModel> robot;
 };
 
 int runSimulate(const SimulateOptions& o) {
@@ -66,33 +57,16 @@ int runSimulate(const SimulateOptions& o) {
   // Simulate all of them (scenes, SDFs and robots loaded once each).
   const fs::path out_dir = fs::absolute(o.out).lexically_normal();
   const fs::path cache = o.cache.empty() ? augment::defaultSdfCacheDir() : fs::path(o.cache);
-  std::map<fs::path, SceneContext> contexts;
+  std::map<fs::path, SimulationContext> contexts;
   std::vector<augment::Example> examples;
   for (const augment::RecordingScript& script : scripts) {
     const fs::path scene_file = fs::absolute(script.scene).lexically_normal();
     auto it = contexts.find(scene_file);
     if (it == contexts.end()) {
-      SceneContext context;
-      context.scene = augment::loadScene(scene_file);
-      context.sdf = augment::sceneSdf(context.scene, cache);
-      context.robot =
-          std::make_unique<augment::RobotModel>(augment::RobotModel::load(context.scene.robot));
-      it = contexts.emplace(scene_file, std::move(context)).first;
+      it = contexts.emplace(scene_file, loadSimulationContext(scene_file, cache)).first;
     }
-    const SceneContext& context = it->second;
     const std::string scene_ref = scene_file.lexically_relative(out_dir).generic_string();
-    augment::RecordingReport report;
-    examples.push_back(augment::simulateRecording(
-        script, context.scene, context.sdf, *context.robot, augment::ropeSimSettings(context.scene),
-        scene_ref, augment::RecordingLimits{}, &report));
-    std::printf("%-28s %-13s %zu states  %6.1f ms\n", script.name.c_str(), script.category.c_str(),
-                report.states.size(), report.seconds * 1e3);
-    for (size_t s = 0; s < report.states.size(); ++s) {
-      const augment::RecordedStateReport& r = report.states[s];
-      std::printf("    state %zu: min SDF %+.4f m, %2d contacts, strain %.4f, %s, IK %.1e/%.1e m\n",
-                  s, r.sim.stats.min_sdf, r.sim.stats.contacts, r.sim.stats.max_strain,
-                  r.sim.settled ? "settled" : "time limit", r.ik_error[0], r.ik_error[1]);
-    }
+    examples.push_back(simulateScript(it->second, script, scene_ref, /*print_states=*/true));
   }
 
   // Write.

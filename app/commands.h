@@ -18,6 +18,7 @@ using Runner = std::function<int()>;
 Runner setupInfo(CLI::App& sub);
 Runner setupCompare(CLI::App& sub);
 Runner setupSimulate(CLI::App& sub);
+Runner setupGenerateScene(CLI::App& sub);
 Runner setupAugment(CLI::App& sub);
 Runner setupBatch(CLI::App& sub);
 Runner setupMerge(CLI::App& sub);

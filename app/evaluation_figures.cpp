@@ -37,8 +37,10 @@ double median(std::vector<double> v) {
 Eigen::Vector3f methodColor(const std::string& method) {
   if (method == "none") return {0.25f, 0.25f, 0.25f};
   if (method == "gaussian") return {0.85f, 0.45f, 0.1f};
-  if (method == "optimize") return {0.15f, 0.35f, 0.8f};
-  return {0.2f, 0.6f, 0.3f};  // optimize+learned
+  if (method == "paper") return {0.15f, 0.35f, 0.8f};
+  if (method == "paper+learned") return {0.2f, 0.6f, 0.3f};
+  if (method == "contact") return {0.75f, 0.15f, 0.55f};
+  return {0.45f, 0.2f, 0.7f};  // contact+learned
 }
 
 cv::Mat resimHistogramFigure(const std::vector<std::string>& methods,

@@ -14,7 +14,8 @@
 
 namespace app {
 
-const std::vector<std::string> kMethodOrder = {"none", "gaussian", "optimize", "optimize+learned"};
+const std::vector<std::string> kMethodOrder = {"none",          "gaussian", "paper",
+                                               "paper+learned", "contact",  "contact+learned"};
 
 namespace {
 

@@ -61,10 +61,17 @@ SdfSlice parseSdfSlice(const std::string& text) {
                             "', expected off, auto, or AXIS=OFFSET such as y=0.7 (metres)");
 }
 
+namespace {
+const Eigen::Vector3f kCollisionRed(0.85f, 0.1f, 0.1f);  // robot links that collide
+}  // namespace
+
 struct FrameScene::Layers {
   std::vector<std::unique_ptr<render::Layer>> environment;
   std::vector<std::unique_ptr<render::MeshLayer>>
       robot;                                            // one per robot visual, in visuals() order
+  std::vector<std::string> robot_links;                 // the link of each robot layer
+  std::vector<size_t> robot_vertices;                   // vertex count of each robot layer
+  std::vector<char> robot_red;                          // drawn red: the link collides
   std::vector<std::unique_ptr<render::Layer>> dynamic;  // rebuilt by show()
   std::unique_ptr<render::HeatmapPlaneLayer> sdf;
 };
@@ -96,6 +103,9 @@ FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_uni
                                                        scene.colors.robot);
       layer->id = kRobotId;
       layer->X_WL = X_WG;
+      layers_->robot_links.push_back(visual.link);
+      layers_->robot_vertices.push_back(vertices.size());
+      layers_->robot_red.push_back(0);
       layers_->robot.push_back(std::move(layer));
     }
   }
@@ -176,11 +186,27 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   for (const auto& layer : layers_->robot) layer->enabled = draw_robot;
   if (draw_robot) {
     const augment::RobotModel& robot = *data_.resources->robot;
-    const auto visuals = robot.visuals(robotJoints(robot, shown, robot_state));
+    const std::vector<double> joints = robotJoints(robot, shown, robot_state);
+    const auto visuals = robot.visuals(joints);
+    // Links within the scene's collision margin of the environment are drawn red (the exact
+    // check of robot_collision.h at the shown joints).
+    std::vector<augment::LinkCollision> colliding;
+    if (data_.resources->robot_collision) {
+      colliding = data_.resources->robot_collision->collisions(
+          joints, data_.resources->scene.robot.collision_margin);
+    }
     for (size_t i = 0; i < visuals.size() && i < layers_->robot.size(); ++i) {
       layers_->robot[i]->X_WL = visuals[i].second;
       layers_->robot[i]->alpha = options.robot_alpha * (after_ik ? 1.0f : 0.4f);
       layers_->robot[i]->cacheable = true;  // the cache compares its pose and alpha
+      const bool red = std::any_of(colliding.begin(), colliding.end(), [&](const auto& c) {
+        return c.link == layers_->robot_links[i];
+      });
+      if (red != (layers_->robot_red[i] != 0)) {
+        layers_->robot[i]->setVertexColors(
+            red ? render::Colors(layers_->robot_vertices[i], kCollisionRed) : render::Colors{});
+        layers_->robot_red[i] = red;
+      }
     }
   }
 

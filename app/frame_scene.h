@@ -5,7 +5,8 @@
 //
 // What a step shows: the rope of every state moved by the step's transform X (dark to light blue
 // by state), the grippers at the moved rope ends, the robot at the joints of one state (recorded
-// joints, translucent, before IK has run; the IK solution from the IK step on), the original rope
+// joints, translucent, before IK has run; the IK solution from the IK step on; links within the
+// scene's collision margin of the environment in red), the original rope
 // as a translucent ghost, the target X_target as a fainter one, the workspace box, the SDF slice
 // and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
 #pragma once

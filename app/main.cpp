@@ -21,6 +21,8 @@ constexpr CommandEntry kCommands[] = {
     {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
     {"simulate", "Make recordings from waypoint scripts with the rope simulator and IK",
      app::setupSimulate},
+    {"generate-scene", "Generate a random engine-bay scene and its recordings from a seed",
+     app::setupGenerateScene},
     {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
      app::setupAugment},
     {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},

@@ -76,13 +76,15 @@ json settingsToJson(const RunSettings& s) {
       {"count", s.augment.count},
       {"attempts", s.augment.attempts},
       {"trace", s.augment.trace},
+      {"resimulate", s.augment.resimulate},
       {"weights",
        {{"bbox", s.weights.bbox},
         {"valid", s.weights.valid},
         {"occupancy", s.weights.occupancy},
         {"delta_min_distance", s.weights.delta_min_distance}}},
       {"solver",
-       {{"outer_steps", s.solver.outer_steps},
+       {{"kind", std::string(solverKindName(s.solver.kind))},
+        {"outer_steps", s.solver.outer_steps},
         {"inner_steps", s.solver.inner_steps},
         {"inner_steps_last", s.solver.inner_steps_last},
         {"step_size", s.solver.step_size},
@@ -105,7 +107,10 @@ json settingsToJson(const RunSettings& s) {
        {{"max_occupancy_flips", s.acceptance.max_occupancy_flips},
         {"max_bbox_violation", s.acceptance.max_bbox_violation},
         {"max_delta_min_distance", s.acceptance.max_delta_min_distance},
-        {"max_ik_error", s.acceptance.max_ik_error}}},
+        {"max_ik_error", s.acceptance.max_ik_error},
+        {"max_tube_penetration", s.acceptance.max_tube_penetration},
+        {"max_resim_error", s.acceptance.max_resim_error}}},
+      {"robot", {{"collision_margin", s.collision_margin}, {"ik_attempts", s.ik_attempts}}},
       {"transform_bounds",
        {{"translation_min", vec(b.translation_min)},
         {"translation_max", vec(b.translation_max)},
@@ -125,12 +130,18 @@ RunSettings settingsFromJson(const JsonReader& j) {
   s.augment.count = j.at("count").integer();
   s.augment.attempts = j.at("attempts").integer();
   s.augment.trace = j.at("trace").boolean();
+  // Runs written before re-simulation and the contact solver existed: neither, the paper's solver.
+  s.augment.resimulate = j.has("resimulate") && j.at("resimulate").boolean();
   const JsonReader w = j.at("weights");
   s.weights.bbox = w.at("bbox").number();
   s.weights.valid = w.at("valid").number();
   s.weights.occupancy = w.at("occupancy").number();
   s.weights.delta_min_distance = w.at("delta_min_distance").number();
   const JsonReader so = j.at("solver");
+  s.solver.kind = SolverKind::kPaper;
+  if (so.has("kind") && !parseSolverKind(so.at("kind").string(), &s.solver.kind))
+    so.at("kind").fail("is '" + so.at("kind").string() + "', expected paper or contact");
+  s.augment.solver = s.solver.kind;
   s.solver.outer_steps = so.at("outer_steps").integer();
   s.solver.inner_steps = so.at("inner_steps").integer();
   s.solver.inner_steps_last = so.at("inner_steps_last").integer();
@@ -156,6 +167,12 @@ RunSettings settingsFromJson(const JsonReader& j) {
   s.acceptance.max_bbox_violation = a.at("max_bbox_violation").number();
   s.acceptance.max_delta_min_distance = a.at("max_delta_min_distance").number();
   s.acceptance.max_ik_error = a.at("max_ik_error").number();
+  a.read("max_tube_penetration", s.acceptance.max_tube_penetration);
+  a.read("max_resim_error", s.acceptance.max_resim_error);
+  if (j.has("robot")) {
+    j.at("robot").read("collision_margin", s.collision_margin);
+    j.at("robot").read("ik_attempts", s.ik_attempts);
+  }
   const JsonReader b = j.at("transform_bounds");
   s.transform_bounds.translation_min = b.at("translation_min").vec3();
   s.transform_bounds.translation_max = b.at("translation_max").vec3();
@@ -248,6 +265,8 @@ RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
   s.augment = augment;
   s.weights = scene.weights;
   s.solver = scene.solver;
+  s.solver.kind = augment.solver.value_or(scene.solver.kind);
+  s.augment.solver = s.solver.kind;
   s.occupancy = scene.occupancy;
   s.max_tilt = scene.valid.max_tilt;
   s.valid_model = scene.valid.model;
@@ -256,6 +275,8 @@ RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
   s.transform_bounds = scene.transform_bounds;
   s.workspace = scene.workspace;
   s.rope_radius = scene.rope.radius;
+  s.collision_margin = scene.robot.collision_margin;
+  s.ik_attempts = scene.robot.ik_attempts;
   return s;
 }
 
@@ -303,7 +324,15 @@ json augmentationsToJson(const AugmentationRun& run, const std::filesystem::path
           {"bbox_violation", c.bbox_violation},
           {"delta_min_distance", c.delta_min_distance},
           {"max_ik_error", c.max_ik_error},
-          {"ik_ran", c.ik_ran}}},
+          {"ik_ran", c.ik_ran},
+          {"exact", c.exact},
+          {"tube_depth_excess", c.max_tube_depth_excess},
+          {"robot_collision_states", c.robot_collision_states},
+          {"min_robot_clearance",
+           std::isfinite(c.min_robot_clearance) ? json(c.min_robot_clearance) : json(nullptr)},
+          {"resim_ran", c.resim_ran},
+          {"resim_error", c.resim_error},
+          {"resim_limit", c.resim_limit}}},
         {"recording", r.accepted() ? json(recordingFileName(r.index)) : json(nullptr)},
         {"example", exampleToJson(relocated(r.augmented, run.scene, dir))},
         {"trace", trace},
@@ -405,6 +434,15 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
     r.check.delta_min_distance = c.at("delta_min_distance").number();
     r.check.max_ik_error = c.at("max_ik_error").number();
     r.check.ik_ran = c.at("ik_ran").boolean();
+    // Keys added with the exact checks (2026-12-18); older runs have none of them.
+    if (c.has("exact")) r.check.exact = c.at("exact").boolean();
+    c.read("tube_depth_excess", r.check.max_tube_depth_excess);
+    c.read("robot_collision_states", r.check.robot_collision_states);
+    if (c.has("min_robot_clearance") && !c.at("min_robot_clearance").raw().is_null())
+      r.check.min_robot_clearance = c.at("min_robot_clearance").number();
+    if (c.has("resim_ran")) r.check.resim_ran = c.at("resim_ran").boolean();
+    c.read("resim_error", r.check.resim_error);
+    c.read("resim_limit", r.check.resim_limit);
     r.augmented = exampleFromJson(a.at("example").raw(), file, run.layout.rope_points);
     const JsonReader trace = a.at("trace");
     for (size_t k = 0; k < trace.size(); ++k) {

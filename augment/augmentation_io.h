@@ -37,6 +37,8 @@ struct RunSettings {
   TransformBounds transform_bounds;
   Aabb workspace;
   double rope_radius = 0.01;
+  double collision_margin = 0.005;  // scene robot.collision_margin
+  int ik_attempts = 8;              // scene robot.ik_attempts
 };
 RunSettings runSettings(const Scene& scene, const AugmentSettings& augment);
 

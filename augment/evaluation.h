@@ -67,7 +67,7 @@ Relevance relevance(const SignedDistanceField& sdf, const RelevanceRule& rule,
 
 // One scored example: an original ("none") or an augmentation of one of the methods.
 struct ScoredExample {
-  std::string method;   // "none", "gaussian", "optimize", "optimize+learned"
+  std::string method;   // "none", "gaussian", "paper", "contact", or either + "+learned"
   std::string run;      // the augmentations.json it came from ("" for none: the recording)
   std::string example;  // the recording's name
   int index = -1;       // augmentation index in its run (-1 for none)

@@ -40,6 +40,10 @@ AugmentationResult gaussianAugmentation(const AugmentationProblem& problem, std:
       }
       const std::array<Eigen::Vector3d, 2> tools = problem.robot->toolPositions(joints);
       robot.tools.push_back(tools);
+      robot.collisions.push_back(
+          problem.robot_collision
+              ? problem.robot_collision->collisions(joints, problem.scene->robot.collision_margin)
+              : std::vector<LinkCollision>{});
       robot.errors.push_back({(tools[0] - state.rope[problem.held[0]]).norm(),
                               (tools[1] - state.rope[problem.held[1]]).norm()});
     }
@@ -57,6 +61,7 @@ AugmentationResult gaussianAugmentation(const AugmentationProblem& problem, std:
   evaluateObjectives(problem.objectives, q, trace, &eval);
   result.final_costs = eval.values;
   checkAugmentation(problem, q, robot, result);
+  if (result.accepted()) checkResimulation(problem, result);
   if (trace) {
     TraceStep check;
     check.phase = TracePhase::kCheck;

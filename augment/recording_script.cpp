@@ -145,7 +145,8 @@ RecordingScript jittered(const RecordingScript& script) {
 Example simulateRecording(const RecordingScript& original, const Scene& scene,
                           const SignedDistanceField& sdf, const RobotModel& robot,
                           const RopeSimSettings& settings, const std::string& scene_ref,
-                          const RecordingLimits& limits, RecordingReport* report) {
+                          const RecordingLimits& limits, RecordingReport* report,
+                          const RobotCollision* collision) {
   const auto start = std::chrono::steady_clock::now();
   const RecordingScript script = jittered(original);
   const std::array<int, 2> held = heldIndices(scene);
@@ -179,7 +180,17 @@ Example simulateRecording(const RecordingScript& original, const Scene& scene,
     State state;
     state.rope = rope;
     state.grippers = {rope[held[0]], rope[held[1]]};
-    const IkResult ik = robot.solveIk(state.grippers, seed, limits.ik_tolerance, ik_options);
+    const CollisionFreeIk solved =
+        solveIkCollisionFree(robot, collision, sdf, state.grippers, seed, limits.ik_tolerance,
+                             scene.robot.collision_margin, scene.robot.ik_attempts, ik_options);
+    const IkResult& ik = solved.ik;
+    if (ik.success && !solved.collisions.empty()) {
+      throw InputError(script.file,
+                       where + ": no collision-free IK in " + std::to_string(solved.starts) +
+                           " starts: robot " +
+                           solved.collisions.front().describe(collision->environment(),
+                                                              scene.robot.collision_margin));
+    }
     if (!ik.success) {
       const Eigen::Vector3d& l = state.grippers[0];
       const Eigen::Vector3d& r = state.grippers[1];

@@ -32,6 +32,7 @@
 
 #include "example.h"
 #include "robot.h"
+#include "robot_collision.h"
 #include "rope_sim.h"
 #include "scene.h"
 #include "sdf.h"
@@ -84,9 +85,13 @@ struct RecordingLimits {
 // written to Example::scene (the scene's path as seen from the recording's folder). The label holds
 // category, description, script name, seed, jitter, the simulator settings and per-state numbers.
 // Throws InputError naming the script when IK fails for a state or a state breaks the limits.
+// With a RobotCollision, IK is collision-free (solveIkCollisionFree with the scene's
+// robot.collision_margin and robot.ik_attempts), and a state whose robot cannot reach the grippers
+// without a link too close to the environment is an InputError naming the state and the link.
 Example simulateRecording(const RecordingScript& script, const Scene& scene,
                           const SignedDistanceField& sdf, const RobotModel& robot,
                           const RopeSimSettings& settings, const std::string& scene_ref,
-                          const RecordingLimits& limits = {}, RecordingReport* report = nullptr);
+                          const RecordingLimits& limits = {}, RecordingReport* report = nullptr,
+                          const RobotCollision* collision = nullptr);
 
 }  // namespace augment

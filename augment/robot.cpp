@@ -95,6 +95,56 @@ double uniform01(uint64_t& state) {
   return (splitmix(state) >> 11) * (1.0 / 9007199254740992.0);
 }
 
+// One URDF geometry element of a link (visual or collision); mesh paths resolve against the
+// URDF's folder. The pose and colour are the caller's.
+VisualGeometry geometryOf(const urdf::Geometry& geometry, const std::string& link,
+                          const std::filesystem::path& folder, const std::filesystem::path& file) {
+  VisualGeometry g;
+  g.link = link;
+  switch (geometry.type) {
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+      std::string name = mesh.filename;
+      if (name.rfind("file://", 0) == 0) name = name.substr(7);
+      if (name.find("://") != std::string::npos) {
+        throw InputError(file, "link '" + link + "' mesh '" + mesh.filename +
+                                   "': only plain or file:// paths are supported");
+      }
+      std::filesystem::path p = name;
+      if (p.is_relative()) p = folder / p;
+      p = std::filesystem::absolute(p).lexically_normal();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(p, ec)) {
+        throw InputError(file, "link '" + link + "' mesh '" + mesh.filename + "' not found (" +
+                                   p.string() + ")");
+      }
+      g.kind = VisualGeometry::Kind::kMesh;
+      g.mesh = p;
+      g.size = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      break;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(geometry);
+      g.kind = VisualGeometry::Kind::kBox;
+      g.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+      g.kind = VisualGeometry::Kind::kCylinder;
+      g.size = Eigen::Vector3d(c.radius, c.length, 0);
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& sphere = static_cast<const urdf::Sphere&>(geometry);
+      g.kind = VisualGeometry::Kind::kSphere;
+      g.size = Eigen::Vector3d(sphere.radius, 0, 0);
+      break;
+    }
+  }
+  return g;
+}
+
 }  // namespace
 
 struct RobotModel::Impl {
@@ -107,6 +157,9 @@ struct RobotModel::Impl {
     KDL::Chain chain;
     int offset = 0;  // index of the chain's first joint in the joint vector
     int count = 0;
+    // For each link the chain moves: the number of chain segments up to and including it (KDL's
+    // seg_nr, whose FK and Jacobian are those of that link's frame).
+    std::unordered_map<std::string, int> segments_to_link;
   };
   // One URDF link for the visuals walk; links are stored parents first.
   struct LinkNode {
@@ -118,6 +171,7 @@ struct RobotModel::Impl {
     int joint = -1;          // index in the joint vector, -1 if fixed or outside the chains
     double fixed_value = 0;  // the value used for movable joints outside the chains
     std::vector<VisualGeometry> visuals;
+    std::vector<VisualGeometry> collisions;  // <collision>, or the visuals when it has none
   };
 
   std::filesystem::path urdf;
@@ -135,14 +189,25 @@ struct RobotModel::Impl {
     return out;
   }
 
+  // Pose of every link in the base frame (links order) for the given joints.
+  std::vector<Eigen::Isometry3d> linkPoses(const std::vector<double>& q_all) const;
+
   // A private copy of an arm's chain for one call (see Arm::chain).
   KDL::Chain workChain(int arm) const { return arms[arm].chain; }
 
   // Position IK of one arm on `chain` (the caller's workChain(arm)). q holds the start on entry
   // and the best configuration on exit. Returns the residual error of that configuration.
+  // The clearance task of one arm: its link points grouped by chain segment.
+  struct ArmClearance {
+    const IkClearance* settings = nullptr;
+    std::vector<std::pair<int, std::vector<Eigen::Vector3d>>> segments;  // (seg_nr, p_L)
+  };
+  ArmClearance armClearance(int arm, const IkClearance* clearance) const;
+
   double solveArm(int arm, const KDL::Chain& chain, const KDL::Vector& target_B, KDL::JntArray& q,
                   const KDL::JntArray& seed, double tolerance, const IkOptions& opt,
-                  int& iterations) const;
+                  const ArmClearance& clearance, int& iterations, double* error_out,
+                  double* clearance_out) const;
 };
 
 RobotModel::RobotModel() : impl_(std::make_unique<Impl>()) {}
@@ -235,6 +300,9 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
         m.joints.push_back({joint->name, joint->limits->lower, joint->limits->upper});
       }
       a.chain.addSegment(toSegment(*joint));
+      if (m.joints.size() > static_cast<size_t>(a.offset)) {  // below the arm's first joint
+        a.segments_to_link[joint->child_link_name] = static_cast<int>(a.chain.getNrOfSegments());
+      }
     }
     a.count = static_cast<int>(m.joints.size()) - a.offset;
     if (a.count > kMaxArmJoints) {
@@ -274,54 +342,20 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
     }
     for (const auto& v : link->visual_array) {
       if (!v || !v->geometry) continue;
-      VisualGeometry g;
-      g.link = link->name;
+      VisualGeometry g = geometryOf(*v->geometry, link->name, folder, file);
       g.X_LG = toEigen(v->origin);
       if (v->material) {
         g.color = Eigen::Vector3f(v->material->color.r, v->material->color.g, v->material->color.b);
       }
-      switch (v->geometry->type) {
-        case urdf::Geometry::MESH: {
-          const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
-          std::string name = mesh.filename;
-          if (name.rfind("file://", 0) == 0) name = name.substr(7);
-          if (name.find("://") != std::string::npos) {
-            throw InputError(file, "link '" + link->name + "' mesh '" + mesh.filename +
-                                       "': only plain or file:// paths are supported");
-          }
-          std::filesystem::path p = name;
-          if (p.is_relative()) p = folder / p;
-          p = std::filesystem::absolute(p).lexically_normal();
-          if (!std::filesystem::is_regular_file(p, ec)) {
-            throw InputError(file, "link '" + link->name + "' mesh '" + mesh.filename +
-                                       "' not found (" + p.string() + ")");
-          }
-          g.kind = VisualGeometry::Kind::kMesh;
-          g.mesh = p;
-          g.size = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-          break;
-        }
-        case urdf::Geometry::BOX: {
-          const auto& box = static_cast<const urdf::Box&>(*v->geometry);
-          g.kind = VisualGeometry::Kind::kBox;
-          g.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(*v->geometry);
-          g.kind = VisualGeometry::Kind::kCylinder;
-          g.size = Eigen::Vector3d(c.radius, c.length, 0);
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto& s = static_cast<const urdf::Sphere&>(*v->geometry);
-          g.kind = VisualGeometry::Kind::kSphere;
-          g.size = Eigen::Vector3d(s.radius, 0, 0);
-          break;
-        }
-      }
       node.visuals.push_back(std::move(g));
     }
+    for (const auto& c : link->collision_array) {
+      if (!c || !c->geometry) continue;
+      VisualGeometry g = geometryOf(*c->geometry, link->name, folder, file);
+      g.X_LG = toEigen(c->origin);
+      node.collisions.push_back(std::move(g));
+    }
+    if (node.collisions.empty()) node.collisions = node.visuals;
     const int index = static_cast<int>(m.links.size());
     m.links.push_back(std::move(node));
     for (auto it = link->child_links.rbegin(); it != link->child_links.rend(); ++it) {
@@ -402,32 +436,98 @@ std::array<Eigen::Vector3d, 2> RobotModel::toolPositions(const std::vector<doubl
   return {toolPose(0, joints).translation(), toolPose(1, joints).translation()};
 }
 
+std::vector<Eigen::Isometry3d> RobotModel::Impl::linkPoses(const std::vector<double>& q_all) const {
+  AUGSCOPE_CHECK(q_all.size() == joints.size(), "%zu joints given, the robot has %zu", q_all.size(),
+                 joints.size());
+  std::vector<Eigen::Isometry3d> X_BL(links.size(), Eigen::Isometry3d::Identity());
+  for (size_t i = 0; i < links.size(); ++i) {
+    const LinkNode& n = links[i];
+    if (n.parent < 0) continue;
+    const double q = n.joint >= 0 ? q_all[n.joint] : n.fixed_value;
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    if (n.type == urdf::Joint::REVOLUTE || n.type == urdf::Joint::CONTINUOUS) {
+      motion.linear() = Eigen::AngleAxisd(q, n.axis).toRotationMatrix();
+    } else if (n.type == urdf::Joint::PRISMATIC) {
+      motion.translation() = q * n.axis;
+    }
+    X_BL[i] = X_BL[n.parent] * n.X_PJ * motion;
+  }
+  return X_BL;
+}
+
 std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> RobotModel::visuals(
     const std::vector<double>& joints) const {
-  AUGSCOPE_CHECK(joints.size() == impl_->joints.size(), "%zu joints given, the robot has %zu",
-                 joints.size(), impl_->joints.size());
-  std::vector<Eigen::Isometry3d> X_BL(impl_->links.size(), Eigen::Isometry3d::Identity());
+  const std::vector<Eigen::Isometry3d> X_BL = impl_->linkPoses(joints);
   std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> out;
   for (size_t i = 0; i < impl_->links.size(); ++i) {
-    const Impl::LinkNode& n = impl_->links[i];
-    if (n.parent >= 0) {
-      const double q = n.joint >= 0 ? joints[n.joint] : n.fixed_value;
-      Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-      if (n.type == urdf::Joint::REVOLUTE || n.type == urdf::Joint::CONTINUOUS) {
-        motion.linear() = Eigen::AngleAxisd(q, n.axis).toRotationMatrix();
-      } else if (n.type == urdf::Joint::PRISMATIC) {
-        motion.translation() = q * n.axis;
-      }
-      X_BL[i] = X_BL[n.parent] * n.X_PJ * motion;
-    }
-    for (const auto& g : n.visuals) out.emplace_back(g, impl_->X_WB * X_BL[i] * g.X_LG);
+    for (const auto& g : impl_->links[i].visuals)
+      out.emplace_back(g, impl_->X_WB * X_BL[i] * g.X_LG);
   }
   return out;
 }
 
+std::vector<VisualGeometry> RobotModel::collisionGeometry() const {
+  std::vector<VisualGeometry> out;
+  for (const Impl::LinkNode& n : impl_->links)
+    out.insert(out.end(), n.collisions.begin(), n.collisions.end());
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> RobotModel::collisionPoses(const std::vector<double>& joints) const {
+  const std::vector<Eigen::Isometry3d> X_BL = impl_->linkPoses(joints);
+  std::vector<Eigen::Isometry3d> out;
+  for (size_t i = 0; i < impl_->links.size(); ++i) {
+    for (const auto& g : impl_->links[i].collisions) out.push_back(impl_->X_WB * X_BL[i] * g.X_LG);
+  }
+  return out;
+}
+
+int RobotModel::armOfLink(const std::string& link) const {
+  for (int arm = 0; arm < 2; ++arm) {
+    if (impl_->arms[arm].segments_to_link.count(link)) return arm;
+  }
+  return -1;
+}
+
+RobotModel::Impl::ArmClearance RobotModel::Impl::armClearance(int arm,
+                                                              const IkClearance* clearance) const {
+  ArmClearance out;
+  if (!clearance || !clearance->distance) return out;
+  out.settings = clearance;
+  for (const IkClearance::LinkPoints& link : clearance->links) {
+    const auto it = arms[arm].segments_to_link.find(link.link);
+    if (it == arms[arm].segments_to_link.end() || link.p_L.empty()) continue;
+    out.segments.emplace_back(it->second, link.p_L);
+  }
+  if (out.segments.empty()) out.settings = nullptr;
+  return out;
+}
+
+namespace {
+
+// Link points that are closer to the obstacle than margin + influence, as rows of the clearance
+// task (see robot.h): row nᵀ J_p and wanted rate gain (margin + influence − d).
+struct ClearanceRows {
+  static constexpr int kMaxRows = 16;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxArmJoints>;
+  using Rates = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+  Rows J;
+  Rates rate;
+  double min_distance = std::numeric_limits<double>::infinity();
+};
+
+struct ClearancePoint {
+  double d;
+  Eigen::Vector3d n_B, p_B, o_B;
+  int segment;
+};
+
+}  // namespace
+
 double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::Vector& target_B,
                                   KDL::JntArray& q, const KDL::JntArray& seed, double tolerance,
-                                  const IkOptions& opt, int& iterations) const {
+                                  const IkOptions& opt, const ArmClearance& clearance,
+                                  int& iterations, double* error_out, double* clearance_out) const {
   const Arm& a = arms[arm];
   const int n = a.count;
   KDL::ChainFkSolverPos_recursive fk(chain);
@@ -442,19 +542,54 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
   }
   ArmJacobian Jw(3, n);
   double best_error = std::numeric_limits<double>::infinity();
+  double best_score = std::numeric_limits<double>::infinity();
+  double best_clearance = std::numeric_limits<double>::infinity();
   best = q.data;
-  int no_progress = 0;  // iterations since the best error last improved by 0.1 %
+  int no_progress = 0;  // iterations since the best score last improved by 0.1 %
+  const IkClearance* c = clearance.settings;
+  ClearanceRows rows;
+  std::vector<ClearancePoint> near;
+  KDL::Jacobian Js(n);
   for (int it = 0; it < opt.max_iterations; ++it) {
     fk.JntToCart(q, F);
     const Eigen::Vector3d p(F.p.x(), F.p.y(), F.p.z());
     Eigen::Vector3d e = Eigen::Vector3d(target_B.x(), target_B.y(), target_B.z()) - p;
     const double err = e.norm();
-    no_progress = err < best_error * 0.999 - 1e-9 ? 0 : no_progress + 1;
-    if (err < best_error) {
+    // The score: the tool error, plus the missing clearance when there is a clearance task (an
+    // attempt is done when both are met).
+    double score = err;
+    if (c) {
+      near.clear();
+      rows.min_distance = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < clearance.segments.size(); ++k) {
+        KDL::Frame Fs;
+        fk.JntToCart(q, Fs, clearance.segments[k].first);
+        Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+        for (int r = 0; r < 3; ++r) {
+          for (int col = 0; col < 3; ++col) X_BS.linear()(r, col) = Fs.M(r, col);
+          X_BS.translation()[r] = Fs.p[r];
+        }
+        for (const Eigen::Vector3d& p_L : clearance.segments[k].second) {
+          const Eigen::Vector3d p_B = X_BS * p_L;
+          Eigen::Vector3d g_W;
+          const double d = c->distance(X_WB * p_B, &g_W);
+          rows.min_distance = std::min(rows.min_distance, d);
+          if (d < c->margin + c->influence && g_W.norm() > 1e-9) {
+            near.push_back({d, X_BW.linear() * g_W.normalized(), p_B, X_BS.translation(),
+                            static_cast<int>(k)});
+          }
+        }
+      }
+      if (rows.min_distance < c->margin) score += tolerance + (c->margin - rows.min_distance);
+    }
+    no_progress = score < best_score * 0.999 - 1e-9 ? 0 : no_progress + 1;
+    if (score < best_score) {
+      best_score = score;
       best_error = err;
+      best_clearance = rows.min_distance;
       best = q.data;
     }
-    if (err < tolerance) break;
+    if (score < tolerance) break;
     if (no_progress >= opt.stall_iterations) break;  // e.g. stretched toward an unreachable target
     ++iterations;
     jac_solver.JntToJac(q, J);
@@ -481,6 +616,45 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
       }
       if (!changed) break;
     }
+    if (c && !near.empty()) {
+      // The clearance task in the tool task's null space P = I − Jwᵀ A⁻¹ Jp (on free joints).
+      std::sort(near.begin(), near.end(),
+                [](const ClearancePoint& a, const ClearancePoint& b) { return a.d < b.d; });
+      const int m_rows =
+          std::min<int>({static_cast<int>(near.size()), c->max_points, ClearanceRows::kMaxRows});
+      rows.J.resize(m_rows, n);
+      rows.rate.resize(m_rows);
+      int last_segment = -1;
+      for (int r = 0; r < m_rows; ++r) {
+        const ClearancePoint& pt = near[r];
+        if (pt.segment != last_segment) {
+          jac_solver.JntToJac(q, Js, clearance.segments[pt.segment].first);
+          last_segment = pt.segment;
+        }
+        const auto Jv = Js.data.topRows<3>();
+        const auto Jomega = Js.data.bottomRows<3>();
+        const Eigen::Vector3d arm_B = pt.p_B - pt.o_B;
+        // v_p = v_o + ω × (p − o); the row is nᵀ v_p per joint rate.
+        rows.J.row(r) = pt.n_B.transpose() * Jv + (arm_B.cross(pt.n_B)).transpose() * Jomega;
+        rows.rate[r] = c->gain * (c->margin + c->influence - pt.d);
+      }
+      Jw = Jp * w.asDiagonal();
+      Eigen::Matrix3d A = Jw * Jp.transpose();
+      A.diagonal().array() += lambda;
+      const Eigen::LLT<Eigen::Matrix3d> llt(A);
+      using ArmMatrix =
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxArmJoints, kMaxArmJoints>;
+      ArmMatrix P = -Jw.transpose() * llt.solve(Jp);
+      P.diagonal().array() += 1.0;
+      P = P * w.asDiagonal();
+      const ClearanceRows::Rows Jc = rows.J * P;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ClearanceRows::kMaxRows,
+                    ClearanceRows::kMaxRows>
+          B = Jc * Jc.transpose();
+      B.diagonal().array() += 1e-3;
+      const ClearanceRows::Rates residual = rows.rate - rows.J * dq;
+      dq += P * (Jc.transpose() * B.ldlt().solve(residual));
+    }
     double moved = 0;
     for (int i = 0; i < n; ++i) {
       const double next = std::clamp(q(i) + dq[i], lo[i], hi[i]);
@@ -489,22 +663,25 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
     }
     if (moved < 1e-9) break;  // stalled: on limits or at the closest reachable point
   }
-  if (best_error >= tolerance) {
+  if (best_error >= tolerance && !c) {
     // The loop may have ended on a step; check the final configuration too.
     fk.JntToCart(q, F);
     const double err = (target_B - F.p).Norm();
     if (err < best_error) {
       best_error = err;
+      best_score = err;
       best = q.data;
     }
   }
   q.data = best;
-  return best_error;
+  *error_out = best_error;
+  *clearance_out = best_clearance;
+  return best_score;
 }
 
 IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
                              const std::vector<double>& seed, double tolerance,
-                             const IkOptions& options) const {
+                             const IkOptions& options, const IkClearance* clearance) const {
   const Impl& m = *impl_;
   AUGSCOPE_CHECK(seed.size() == m.joints.size(), "%zu seed joints given, the robot has %zu",
                  seed.size(), m.joints.size());
@@ -521,10 +698,13 @@ IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
       start(i) = std::clamp(start(i), m.joints[a.offset + i].lower, m.joints[a.offset + i].upper);
     }
     const KDL::Chain chain = m.workChain(arm);
+    const Impl::ArmClearance arm_clearance = m.armClearance(arm, clearance);
     KDL::JntArray q = start;
-    double err = m.solveArm(arm, chain, target, q, start, tolerance, options, result.iterations);
+    double err = 0, clear = 0;
+    double score = m.solveArm(arm, chain, target, q, start, tolerance, options, arm_clearance,
+                              result.iterations, &err, &clear);
     uint64_t rng = 0x5eed0000ULL + static_cast<uint64_t>(arm);
-    for (int attempt = 0; attempt < options.restarts && !(err < tolerance); ++attempt) {
+    for (int attempt = 0; attempt < options.restarts && !(score < tolerance); ++attempt) {
       KDL::JntArray s = m.armJoints(arm, home);
       if (attempt > 0) {
         // Deterministic pseudo-random start: home moved toward a uniform point within the limits.
@@ -535,14 +715,19 @@ IkResult RobotModel::solveIk(const std::array<Eigen::Vector3d, 2>& targets_W,
         }
       }
       KDL::JntArray qa = s;
-      const double e = m.solveArm(arm, chain, target, qa, s, tolerance, options, result.iterations);
-      if (e < err) {
+      double e = 0, cl = 0;
+      const double sc = m.solveArm(arm, chain, target, qa, s, tolerance, options, arm_clearance,
+                                   result.iterations, &e, &cl);
+      if (sc < score) {
+        score = sc;
         err = e;
+        clear = cl;
         q = qa;
       }
     }
     for (int i = 0; i < a.count; ++i) result.joints[a.offset + i] = q(i);
     result.error[arm] = err;
+    result.clearance[arm] = clear;
     ok = ok && err < tolerance;
   }
   result.success = ok;

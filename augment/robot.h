@@ -23,12 +23,22 @@
 // that failed is retried (IkOptions::restarts) from homeJoints() and then from deterministic
 // pseudo-random configurations; the best attempt is kept. Per-call workspaces are allocated once
 // per arm; the iterations themselves do not allocate.
+//
+// Clearance (IkClearance, optional): link points closer to an obstacle than margin + influence
+// are a second task below the tool task. Each such point p with distance d and outward unit
+// gradient n asks for ḋ = gain (margin + influence − d) along n; its row is nᵀ J_p with
+// J_p = J_v − [p − o]× J_ω the point Jacobian of its link (origin o), and the step is
+//   dq += N J_cᵀ (J_c N J_cᵀ + μ I)⁻¹ (ḋ − J_c dq),   N = I − J⁺ J  (the tool task's null space),
+// so the tool still reaches its target while the arm bends away from the obstacle. An attempt
+// with clearance also runs until every point is at least `margin` away (or max_iterations).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,11 +61,30 @@ struct IkOptions {
   int stall_iterations = 8;      // stop an attempt when the error improved < 0.1 % this long
 };
 
+// Obstacle avoidance for IK (see the file comment). `distance` returns the obstacle's signed
+// distance at a world point and its gradient (outward, unit length where it matters).
+struct IkClearance {
+  struct LinkPoints {
+    std::string link;                  // URDF link on one of the chains
+    std::vector<Eigen::Vector3d> p_L;  // points on the link's surface, link frame
+  };
+  std::vector<LinkPoints> links;
+  std::function<double(const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient_W)> distance;
+  double margin = 0.005;    // metres every point must keep
+  double influence = 0.02;  // metres beyond the margin where the push starts
+  double gain = 0.5;        // fraction of the missing clearance asked for per iteration
+  int max_points = 12;      // closest points per arm and iteration that enter the task
+};
+
 struct IkResult {
   std::vector<double> joints;         // all joints, in RobotModel::jointNames() order
   std::array<double, 2> error{0, 0};  // metres from each tool to its target
-  int iterations = 0;                 // total over both arms and all attempts
-  bool success = false;               // both errors below the tolerance
+  // With an IkClearance: each arm's smallest distance of a link point to the obstacle (the
+  // clearance model's, not an exact check); infinite without one.
+  std::array<double, 2> clearance{std::numeric_limits<double>::infinity(),
+                                  std::numeric_limits<double>::infinity()};
+  int iterations = 0;    // total over both arms and all attempts
+  bool success = false;  // both errors below the tolerance
 };
 
 struct VisualGeometry {
@@ -95,11 +124,20 @@ class RobotModel {
   // World poses of every visual geometry of every link, for rendering.
   std::vector<std::pair<VisualGeometry, Eigen::Isometry3d>> visuals(
       const std::vector<double>& joints) const;
+  // Collision geometry of every link in its link frame: the URDF <collision> elements where a
+  // link has any, else its visual geometry. Empty for links with neither.
+  std::vector<VisualGeometry> collisionGeometry() const;
+  // World pose of every link with collision geometry, in collisionGeometry()'s link order
+  // (one pose per geometry entry: X_WL · X_LG).
+  std::vector<Eigen::Isometry3d> collisionPoses(const std::vector<double>& joints) const;
+  // The arm whose chain moves a link (0 left, 1 right), or -1 for links the joints do not move.
+  int armOfLink(const std::string& link) const;
 
   // Position-only IK of both tools from `seed` (jointCount() values; clamped into the limits).
   // Unreachable targets give success = false with the residual errors of the best attempt.
   IkResult solveIk(const std::array<Eigen::Vector3d, 2>& targets_W, const std::vector<double>& seed,
-                   double tolerance, const IkOptions& options = {}) const;
+                   double tolerance, const IkOptions& options = {},
+                   const IkClearance* clearance = nullptr) const;
   // For recordings without a seed: from homeJoints() with 8 restarts.
   IkResult solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targets_W, double tolerance) const;
 

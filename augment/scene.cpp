@@ -67,10 +67,34 @@ void readWeights(const JsonReader& j, ObjectiveWeights& w) {
     if (v < 0) j.fail("has a negative weight");
 }
 
+}  // namespace
+
+std::string_view solverKindName(SolverKind kind) {
+  return kind == SolverKind::kPaper ? "paper" : "contact";
+}
+
+bool parseSolverKind(std::string_view name, SolverKind* kind) {
+  if (name == "paper") {
+    *kind = SolverKind::kPaper;
+  } else if (name == "contact") {
+    *kind = SolverKind::kContact;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
 void readSolver(const JsonReader& j, SolverSettings& s) {
-  j.allowOnly({"outer_steps", "inner_steps", "inner_steps_last", "step_size", "step_decay",
+  j.allowOnly({"kind", "outer_steps", "inner_steps", "inner_steps_last", "step_size", "step_decay",
                "inner_stop", "outer_stop", "gradient_clip_translation", "gradient_clip_rotation",
                "gaussian_sigma_position", "gaussian_sigma_joint"});
+  if (j.has("kind")) {
+    const std::string kind = j.at("kind").string();
+    if (!parseSolverKind(kind, &s.kind))
+      j.at("kind").fail("is '" + kind + "', expected paper or contact");
+  }
   j.read("outer_steps", s.outer_steps);
   j.read("inner_steps", s.inner_steps);
   j.read("inner_steps_last", s.inner_steps_last);
@@ -106,12 +130,16 @@ void readValid(const JsonReader& j, ValidSettings& v) {
 }
 
 void readAcceptance(const JsonReader& j, AcceptanceThresholds& a) {
-  j.allowOnly(
-      {"max_occupancy_flips", "max_bbox_violation", "max_delta_min_distance", "max_ik_error"});
+  j.allowOnly({"max_occupancy_flips", "max_bbox_violation", "max_delta_min_distance",
+               "max_ik_error", "max_tube_penetration", "max_resim_error"});
   j.read("max_occupancy_flips", a.max_occupancy_flips);
   j.read("max_bbox_violation", a.max_bbox_violation);
   j.read("max_delta_min_distance", a.max_delta_min_distance);
   j.read("max_ik_error", a.max_ik_error);
+  j.read("max_tube_penetration", a.max_tube_penetration);
+  j.read("max_resim_error", a.max_resim_error);
+  if (a.max_tube_penetration < 0) j.at("max_tube_penetration").fail("must not be negative");
+  if (!(a.max_resim_error > 0)) j.at("max_resim_error").fail("must be positive");
 }
 
 void readSdf(const JsonReader& j, SdfSettings& s) {
@@ -134,9 +162,13 @@ void readRope(const JsonReader& j, RopeSpec& r) {
 }
 
 void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
-  j.allowOnly({"urdf", "base_pose", "grippers"});
+  j.allowOnly({"urdf", "base_pose", "grippers", "collision_margin", "ik_attempts"});
   r.urdf = resolve(j.file(), j.at("urdf").string());
   if (j.has("base_pose")) r.X_WB = j.at("base_pose").pose();
+  j.read("collision_margin", r.collision_margin);
+  j.read("ik_attempts", r.ik_attempts);
+  if (r.collision_margin < 0) j.at("collision_margin").fail("must not be negative");
+  if (r.ik_attempts < 1) j.at("ik_attempts").fail("must be at least 1");
   const JsonReader grippers = j.at("grippers");
   if (grippers.size() != 2)
     grippers.fail("has " + std::to_string(grippers.size()) + " entries, expected 2 (left, right)");

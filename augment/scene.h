@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mesh.h"
@@ -43,7 +44,14 @@ struct ObjectiveWeights {
   double delta_min_distance = 0.1;
 };
 
+// Which part-1 solver runs (solver.h): the paper's projected gradient descent, or the
+// contact-keeping solver (contact_solver.h).
+enum class SolverKind { kPaper, kContact };
+std::string_view solverKindName(SolverKind kind);
+bool parseSolverKind(std::string_view name, SolverKind* kind);  // false for an unknown name
+
 struct SolverSettings {
+  SolverKind kind = SolverKind::kContact;
   int outer_steps = 5;
   int inner_steps = 25;
   int inner_steps_last = 50;
@@ -79,6 +87,11 @@ struct AcceptanceThresholds {
   double max_bbox_violation = 0.02;
   double max_delta_min_distance = 0.055;
   double max_ik_error = 0.005;  // metres between tool link and held rope point
+  // Metres of rope-tube depth into the environment beyond the original's (exact geometry).
+  double max_tube_penetration = 0.003;
+  // Metres: the largest mean point error of a re-simulation from the first state (the original
+  // work's is_close threshold); examples the simulator cannot reproduce use their own floor.
+  double max_resim_error = 0.05;
 };
 
 struct SdfSettings {
@@ -96,6 +109,8 @@ struct RobotSpec {
   std::filesystem::path urdf;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // robot base in world
   std::array<Gripper, 2> grippers;                         // [0] left, [1] right
+  double collision_margin = 0.005;  // metres every link keeps from the environment
+  int ik_attempts = 8;              // collision-avoiding IK starts per state before rejecting
 };
 
 struct RopeSpec {

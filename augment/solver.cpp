@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "augment/contact_solver.h"
 #include "augment/gaussian.h"
 #include "augment/input_error.h"
 #include "augment/seeds.h"
@@ -30,6 +31,14 @@ Vector6d clipGradient(const Vector6d& g, double clip_t, double clip_r) {
 }
 
 }  // namespace
+
+ExactSettings exactSettings(const Scene& scene) {
+  ExactSettings e;
+  e.radius = scene.rope.radius;
+  e.threshold = scene.rope.radius + scene.occupancy.contact_margin;
+  e.tube_tolerance = scene.acceptance.max_tube_penetration;
+  return e;
+}
 
 std::string_view methodName(Method method) {
   return method == Method::kGaussian ? "gaussian" : "optimize";
@@ -80,6 +89,27 @@ AugmentationProblem::AugmentationProblem(const Scene& scene_in, const SignedDist
       joint_from_example.push_back(static_cast<int>(it - original.joint_names.begin()));
     }
   }
+}
+
+void AugmentationProblem::enableExactChecks(const EnvironmentGeometry& g,
+                                            const RobotCollision* collision) {
+  geometry = &g;
+  robot_collision = collision;
+  exact = exactReference(g, *sdf, original, moved, exactSettings(*scene));
+}
+
+void AugmentationProblem::enableResimulation() {
+  if (original.states.size() < 2 || original.actions.size() + 1 != original.states.size()) {
+    throw InputError("example " + original.name + ": re-simulation needs " +
+                     std::to_string(original.states.size() - 1) + " actions, it has " +
+                     std::to_string(original.actions.size()));
+  }
+  resimulate = true;
+  resim_floor = resimulationError(*sdf, ropeSimSettings(*scene), held, original);
+}
+
+double AugmentationProblem::resimLimit() const {
+  return std::max(scene->acceptance.max_resim_error, resim_floor.mean);
 }
 
 RigidTransform drawTarget(const TransformBounds& bounds, std::uint64_t seed) {
@@ -172,7 +202,12 @@ RobotSolution solveRobot(const AugmentationProblem& problem, Example& augmented)
     State& state = augmented.states[s];
     const std::array<Eigen::Vector3d, 2> targets = {state.rope[problem.held[0]],
                                                     state.rope[problem.held[1]]};
-    const IkResult ik = robot.solveIk(targets, seed, tolerance);
+    const CollisionFreeIk solved = solveIkCollisionFree(
+        robot, problem.robot_collision, *problem.sdf, targets, seed, tolerance,
+        problem.scene->robot.collision_margin, problem.scene->robot.ik_attempts);
+    const IkResult& ik = solved.ik;
+    std::vector<LinkCollision> collisions = solved.collisions;
+    solution.ik_starts += solved.starts;
     if (example_has_joints) {
       for (size_t j = 0; j < joints.size(); ++j)
         state.joints[problem.joint_from_example[j]] = ik.joints[j];
@@ -182,6 +217,7 @@ RobotSolution solveRobot(const AugmentationProblem& problem, Example& augmented)
     const std::array<Eigen::Vector3d, 2> tools = robot.toolPositions(ik.joints);
     solution.tools.push_back(tools);
     solution.errors.push_back({(tools[0] - targets[0]).norm(), (tools[1] - targets[1]).norm()});
+    solution.collisions.push_back(std::move(collisions));
   }
   return solution;
 }
@@ -197,7 +233,18 @@ void checkAugmentation(const AugmentationProblem& problem, const TransformedPoin
   const AcceptanceThresholds& max = problem.scene->acceptance;
   const ObjectiveSet& objectives = problem.objectives;
   CheckReport& c = result.check;
-  c.occupancy = objectives.occupancy.count(q);
+  ExactCheckReport exact;
+  c.exact = problem.geometry != nullptr;
+  if (c.exact) {
+    exact = exactCheck(*problem.geometry, *problem.sdf, problem.exact, result.augmented, q,
+                       exactSettings(*problem.scene));
+    c.occupancy = exact.occupancy;
+    c.max_tube_depth_excess = exact.penetrations.empty() ? 0.0
+                                                         : exact.penetrations.front().depth -
+                                                               exact.penetrations.front().allowed;
+  } else {
+    c.occupancy = objectives.occupancy.count(q);
+  }
   objectives.bbox.evaluate(q, &c.bbox_violation, nullptr, nullptr);
   c.delta_min_distance = objectives.delta_min_distance.change(q);
   c.ik_ran = !robot.errors.empty();
@@ -211,7 +258,15 @@ void checkAugmentation(const AugmentationProblem& problem, const TransformedPoin
                              std::to_string(c.occupancy.gained) + " gained; max " +
                              std::to_string(max.max_occupancy_flips) + ")");
   }
-  if (c.occupancy.penetrations > 0) {
+  if (c.exact && !exact.penetrations.empty()) {
+    const TubePenetration& worst = exact.penetrations.front();
+    result.reasons.push_back(format(
+        "penetration: %d tube segments too deep, worst %.1f mm into %s at state %d segment %d "
+        "(allowed %.1f mm)",
+        c.occupancy.penetrations, 1000 * worst.depth,
+        problem.geometry->partName(worst.part).c_str(), worst.state, worst.segment,
+        1000 * worst.allowed));
+  } else if (!c.exact && c.occupancy.penetrations > 0) {
     result.reasons.push_back(
         format("penetration: %d points newly deeper than %.1f mm inside (max 0)",
                c.occupancy.penetrations, 1000 * problem.scene->occupancy.penetration_tolerance));
@@ -228,19 +283,56 @@ void checkAugmentation(const AugmentationProblem& problem, const TransformedPoin
     result.reasons.push_back(
         format("ik: error %.2f mm (max %.2f mm)", 1000 * c.max_ik_error, 1000 * max.max_ik_error));
   }
+  c.robot_collision_states = 0;
+  const LinkCollision* worst_link = nullptr;
+  int worst_state = 0;
+  for (size_t s = 0; s < robot.collisions.size(); ++s) {
+    if (robot.collisions[s].empty()) continue;
+    ++c.robot_collision_states;
+    const LinkCollision& first = robot.collisions[s].front();
+    c.min_robot_clearance = std::min(c.min_robot_clearance, first.distance);
+    if (!worst_link || first.distance < worst_link->distance) {
+      worst_link = &first;
+      worst_state = static_cast<int>(s);
+    }
+  }
+  if (worst_link) {
+    result.reasons.push_back(
+        "robot: " + worst_link->describe(*problem.geometry, problem.scene->robot.collision_margin) +
+        " at state " + std::to_string(worst_state) +
+        (c.robot_collision_states > 1 ? " (" + std::to_string(c.robot_collision_states) + " states)"
+                                      : ""));
+  }
   result.status =
       result.reasons.empty() ? AugmentationStatus::kAccepted : AugmentationStatus::kRejected;
 }
 
+void checkResimulation(const AugmentationProblem& problem, AugmentationResult& result) {
+  if (!problem.resimulate) return;
+  CheckReport& c = result.check;
+  c.resim_ran = true;
+  c.resim_limit = problem.resimLimit();
+  c.resim_error = resimulationError(*problem.sdf, ropeSimSettings(*problem.scene), problem.held,
+                                    result.augmented)
+                      .mean;
+  if (!(c.resim_error <= c.resim_limit)) {
+    result.reasons.push_back(format("resim: mean error %.1f mm after re-simulation (max %.1f mm)",
+                                    1000 * c.resim_error, 1000 * c.resim_limit));
+    result.status = AugmentationStatus::kRejected;
+  }
+}
+
 AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std::uint64_t seed,
-                                        bool trace) {
+                                        bool trace, SolverKind solver) {
   const auto start = std::chrono::steady_clock::now();
   AugmentationResult result;
   result.seed = seed;
   result.method = Method::kOptimize;
   result.target = drawTarget(problem.scene->transform_bounds, seed);
   Trace* tr = trace ? &result.trace : nullptr;
-  result.final = solveTransform(problem, result.target, tr);
+  result.final = solver == SolverKind::kContact
+                     ? solveTransformKeepingContacts(problem, result.target, tr)
+                     : solveTransform(problem, result.target, tr);
 
   result.augmented = transformExample(problem.original, result.final, problem.moved.centroid);
   const RobotSolution robot = solveRobot(problem, result.augmented);
@@ -253,6 +345,7 @@ AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std:
   evaluateObjectives(objectives, q, trace, &eval);
   result.final_costs = eval.values;
   checkAugmentation(problem, q, robot, result);
+  if (result.accepted()) checkResimulation(problem, result);
 
   if (tr) {
     const int iteration = static_cast<int>(tr->steps.size());
@@ -291,7 +384,8 @@ AugmentationResult augmentOne(const AugmentationProblem& problem, const AugmentS
         augmentationSeed(settings.seed, problem.original.name, index, attempt);
     result = settings.method == Method::kGaussian
                  ? gaussianAugmentation(problem, seed, settings.trace)
-                 : optimizeAugmentation(problem, seed, settings.trace);
+                 : optimizeAugmentation(problem, seed, settings.trace,
+                                        settings.solver.value_or(problem.scene->solver.kind));
     seconds += result.seconds;
     result.index = index;
     result.attempt = attempt;

@@ -1,9 +1,9 @@
 // gen_engine_bay: writes the bundled engine-bay meshes (assets/meshes/*.obj) in world coordinates
 // (metres, z up, platform top at z = 0; the robot stands at y ~ -0.15 facing +y).
-// Every part is a set of closed, outward-oriented shells (boxes and 32-segment cylinders). Shells
-// of one part may overlap but never share a vertex, so each file passes checkWatertight. Parts
-// standing on the platform sink 1 cm into it, so no two faces are coplanar. Usage: gen_engine_bay
-// OUT_DIR. The output is deterministic.
+// Every part is a set of closed, outward-oriented shells (boxes and 32-segment cylinders from
+// augment/mesh_shapes.h). Shells of one part may overlap but never share a vertex, so each file
+// passes checkWatertight. Parts standing on the platform sink 1 cm into it, so no two faces are
+// coplanar. Usage: gen_engine_bay OUT_DIR. The output is deterministic.
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "augment/mesh.h"
+#include "augment/mesh_shapes.h"
 
 namespace {
 
@@ -20,68 +21,12 @@ using augment::TriangleMesh;
 using Eigen::Vector3d;
 
 constexpr double kSink = 0.01;  // depth by which parts standing on the platform enter it
-constexpr int kSegments = 32;
 
-void addTriangle(TriangleMesh& mesh, int a, int b, int c) {
-  mesh.triangles.emplace_back(a, b, c);
-}
-
-// A box with centre c, half extents h and orientation R (box axes are R's columns).
-void addBox(TriangleMesh& mesh, const Vector3d& c, const Vector3d& h,
-            const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
-  const int base = static_cast<int>(mesh.vertices.size());
-  for (int k = 0; k < 8; ++k) {  // corner k has sign bits (x, y, z) = (k & 1, k & 2, k & 4)
-    const Vector3d s((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
-    mesh.vertices.push_back(c + R * s.cwiseProduct(h));
-  }
-  // Faces as quads (counter-clockwise seen from outside), two triangles each.
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6},   // -z, +z
-                           {0, 1, 5, 4}, {2, 6, 7, 3},   // -y, +y
-                           {0, 4, 6, 2}, {1, 3, 7, 5}};  // -x, +x
-  for (const auto& q : quads) {
-    addTriangle(mesh, base + q[0], base + q[1], base + q[2]);
-    addTriangle(mesh, base + q[0], base + q[2], base + q[3]);
-  }
-}
-
-// Axis-aligned box from its min and max corners.
-void addBoxMinMax(TriangleMesh& mesh, const Vector3d& lo, const Vector3d& hi) {
-  addBox(mesh, 0.5 * (lo + hi), 0.5 * (hi - lo));
-}
-
-// A closed cylinder: the axis runs from `a` to `b`; caps are fans around a centre vertex.
-void addCylinder(TriangleMesh& mesh, const Vector3d& a, const Vector3d& b, double radius) {
-  const Vector3d axis = (b - a).normalized();
-  const Vector3d u = axis.unitOrthogonal();
-  const Vector3d v = axis.cross(u);  // (u, v, axis) is right-handed
-  const int base = static_cast<int>(mesh.vertices.size());
-  for (int end = 0; end < 2; ++end) {
-    const Vector3d& centre = end == 0 ? a : b;
-    for (int s = 0; s < kSegments; ++s) {
-      const double phi = 2.0 * M_PI * s / kSegments;
-      mesh.vertices.push_back(centre + radius * (std::cos(phi) * u + std::sin(phi) * v));
-    }
-  }
-  const int ca = static_cast<int>(mesh.vertices.size());
-  mesh.vertices.push_back(a);
-  mesh.vertices.push_back(b);
-  const int cb = ca + 1;
-  for (int s = 0; s < kSegments; ++s) {
-    const int s1 = (s + 1) % kSegments;
-    const int a0 = base + s, a1 = base + s1, b0 = base + kSegments + s, b1 = base + kSegments + s1;
-    addTriangle(mesh, a0, a1, b1);  // side, normal pointing away from the axis
-    addTriangle(mesh, a0, b1, b0);
-    addTriangle(mesh, ca, a1, a0);  // cap at a, normal -axis
-    addTriangle(mesh, cb, b0, b1);  // cap at b, normal +axis
-  }
-}
-
-Eigen::Matrix3d rotZ(double yaw) {
-  return Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).matrix();
-}
-Eigen::Matrix3d rotX(double roll) {
-  return Eigen::AngleAxisd(roll, Vector3d::UnitX()).matrix();
-}
+using augment::addBox;
+using augment::addBoxMinMax;
+using augment::addCylinder;
+using augment::rotationX;
+using augment::rotationZ;
 
 TriangleMesh platform() {
   TriangleMesh m;
@@ -107,7 +52,7 @@ TriangleMesh front() {
 // around (0, 0.75).
 TriangleMesh engine() {
   TriangleMesh m;
-  const Eigen::Matrix3d R = rotZ(0.2);
+  const Eigen::Matrix3d R = rotationZ(0.2);
   const Vector3d c(0.0, 0.75, 0.0);
   const double tunnel = 0.06;                               // clear height under the body
   auto box = [&](const Vector3d& lo, const Vector3d& hi) {  // in the engine frame
@@ -159,7 +104,7 @@ TriangleMesh hood() {
   const Vector3d lower(0.0, 1.30, 0.10), upper(0.0, 1.80, 0.55);
   const Vector3d along = upper - lower;
   const double angle = std::atan2(along.z(), along.y());
-  addBox(m, 0.5 * (lower + upper), Vector3d(0.5, 0.5 * along.norm(), 0.015), rotX(angle));
+  addBox(m, 0.5 * (lower + upper), Vector3d(0.5, 0.5 * along.norm(), 0.015), rotationX(angle));
   for (int sx = -1; sx <= 1; sx += 2) {
     const double x = 0.44 * sx;
     addBoxMinMax(m, {x - 0.02, 1.73, -kSink}, {x + 0.02, 1.77, 0.50});

@@ -22,12 +22,12 @@ def test_evaluate_equals_the_cli(runs, tmp_path):
                   "--include-rejected", "--out", cli_out)
     table = augscope.evaluate([runs / "optimize", runs / "gaussian"], py_out, bootstrap=100,
                               include_rejected=True)
-    assert [m["method"] for m in table["methods"]] == ["none", "gaussian", "optimize"]
+    assert [m["method"] for m in table["methods"]] == ["none", "gaussian", "contact"]
     assert table["methods"][1]["used"] == 3
     assert table["methods"][0]["metrics"]["resim_mean"]["value"] < 1e-6
     assert (py_out / "evaluation.json").read_bytes() == (cli_out / "evaluation.json").read_bytes()
     assert (py_out / "map.png").read_bytes() == (cli_out / "map.png").read_bytes()
-    assert "| optimize |" in cli.stdout
+    assert "| contact |" in cli.stdout
 
 
 def test_bad_runs_carry_the_cli_message(tmp_path):

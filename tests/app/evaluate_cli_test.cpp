@@ -58,7 +58,7 @@ TEST_F(EvaluateCommand, WritesTheTablePerMethodAndItsFigures) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| none |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| gaussian |"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("| optimize |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| contact |"), std::string::npos) << r.out;  // optimize, default solver
   const auto j = nlohmann::json::parse(slurp(root_ / "eval/evaluation.json"));
   ASSERT_EQ(j["methods"].size(), 3u);
   EXPECT_EQ(j["methods"][0]["method"], "none");
@@ -68,9 +68,13 @@ TEST_F(EvaluateCommand, WritesTheTablePerMethodAndItsFigures) {
   // The originals are the floor; the Gaussian baseline is not.
   EXPECT_LT(j["methods"][0]["metrics"]["resim_mean"]["value"].get<double>(), 1e-6);
   EXPECT_GT(j["methods"][1]["metrics"]["resim_mean"]["value"].get<double>(), 0.01);
-  // Only optimize moves the examples rigidly.
+  // Only optimize moves the examples rigidly (the contact solver along the directions the
+  // example's contacts leave free: here mostly y).
   EXPECT_EQ(j["methods"][1]["metrics"]["spread_tx"]["value"].get<double>(), 0.0);
-  EXPECT_GT(j["methods"][2]["metrics"]["spread_tx"]["value"].get<double>(), 0.01);
+  const auto& spread = j["methods"][2]["metrics"];
+  EXPECT_GT(std::max(spread["spread_tx"]["value"].get<double>(),
+                     spread["spread_ty"]["value"].get<double>()),
+            0.01);
   for (const char* f : {"evaluation.csv", "examples.csv", "resim_histogram.png", "map.png"})
     EXPECT_GT(fs::file_size(root_ / "eval" / f), 100u) << f;
   // 1 header + 1 original + 12 augmentations.

@@ -2,6 +2,9 @@
 // scene, its SDF and its robot; and the recording-script machinery that makes them.
 #include <gtest/gtest.h>
 
+#include "augment/environment_geometry.h"
+#include "augment/robot_collision.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -47,6 +50,8 @@ struct Bay {
   Scene scene;
   SignedDistanceField sdf;
   std::unique_ptr<RobotModel> robot;
+  std::unique_ptr<EnvironmentGeometry> geometry;
+  std::unique_ptr<RobotCollision> collision;  // recordings are made with collision-free IK
 };
 
 const Bay& bay() {
@@ -55,6 +60,8 @@ const Bay& bay() {
     b->scene = loadScene(sourceDir() / "scenes" / "engine_bay.json");
     b->sdf = sceneSdf(b->scene, defaultSdfCacheDir());
     b->robot = std::make_unique<RobotModel>(RobotModel::load(b->scene.robot));
+    b->geometry = std::make_unique<EnvironmentGeometry>(b->scene);
+    b->collision = std::make_unique<RobotCollision>(*b->robot, *b->geometry);
     return b;
   }();
   return *instance;
@@ -146,8 +153,9 @@ TEST_P(Recording, IsReproducedByItsScript) {
       examplesDir() / "scripts" / recorded.label["script"].get<std::string>();
   RecordingScript script = loadRecordingScript(script_file);
   script.seed = recorded.label["seed"].get<std::uint64_t>();
-  const Example again = simulateRecording(script, b.scene, b.sdf, *b.robot,
-                                          ropeSimSettings(b.scene), recorded.scene.string());
+  const Example again =
+      simulateRecording(script, b.scene, b.sdf, *b.robot, ropeSimSettings(b.scene),
+                        recorded.scene.string(), RecordingLimits{}, nullptr, b.collision.get());
   ASSERT_EQ(again.states.size(), recorded.states.size());
   for (size_t s = 0; s < again.states.size(); ++s) {
     for (size_t i = 0; i < again.states[s].rope.size(); ++i) {

@@ -26,6 +26,7 @@ class SolverTest : public ::testing::Test {
   void SetUp() override {
     sdf_ = testing_common::syntheticSdf();
     scene_ = testing_common::syntheticScene();
+    scene_.solver.kind = SolverKind::kPaper;  // these tests are of the paper's solver
   }
   AugmentationProblem problem(const Example& example) const {
     return AugmentationProblem(scene_, sdf_, nullptr, example);

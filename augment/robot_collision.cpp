@@ -1,0 +1,215 @@
+// RobotCollision: link meshes prepared for FCL, their clearance samples, and the link checks.
+#include "augment/robot_collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+
+#include "augment/input_error.h"
+#include "augment/mesh_shapes.h"
+
+namespace augment {
+
+namespace {
+
+TriangleMesh sphereMesh(double radius) {
+  TriangleMesh m;
+  const int rings = kPrimitiveSegments / 2, sides = kPrimitiveSegments;
+  m.vertices.emplace_back(0, 0, -radius);
+  for (int r = 1; r < rings; ++r) {
+    const double polar = M_PI * r / rings;
+    for (int s = 0; s < sides; ++s) {
+      const double a = 2 * M_PI * s / sides;
+      m.vertices.emplace_back(radius * std::sin(polar) * std::cos(a),
+                              radius * std::sin(polar) * std::sin(a), -radius * std::cos(polar));
+    }
+  }
+  m.vertices.emplace_back(0, 0, radius);
+  const int last = static_cast<int>(m.vertices.size()) - 1;
+  auto ring = [&](int r, int s) { return 1 + (r - 1) * sides + (s % sides); };
+  for (int s = 0; s < sides; ++s) {
+    m.triangles.emplace_back(0, ring(1, s + 1), ring(1, s));
+    m.triangles.emplace_back(last, ring(rings - 1, s), ring(rings - 1, s + 1));
+    for (int r = 1; r + 1 < rings; ++r) {
+      m.triangles.emplace_back(ring(r, s), ring(r, s + 1), ring(r + 1, s + 1));
+      m.triangles.emplace_back(ring(r, s), ring(r + 1, s + 1), ring(r + 1, s));
+    }
+  }
+  return m;
+}
+
+// Vertices plus a barycentric grid on every triangle with at most `spacing` between samples.
+std::vector<Eigen::Vector3d> surfaceSamples(const TriangleMesh& mesh, double spacing) {
+  std::vector<Eigen::Vector3d> out = mesh.vertices;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]],
+                          &c = mesh.vertices[t[2]];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = static_cast<int>(std::ceil(longest / spacing));
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        const int k = n - i - j;
+        if ((i == n) || (j == n) || (k == n)) continue;  // corners are vertices already
+        out.push_back((i * a + j * b + k * c) / n);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string LinkCollision::describe(const EnvironmentGeometry& env, double margin) const {
+  char buffer[200];
+  if (distance < 0) {
+    std::snprintf(buffer, sizeof buffer, "%s inside %s by %.1f mm", link.c_str(),
+                  env.partName(part).c_str(), -1000 * distance);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%s within %.1f mm of %s (margin %.1f mm)", link.c_str(),
+                  1000 * distance, env.partName(part).c_str(), 1000 * margin);
+  }
+  return buffer;
+}
+
+struct RobotCollision::Impl {
+  const RobotModel* robot = nullptr;
+  const EnvironmentGeometry* env = nullptr;
+  std::vector<VisualGeometry> geometry;  // RobotModel::collisionGeometry order
+  std::vector<std::shared_ptr<const EnvironmentGeometry::MeshModel>> models;  // per geometry
+  std::vector<std::vector<Eigen::Vector3d>> samples_L;  // per geometry, in the link frame
+};
+
+RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometry& env)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.robot = &robot;
+  m.env = &env;
+  m.geometry = robot.collisionGeometry();
+  for (const VisualGeometry& g : m.geometry) {
+    TriangleMesh mesh_G;
+    switch (g.kind) {
+      case VisualGeometry::Kind::kMesh: {
+        mesh_G = loadMesh(g.mesh);
+        for (Eigen::Vector3d& v : mesh_G.vertices) v = v.cwiseProduct(g.size);
+        const WatertightReport report = checkWatertight(mesh_G);
+        if (!report.watertight()) {
+          throw InputError(robot.urdfPath(),
+                           "link '" + g.link + "' mesh " + g.mesh.string() +
+                               " is not watertight (" + std::to_string(report.boundary_edges) +
+                               " boundary, " + std::to_string(report.nonmanifold_edges) +
+                               " non-manifold, " + std::to_string(report.misoriented_edges) +
+                               " misoriented edges)");
+        }
+        break;
+      }
+      case VisualGeometry::Kind::kBox:
+        addBox(mesh_G, Eigen::Vector3d::Zero(), 0.5 * g.size);
+        break;
+      case VisualGeometry::Kind::kCylinder:  // along z, centred (the URDF convention)
+        addCylinder(mesh_G, Eigen::Vector3d(0, 0, -0.5 * g.size.y()),
+                    Eigen::Vector3d(0, 0, 0.5 * g.size.y()), g.size.x());
+        break;
+      case VisualGeometry::Kind::kSphere:
+        mesh_G = sphereMesh(g.size.x());
+        break;
+    }
+    m.models.push_back(env.prepare(mesh_G));
+    std::vector<Eigen::Vector3d> samples = surfaceSamples(mesh_G, kClearanceSpacing);
+    for (Eigen::Vector3d& p : samples) p = g.X_LG * p;
+    m.samples_L.push_back(std::move(samples));
+  }
+}
+
+RobotCollision::RobotCollision(RobotCollision&&) noexcept = default;
+RobotCollision& RobotCollision::operator=(RobotCollision&&) noexcept = default;
+RobotCollision::~RobotCollision() = default;
+
+const EnvironmentGeometry& RobotCollision::environment() const {
+  return *impl_->env;
+}
+
+std::vector<LinkCollision> RobotCollision::collisions(const std::vector<double>& joints,
+                                                      double margin) const {
+  const Impl& m = *impl_;
+  const std::vector<Eigen::Isometry3d> X_WG = m.robot->collisionPoses(joints);
+  std::vector<LinkCollision> out;
+  for (size_t i = 0; i < m.geometry.size(); ++i) {
+    const GeometryHit hit = m.env->meshDistance(*m.models[i], X_WG[i], margin);
+    if (hit.distance >= margin) continue;
+    // One entry per link: the closest of its geometries.
+    auto same = std::find_if(out.begin(), out.end(),
+                             [&](const LinkCollision& c) { return c.link == m.geometry[i].link; });
+    if (same == out.end()) {
+      out.push_back({m.geometry[i].link, hit.part, hit.distance});
+    } else if (hit.distance < same->distance) {
+      same->part = hit.part;
+      same->distance = hit.distance;
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const LinkCollision& a, const LinkCollision& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.link < b.link);
+  });
+  return out;
+}
+
+IkClearance RobotCollision::clearance(const SignedDistanceField& sdf, double margin) const {
+  const Impl& m = *impl_;
+  IkClearance c;
+  c.margin = margin;
+  for (size_t i = 0; i < m.geometry.size(); ++i) {
+    if (m.robot->armOfLink(m.geometry[i].link) < 0) continue;  // the arms' joints cannot move it
+    c.links.push_back({m.geometry[i].link, m.samples_L[i]});
+  }
+  const SignedDistanceField* field = &sdf;
+  c.distance = [field](const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient_W) {
+    return field->value(p_W, gradient_W);
+  };
+  return c;
+}
+
+CollisionFreeIk solveIkCollisionFree(const RobotModel& robot, const RobotCollision* collision,
+                                     const SignedDistanceField& sdf,
+                                     const std::array<Eigen::Vector3d, 2>& targets_W,
+                                     const std::vector<double>& seed, double tolerance,
+                                     double margin, int attempts, const IkOptions& options) {
+  CollisionFreeIk out;
+  out.ik = robot.solveIk(targets_W, seed, tolerance, options);
+  out.starts = 1;
+  if (!collision) return out;
+  out.collisions = collision->collisions(out.ik.joints, margin);
+  if (out.collisions.empty() && out.ik.success) return out;
+  const IkClearance clearance = collision->clearance(sdf, margin);
+  const std::vector<double> home = robot.homeJoints();
+  const std::vector<JointInfo>& joints = robot.joints();
+  IkOptions with_clearance = options;
+  with_clearance.max_iterations = std::max(options.max_iterations, 120);
+  for (int attempt = 0; attempt + 1 < attempts; ++attempt) {
+    std::vector<double> start = attempt == 0 ? seed : home;
+    if (attempt >= 2) {
+      std::uint64_t state = 0xc0111de5ULL + static_cast<std::uint64_t>(attempt);
+      for (size_t j = 0; j < joints.size(); ++j) {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        const double u = static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+        const double target = joints[j].lower + u * (joints[j].upper - joints[j].lower);
+        start[j] += 0.5 * (target - start[j]);
+      }
+    }
+    const IkResult candidate =
+        robot.solveIk(targets_W, start, tolerance, with_clearance, &clearance);
+    ++out.starts;
+    if (!candidate.success) continue;
+    std::vector<LinkCollision> found = collision->collisions(candidate.joints, margin);
+    const bool better =
+        !out.ik.success || found.empty() ||
+        (!out.collisions.empty() && found.front().distance > out.collisions.front().distance);
+    if (better) {
+      out.ik = candidate;
+      out.collisions = std::move(found);
+    }
+    if (out.collisions.empty()) break;
+  }
+  return out;
+}
+
+}  // namespace augment
