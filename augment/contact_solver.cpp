@@ -153,6 +153,13 @@ class Corrector {
   std::vector<Held> held_;
 };
 
+// The gravity subgroup's directions in the tangent: t_x, t_y, t_z and ω_z (scale-free).
+Eigen::Matrix<double, 6, 4> gravityBasis() {
+  Eigen::Matrix<double, 6, 4> G = Eigen::Matrix<double, 6, 4>::Zero();
+  G(0, 0) = G(1, 1) = G(2, 2) = G(5, 3) = 1;
+  return G;
+}
+
 }  // namespace
 
 double metricLength(const MovedPoints& moved) {
@@ -166,8 +173,7 @@ RigidTransform projectTarget(const AugmentationProblem& problem, const RigidTran
   const double theta = problem.objectives.occupancy.threshold;
   const double ell = metricLength(moved);
   // The gravity subgroup in scaled coordinates: t_x, t_y, t_z and ℓ ω_z.
-  Eigen::Matrix<double, 6, 4> G = Eigen::Matrix<double, 6, 4>::Zero();
-  G(0, 0) = G(1, 1) = G(2, 2) = G(5, 3) = 1;
+  const Eigen::Matrix<double, 6, 4> G = gravityBasis();
   std::vector<Eigen::Matrix<double, 1, 4>> rows;
   for (int i : moved.dense) {
     Eigen::Vector3d n;
@@ -204,6 +210,7 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
   const Corrector corrector(problem);
   const RigidTransform X_path_end = projectTarget(problem, X_target);
   const double ell = metricLength(problem.moved);
+  const Eigen::Matrix<double, 6, 4> G = gravityBasis();
 
   TransformedPoints q;
   Evaluation eval;
@@ -233,9 +240,10 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
     q.set(problem.moved, X);
     Normal sys = corrector.normal(q);
     for (int i = 0; i < settings.correction_steps && sys.cost > 0; ++i) {
-      Eigen::Matrix<double, 6, 6> A = sys.JtJ;
+      // In the gravity subgroup too: a tilt would fix a residual by unsettling the rope.
+      Eigen::Matrix4d A = G.transpose() * sys.JtJ * G;
       A.diagonal().array() += settings.damping;
-      Vector6d delta = -A.ldlt().solve(sys.Jtr);
+      Vector6d delta = G * (-A.ldlt().solve(G.transpose() * sys.Jtr));
       if (!delta.allFinite()) break;
       const double length = std::hypot(delta.head<3>().norm(), ell * delta.tail<3>().norm());
       if (length > kMaxStep) delta *= kMaxStep / length;

@@ -29,7 +29,8 @@
 //                 min(SDF(p_h), kHandReach): the grippers must not come closer to the
 //                 environment than they were (the robot was collision-free there), so the hand
 //                 that holds the point does not end up inside a part;
-//    δ = −(JᵀJ + μ I)⁻¹ Jᵀ r, shortened to 2 cm in the metric S (a trust region: the hinges are
+//    δ = −G (Gᵀ JᵀJ G + μ I)⁻¹ Gᵀ Jᵀ r (corrections stay in G too: a tilt would trade a residual
+//    for an unsettled rope), shortened to 2 cm in the metric S (a trust region: the hinges are
 //    only piecewise linear) and halved until ½|r|² decreases (at most 5 tries), at most
 //    `correction_steps` per increment, ending when no try decreases it or |δ| < 1e-6.
 // 3. Feasibility after the correction (the SDF grid's version of the acceptance check): at most

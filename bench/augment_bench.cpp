@@ -12,9 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "augment/environment_geometry.h"
 #include "augment/example.h"
 #include "augment/gaussian.h"
 #include "augment/robot.h"
+#include "augment/robot_collision.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "augment/sdf_batch.h"
@@ -29,7 +31,11 @@ struct Bundled {
   augment::Scene scene;
   augment::SignedDistanceField sdf;
   std::optional<augment::RobotModel> robot;
-  std::vector<std::unique_ptr<augment::AugmentationProblem>> problems;
+  std::vector<std::unique_ptr<augment::AugmentationProblem>> problems;  // the SDF-grid check
+  std::unique_ptr<augment::EnvironmentGeometry> geometry;
+  std::unique_ptr<augment::RobotCollision> collision;
+  // The same examples with the exact checks, without and with re-simulation.
+  std::vector<std::unique_ptr<augment::AugmentationProblem>> exact, resim;
 };
 
 // The bundled scene and recordings, loaded once (SDF from the default cache).
@@ -47,9 +53,18 @@ Bundled* bundled() {
       }
     }
     std::sort(files.begin(), files.end());
+    out->geometry = std::make_unique<augment::EnvironmentGeometry>(out->scene);
+    out->collision = std::make_unique<augment::RobotCollision>(*out->robot, *out->geometry);
     for (const fs::path& f : files) {
+      const augment::Example example = augment::loadExample(f, out->scene.rope.points);
       out->problems.push_back(std::make_unique<augment::AugmentationProblem>(
-          out->scene, out->sdf, &*out->robot, augment::loadExample(f, out->scene.rope.points)));
+          out->scene, out->sdf, &*out->robot, example));
+      for (auto* list : {&out->exact, &out->resim}) {
+        list->push_back(std::make_unique<augment::AugmentationProblem>(out->scene, out->sdf,
+                                                                       &*out->robot, example));
+        list->back()->enableExactChecks(*out->geometry, out->collision.get());
+      }
+      out->resim.back()->enableResimulation();
     }
     return out;
   }();
@@ -79,6 +94,38 @@ void BM_AugmentBundled(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(accepted) / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_AugmentBundled)->ArgName("trace")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// What accepted means now: the exact checks and collision-free IK, with either part-1 solver
+// (0 paper, 1 contact), without or with re-simulation; all bundled recordings in turn.
+void BM_AugmentBundledChecked(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->exact.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  const augment::SolverKind solver =
+      state.range(0) != 0 ? augment::SolverKind::kContact : augment::SolverKind::kPaper;
+  const auto& problems = state.range(1) != 0 ? b->resim : b->exact;
+  std::uint64_t i = 0;
+  int accepted = 0;
+  for (auto _ : state) {
+    const augment::AugmentationProblem& p = *problems[i % problems.size()];
+    const augment::AugmentationResult r =
+        augment::optimizeAugmentation(p, augment::splitmix64(i), false, solver);
+    accepted += r.accepted();
+    benchmark::DoNotOptimize(r.final.t);
+    ++i;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+  state.counters["accepted_fraction"] =
+      benchmark::Counter(static_cast<double>(accepted) / static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_AugmentBundledChecked)
+    ->ArgNames({"contact", "resim"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 // Per recording, without trace.
 void BM_AugmentRecording(benchmark::State& state) {

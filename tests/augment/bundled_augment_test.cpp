@@ -174,9 +174,10 @@ TEST(BundledAugment, FreeSpaceAugmentationsAreDiverse) {
   ASSERT_GE(accepted, 15) << "of 30";
   const Eigen::Vector3d range =
       b.scene.transform_bounds.translation_max - b.scene.transform_bounds.translation_min;
-  // Horizontal translations are free in free space: the accepted ones span most of [T−, T+].
+  // Horizontal translations are free in free space: the accepted ones span most of [T−, T+]
+  // (y a little less: the hands, 10 cm in front of the front panel, keep their clearance to it).
   for (int a = 0; a < 2; ++a) {
-    EXPECT_GT((hi[a] - lo[a]) / range[a], 0.6) << "axis " << a << " spread " << hi[a] - lo[a];
+    EXPECT_GT((hi[a] - lo[a]) / range[a], 0.5) << "axis " << a << " spread " << hi[a] - lo[a];
   }
 }
 
