@@ -12,6 +12,7 @@ packages=(
   libopencv-dev          # OpenCV: PNG/TIFF/video writing, overlays, HighGUI window
   libassimp-dev          # assimp: OBJ/STL/PLY/DAE mesh loading
   liburdfdom-dev         # urdfdom: URDF parsing
+  libtinyxml-dev         # TinyXML: the test oracle's own URDF reader (tests/common/urdf_kinematics)
   liborocos-kdl-dev      # orocos KDL: forward/inverse kinematics
   nlohmann-json3-dev     # nlohmann-json: scene, recording and output JSON
   libcli11-dev           # CLI11: command line
