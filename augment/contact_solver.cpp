@@ -220,18 +220,8 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
     if (!trace) return;
     q.set(problem.moved, X);
     evaluateObjectives(objectives, q, true, &eval);
-    TraceStep step;
-    step.iteration = iteration++;
-    step.outer = outer;
-    step.inner = inner;
-    step.phase = phase;
-    step.X = X;
-    step.objectives = eval.values;
-    step.contributions = eval.contributions;
-    step.update = update;
-    step.gradient = eval.descent_gradient;
-    step.step_size = step_size;
-    trace->steps.push_back(std::move(step));
+    trace->steps.push_back(traceStep(iteration++, outer, inner, phase, X, eval, update,
+                                     eval.descent_gradient, step_size));
   };
 
   // Gauss–Newton from X with a trust region and backtracking: a step longer than kMaxStep (in

@@ -41,6 +41,16 @@ double solidAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return 2.0 * std::atan2(numerator, denominator);
 }
 
+// Generalized winding number of a triangle set around p (Σ solid angles / 4π).
+double windingNumber(const std::vector<Eigen::Vector3d>& vertices,
+                     const std::vector<Eigen::Vector3i>& triangles, const Eigen::Vector3d& p) {
+  double omega = 0;
+  for (const Eigen::Vector3i& t : triangles) {
+    omega += solidAngle(vertices[t[0]] - p, vertices[t[1]] - p, vertices[t[2]] - p);
+  }
+  return omega / (4 * M_PI);
+}
+
 bool insideBox(const Aabb& box, const Eigen::Vector3d& p) {
   return (p.array() >= box.min.array()).all() && (p.array() <= box.max.array()).all();
 }
@@ -120,14 +130,6 @@ struct EnvironmentGeometry::Impl {
   std::vector<Eigen::Vector3d> all_vertices;
   std::vector<int> vertex_part;  // part of each vertex of `all`
   Aabb box;
-
-  double windingNumber(const Shell& s, const Eigen::Vector3d& p) const {
-    double omega = 0;
-    for (const Eigen::Vector3i& t : s.triangles) {
-      omega += solidAngle(s.vertices[t[0]] - p, s.vertices[t[1]] - p, s.vertices[t[2]] - p);
-    }
-    return omega / (4 * M_PI);
-  }
 
   // Exact distance from p to the triangles of `bvh` (FCL, a sphere of radius 0 at p).
   static GeometryHit pointDistance(const std::shared_ptr<Bvh>& bvh, const Eigen::Vector3d& p) {
@@ -242,7 +244,7 @@ bool EnvironmentGeometry::inside(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
   if (!insideBox(m.box, p)) return false;
   for (const Impl::Shell& s : m.shells) {
-    if (insideBox(s.box, p) && m.windingNumber(s, p) >= 0.5) return true;
+    if (insideBox(s.box, p) && windingNumber(s.vertices, s.triangles, p) >= 0.5) return true;
   }
   return false;
 }
@@ -253,7 +255,7 @@ GeometryHit EnvironmentGeometry::signedDistance(const Eigen::Vector3d& p) const 
   bool is_inside = false;
   if (insideBox(m.box, p)) {
     for (const Impl::Shell& s : m.shells) {
-      if (!insideBox(s.box, p) || m.windingNumber(s, p) < 0.5) continue;
+      if (!insideBox(s.box, p) || windingNumber(s.vertices, s.triangles, p) < 0.5) continue;
       const double depth = Impl::pointDistance(s.bvh, p).distance;
       if (!is_inside || depth > deepest.distance) deepest = {depth, s.part};
       is_inside = true;
@@ -340,12 +342,7 @@ GeometryHit EnvironmentGeometry::meshDistance(const MeshModel& mesh, const Eigen
   for (size_t v = 0; v < m.all_vertices.size(); ++v) {
     const Eigen::Vector3d p_M = X_MW * m.all_vertices[v];
     if (!insideBox(mesh.box, p_M)) continue;
-    double omega = 0;
-    for (const Eigen::Vector3i& t : mesh.mesh.triangles) {
-      omega += solidAngle(mesh.mesh.vertices[t[0]] - p_M, mesh.mesh.vertices[t[1]] - p_M,
-                          mesh.mesh.vertices[t[2]] - p_M);
-    }
-    if (omega / (4 * M_PI) < 0.5) continue;
+    if (windingNumber(mesh.mesh.vertices, mesh.mesh.triangles, p_M) < 0.5) continue;
     const double depth = Impl::pointDistance(mesh.bvh, p_M).distance;
     if (-depth < deepest.distance) {
       deepest = {-depth, m.vertex_part[v]};

@@ -136,18 +136,8 @@ RigidTransform solveTransform(const AugmentationProblem& problem, const RigidTra
   auto record = [&](TracePhase phase, int outer, int inner, const Vector6d& update,
                     const Vector6d& gradient, double step_size) {
     if (!trace) return;
-    TraceStep step;
-    step.iteration = iteration;
-    step.outer = outer;
-    step.inner = inner;
-    step.phase = phase;
-    step.X = X;
-    step.objectives = eval.values;
-    step.contributions = eval.contributions;
-    step.update = update;
-    step.gradient = gradient;
-    step.step_size = step_size;
-    trace->steps.push_back(std::move(step));
+    trace->steps.push_back(
+        traceStep(iteration, outer, inner, phase, X, eval, update, gradient, step_size));
   };
 
   for (int k = 0; k < s.outer_steps; ++k) {
@@ -202,11 +192,10 @@ RobotSolution solveRobot(const AugmentationProblem& problem, Example& augmented)
     State& state = augmented.states[s];
     const std::array<Eigen::Vector3d, 2> targets = {state.rope[problem.held[0]],
                                                     state.rope[problem.held[1]]};
-    const CollisionFreeIk solved = solveIkCollisionFree(
+    CollisionFreeIk solved = solveIkCollisionFree(
         robot, problem.robot_collision, *problem.sdf, targets, seed, tolerance,
         problem.scene->robot.collision_margin, problem.scene->robot.ik_attempts);
     const IkResult& ik = solved.ik;
-    std::vector<LinkCollision> collisions = solved.collisions;
     solution.ik_starts += solved.starts;
     if (example_has_joints) {
       for (size_t j = 0; j < joints.size(); ++j)
@@ -217,7 +206,7 @@ RobotSolution solveRobot(const AugmentationProblem& problem, Example& augmented)
     const std::array<Eigen::Vector3d, 2> tools = robot.toolPositions(ik.joints);
     solution.tools.push_back(tools);
     solution.errors.push_back({(tools[0] - targets[0]).norm(), (tools[1] - targets[1]).norm()});
-    solution.collisions.push_back(std::move(collisions));
+    solution.collisions.push_back(std::move(solved.collisions));
   }
   return solution;
 }

@@ -28,4 +28,21 @@ std::optional<TracePhase> tracePhaseFromName(std::string_view name) {
   return std::nullopt;
 }
 
+TraceStep traceStep(int iteration, int outer, int inner, TracePhase phase, const RigidTransform& X,
+                    const Evaluation& eval, const Vector6d& update, const Vector6d& gradient,
+                    double step_size) {
+  TraceStep step;
+  step.iteration = iteration;
+  step.outer = outer;
+  step.inner = inner;
+  step.phase = phase;
+  step.X = X;
+  step.objectives = eval.values;
+  step.contributions = eval.contributions;
+  step.update = update;
+  step.gradient = gradient;
+  step.step_size = step_size;
+  return step;
+}
+
 }  // namespace augment

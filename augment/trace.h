@@ -45,4 +45,9 @@ struct Trace {
   std::vector<TraceStep> steps;
 };
 
+// A step at X from the evaluation there (its values and contributions are copied).
+TraceStep traceStep(int iteration, int outer, int inner, TracePhase phase, const RigidTransform& X,
+                    const Evaluation& eval, const Vector6d& update, const Vector6d& gradient,
+                    double step_size);
+
 }  // namespace augment

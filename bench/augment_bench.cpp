@@ -71,20 +71,16 @@ Bundled* bundled() {
   return b.get();
 }
 
-// All bundled recordings in turn, one augmentation per iteration.
-void BM_AugmentBundled(benchmark::State& state) {
-  Bundled* b = bundled();
-  if (b->problems.empty()) {
-    state.SkipWithError("no recordings in assets/examples");
-    return;
-  }
-  const bool trace = state.range(0) != 0;
+// One augmentation per iteration, the problems in turn; counts the accepted share.
+void augmentInTurn(benchmark::State& state,
+                   const std::vector<std::unique_ptr<augment::AugmentationProblem>>& problems,
+                   bool trace, augment::SolverKind solver) {
   std::uint64_t i = 0;
   int accepted = 0;
   for (auto _ : state) {
-    const augment::AugmentationProblem& p = *b->problems[i % b->problems.size()];
+    const augment::AugmentationProblem& p = *problems[i % problems.size()];
     const augment::AugmentationResult r =
-        augment::optimizeAugmentation(p, augment::splitmix64(i), trace);
+        augment::optimizeAugmentation(p, augment::splitmix64(i), trace, solver);
     accepted += r.accepted();
     benchmark::DoNotOptimize(r.final.t);
     ++i;
@@ -92,6 +88,16 @@ void BM_AugmentBundled(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
   state.counters["accepted_fraction"] =
       benchmark::Counter(static_cast<double>(accepted) / static_cast<double>(state.iterations()));
+}
+
+// All bundled recordings in turn, one augmentation per iteration.
+void BM_AugmentBundled(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->problems.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  augmentInTurn(state, b->problems, state.range(0) != 0, augment::SolverKind::kPaper);
 }
 BENCHMARK(BM_AugmentBundled)->ArgName("trace")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
@@ -105,20 +111,7 @@ void BM_AugmentBundledChecked(benchmark::State& state) {
   }
   const augment::SolverKind solver =
       state.range(0) != 0 ? augment::SolverKind::kContact : augment::SolverKind::kPaper;
-  const auto& problems = state.range(1) != 0 ? b->resim : b->exact;
-  std::uint64_t i = 0;
-  int accepted = 0;
-  for (auto _ : state) {
-    const augment::AugmentationProblem& p = *problems[i % problems.size()];
-    const augment::AugmentationResult r =
-        augment::optimizeAugmentation(p, augment::splitmix64(i), false, solver);
-    accepted += r.accepted();
-    benchmark::DoNotOptimize(r.final.t);
-    ++i;
-  }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
-  state.counters["accepted_fraction"] =
-      benchmark::Counter(static_cast<double>(accepted) / static_cast<double>(state.iterations()));
+  augmentInTurn(state, state.range(1) != 0 ? b->resim : b->exact, false, solver);
 }
 BENCHMARK(BM_AugmentBundledChecked)
     ->ArgNames({"contact", "resim"})

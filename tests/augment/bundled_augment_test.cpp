@@ -16,6 +16,7 @@
 #include "augment/sdf.h"
 #include "augment/seeds.h"
 #include "augment/solver.h"
+#include "common/bundled_bay.h"
 #include "common/run_command.h"
 
 namespace augment {
@@ -23,21 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Bay {
-  Scene scene;
-  SignedDistanceField sdf;
-  std::optional<RobotModel> robot;
-};
-
+using Bay = testing_common::BundledBay;
 const Bay& bay() {
-  static const std::unique_ptr<Bay> b = [] {
-    auto out = std::make_unique<Bay>();
-    out->scene = loadScene(testing_common::sourceDir() / "scenes/engine_bay.json");
-    out->sdf = sceneSdf(out->scene, defaultSdfCacheDir());
-    out->robot.emplace(RobotModel::load(out->scene.robot));
-    return out;
-  }();
-  return *b;
+  return testing_common::bundledBay();
 }
 
 Example recording(const std::string& name) {

@@ -2,9 +2,6 @@
 // scene, its SDF and its robot; and the recording-script machinery that makes them.
 #include <gtest/gtest.h>
 
-#include "augment/environment_geometry.h"
-#include "augment/robot_collision.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +20,7 @@
 #include "augment/rope_sim.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
+#include "common/bundled_bay.h"
 
 namespace augment {
 namespace {
@@ -45,26 +43,10 @@ std::vector<fs::path> jsonFiles(const fs::path& dir) {
   return files;
 }
 
-// The scene, its SDF and robot, loaded once for all tests.
-struct Bay {
-  Scene scene;
-  SignedDistanceField sdf;
-  std::unique_ptr<RobotModel> robot;
-  std::unique_ptr<EnvironmentGeometry> geometry;
-  std::unique_ptr<RobotCollision> collision;  // recordings are made with collision-free IK
-};
-
+// The scene, its SDF, robot and exact geometry, loaded once for all tests.
+using Bay = testing_common::BundledBay;
 const Bay& bay() {
-  static const Bay* const instance = [] {
-    auto* b = new Bay;
-    b->scene = loadScene(sourceDir() / "scenes" / "engine_bay.json");
-    b->sdf = sceneSdf(b->scene, defaultSdfCacheDir());
-    b->robot = std::make_unique<RobotModel>(RobotModel::load(b->scene.robot));
-    b->geometry = std::make_unique<EnvironmentGeometry>(b->scene);
-    b->collision = std::make_unique<RobotCollision>(*b->robot, *b->geometry);
-    return b;
-  }();
-  return *instance;
+  return testing_common::bundledBay();
 }
 
 fs::path examplesDir() {

@@ -10,30 +10,15 @@
 #include "augment/mesh_shapes.h"
 #include "augment/robot_collision.h"
 #include "augment/solver.h"
+#include "common/bundled_bay.h"
 #include "common/run_command.h"
 
 namespace augment {
 namespace {
 
-struct Bay {
-  Scene scene;
-  SignedDistanceField sdf;
-  std::optional<RobotModel> robot;
-  std::unique_ptr<EnvironmentGeometry> geometry;
-  std::unique_ptr<RobotCollision> collision;
-};
-
+using Bay = testing_common::BundledBay;
 const Bay& bay() {
-  static const std::unique_ptr<Bay> b = [] {
-    auto out = std::make_unique<Bay>();
-    out->scene = loadScene(testing_common::sourceDir() / "scenes/engine_bay.json");
-    out->sdf = sceneSdf(out->scene, defaultSdfCacheDir());
-    out->robot.emplace(RobotModel::load(out->scene.robot));
-    out->geometry = std::make_unique<EnvironmentGeometry>(out->scene);
-    out->collision = std::make_unique<RobotCollision>(*out->robot, *out->geometry);
-    return out;
-  }();
-  return *b;
+  return testing_common::bundledBay();
 }
 
 Example recording(const std::string& name) {
