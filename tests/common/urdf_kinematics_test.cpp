@@ -50,7 +50,9 @@ int compareWithRobotModel(const augment::RobotModel& robot, const augment::Robot
     const auto visuals = robot.visuals(q);
     EXPECT_EQ(visuals.size(), poses.visuals.size());
     std::map<std::string, int> seen;  // visuals of each link so far
-    for (const auto& [g, X_WG] : visuals) {
+    for (const auto& visual : visuals) {
+      const auto& g = visual.first;  // a named reference, not a binding: lambdas capture it
+      const auto& X_WG = visual.second;
       const int index = seen[g.link]++;
       const auto it = std::find_if(poses.visuals.begin(), poses.visuals.end(), [&](const auto& v) {
         return v.link == g.link && v.index == index;
