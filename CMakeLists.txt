@@ -52,7 +52,9 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/augscope_version
 
 add_subdirectory(augment)
 add_subdirectory(render)
-add_subdirectory(app)
+add_subdirectory(pipeline)
+add_subdirectory(viz)
+add_subdirectory(cli)
 if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)  # asset generators: no test runs them
   add_subdirectory(tools)
 endif()

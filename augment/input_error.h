@@ -1,7 +1,7 @@
 // InputError: the one exception type for bad input (a missing file, malformed JSON, NaNs, a wrong
 // point count, unreachable IK). Its message is one line that names the file, the key path and the
 // problem, e.g. "engine_bay.json: workspace.min has 2 values, expected 3". Loaders throw it to
-// their caller; app/ turns it into a message on stderr and a non-zero exit code. Bugs (broken
+// their caller; cli/ turns it into a message on stderr and a non-zero exit code. Bugs (broken
 // invariants) use AUGSCOPE_CHECK instead, which prints the values and aborts.
 #pragma once
 

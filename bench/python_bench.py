@@ -1,7 +1,7 @@
 """Throughput of the Python API against the CLI on the same examples, and Dask on 2 local worker
 processes against 1. Prints one line per measurement; run from the source folder:
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py --augscope build/app/augscope
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py --augscope build/augscope
 
 CLI: `augscope augment EXAMPLE --no-trace` per recording (the compute time it records in
 timing.seconds, and the processes' wall time), and `augscope batch FOLDER -j 1` (its summary's time). Python: Scene.augment over the same recordings in one process (scene loaded
@@ -72,7 +72,7 @@ def dask_run(workers, examples, scene_file, n, seed):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--augscope", default="build/app/augscope")
+    parser.add_argument("--augscope", default="build/augscope")
     parser.add_argument("--scene", default="scenes/engine_bay.json")
     parser.add_argument("--examples", default="assets/examples")
     parser.add_argument("-n", type=int, default=4)

@@ -6,10 +6,10 @@ find_package(Python3 COMPONENTS Interpreter Development REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
 # The module is a shared object: the static libraries it links must be position independent.
-set_target_properties(augment render augscope_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(augment render augscope_pipeline augscope_viz PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -fPIC alone lets every exported function be interposed, so GCC stops inlining and cloning calls
 # inside a library (the SDF hot loop ran ~1.5x slower); nothing here is meant to be interposed.
-foreach(target augment render augscope_app)
+foreach(target augment render augscope_pipeline augscope_viz)
   target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 endforeach()
 
@@ -17,7 +17,7 @@ set(AUGSCOPE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 file(GLOB PYBIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no link-time optimization (a slow serial link for nothing: the work is in augment/).
 pybind11_add_module(_augscope MODULE NO_EXTRAS ${PYBIND_SOURCES})
-target_link_libraries(_augscope PRIVATE augscope_app augscope_warnings)
+target_link_libraries(_augscope PRIVATE augscope_viz augscope_pipeline augscope_warnings)
 set_target_properties(_augscope PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${AUGSCOPE_PYTHON_DIR}/augscope)
 
 # The pure-Python files, copied next to the module at build time (again whenever one changes).

@@ -1,7 +1,7 @@
 // Layer: one drawable thing in a render, shaped like a Polyscope quantity. It has a name, an
 // enabled flag and draw(camera, target); it builds its GPU buffers from its CPU geometry (build())
 // on first use and drops them on refresh(). Layers take plain arrays (points, vectors, colours) and
-// never see an objective; the adapter from the method's data to layers lives in app/.
+// never see an objective; the adapter from the method's data to layers lives in viz/.
 //
 // A layer with alpha < 1 is a translucent ghost: the renderer draws it after all opaque layers,
 // front surface only (depth pre-pass), and leaves it out of the depth and mask outputs. id is the

@@ -7,7 +7,7 @@ shift || true
 werror=OFF
 ci_flags=()
 # In CI: warnings are errors, and no debug info: the same -O2 code (GCC's -g never changes it) at
-# about 20% less compile time (tests/app/compare_cli_test.cpp: 11.0 CPU-s with -g, 8.8 without).
+# about 20% less compile time (tests/cli/compare_cli_test.cpp: 11.0 CPU-s with -g, 8.8 without).
 if [ "${CI:-}" = "true" ]; then
   werror=ON
   ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh build
-A=./build/app/augscope
+A=./build/augscope
 mkdir -p out
 $A info scenes/engine_bay.json --out out/info.txt
 $A augment assets/examples/draped_engine.json -n 25 --seed 0 --out out/draped_engine

@@ -11,7 +11,7 @@ out=${2:-out/acceptance}
 shift $(( $# > 2 ? 2 : $# ))
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3)
-A=$build/app/augscope
+A=$build/augscope
 rm -rf "$out"
 mkdir -p "$out"
 

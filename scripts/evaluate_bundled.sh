@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-out/evaluation}
-A=$build/app/augscope
+A=$build/augscope
 rm -rf "$out"
 $A batch assets/examples --seed 0 --no-trace --method gaussian --out "$out/runs/gaussian"
 $A batch assets/examples --seed 0 --no-trace --out "$out/runs/optimize"

@@ -22,7 +22,7 @@ cmake --build "$build" --target gen_engine_bay gen_robot augscope -j"$jobs"
 "$build/tools/gen_robot" "$root/assets/robot"
 
 # augscope writes the recordings only after every script succeeded.
-"$build/app/augscope" simulate "$root"/assets/examples/scripts/*.json --out "$root/assets/examples"
+"$build/augscope" simulate "$root"/assets/examples/scripts/*.json --out "$root/assets/examples"
 # Recordings are named after their scripts (NAME.json both); drop those whose script is gone.
 for recording in "$root"/assets/examples/*.json; do
   if [ ! -f "$root/assets/examples/scripts/$(basename "$recording")" ]; then

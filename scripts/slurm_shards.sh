@@ -4,7 +4,7 @@
 #
 #   sbatch --array=1-8 scripts/slurm_shards.sh assets/examples out/batch      # 8 shards
 #   sbatch --dependency=afterok:<array job id> --wrap \
-#     "build/app/augscope merge out/batch.shards/* --out out/batch"            # after all of them
+#     "build/augscope merge out/batch.shards/* --out out/batch"            # after all of them
 #
 # KIND=render or KIND=evaluate shards `augscope render BATCH_DIR` (a gallery) or `augscope evaluate
 # RUN_DIR` the same way instead (INPUT is then the batch folder of runs; merge the same way):
@@ -20,7 +20,7 @@ set -euo pipefail
 examples=${1:?usage: slurm_shards.sh EXAMPLES_DIR OUT_DIR [augment options...]}
 out=${2:?usage: slurm_shards.sh EXAMPLES_DIR OUT_DIR [augment options...]}
 shift 2
-augscope=${AUGSCOPE:-build/app/augscope}
+augscope=${AUGSCOPE:-build/augscope}
 count=${SLURM_ARRAY_TASK_COUNT:?run me with sbatch --array=1-N}
 index=${SLURM_ARRAY_TASK_ID:?run me with sbatch --array=1-N}
 # Array ids must run 1..N (sbatch --array=1-N) so that shard I of N is task I.

@@ -23,7 +23,7 @@ gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
 # Sanitizer builds leave out golden/: every test there renders through OSMesa, which ASan cannot run
 # (scripts/test.sh, sanitizer stage), so building it would be wasted time.
-set(test_folders augment render app golden)
+set(test_folders augment render cli golden)
 if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
   list(REMOVE_ITEM test_folders golden)
 endif()
@@ -35,8 +35,8 @@ foreach(folder ${test_folders})
     target_link_libraries(${folder}_tests PRIVATE augment render augscope_test_support
                           GTest::gtest_main GTest::gmock augscope_warnings)
     add_dependencies(${folder}_tests augscope)
-    if(folder STREQUAL "app")
-      target_link_libraries(app_tests PRIVATE augscope_app)  # unit tests of the command line glue
+    if(folder STREQUAL "cli")
+      target_link_libraries(cli_tests PRIVATE augscope_cli)  # unit tests of the command line
     endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
     target_compile_definitions(${folder}_tests PRIVATE

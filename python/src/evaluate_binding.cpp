@@ -1,10 +1,10 @@
-// evaluate: `augscope evaluate` in-process (app/evaluate_runs.h): the same scoring, outputs and
+// evaluate: `augscope evaluate` in-process (viz/evaluate_runs.h): the same scoring, outputs and
 // table text; the Python side reads the written evaluation.json back into a dict.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "bindings.h"
-#include "evaluate_runs.h"
+#include "viz/evaluate_runs.h"
 
 namespace py = pybind11;
 

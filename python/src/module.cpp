@@ -1,8 +1,8 @@
 // augscope._augscope: the compiled half of the Python package (the pure-Python half is
-// python/augscope/). It runs the same code as the `augscope` command line (app/'s pipeline and
-// figures), releases the GIL during every heavy call, writes results straight into numpy buffers,
-// and turns augment::InputError into augscope.InputError (a ValueError) with the CLI's one-line
-// message; other C++ exceptions become RuntimeError with their message.
+// python/augscope/). It runs the same code as the `augscope` command line (pipeline/ and viz/, the
+// same figures), releases the GIL during every heavy call, writes results straight into numpy
+// buffers, and turns augment::InputError into augscope.InputError (a ValueError) with the CLI's
+// one-line message; other C++ exceptions become RuntimeError with their message.
 #include <pybind11/pybind11.h>
 
 #include "augment/input_error.h"

@@ -1,4 +1,4 @@
-// Rendering: the figures of `augscope render` (app/figures.h) as numpy images or PNG bytes. The
+// Rendering: the figures of `augscope render` (viz/figures.h) as numpy images or PNG bytes. The
 // options are the command's, with the same names and defaults, and are validated by the same
 // functions, so `render(run, layout="objectives")` is the image `augscope render RUN --layout
 // objectives --out F.png` writes (render_png returns exactly that file's bytes, provenance
@@ -14,11 +14,11 @@
 
 #include "augment/input_error.h"
 #include "bindings.h"
-#include "figures.h"
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
-#include "view_cli.h"
+#include "viz/figures.h"
+#include "viz/view_settings.h"
 
 namespace py = pybind11;
 
@@ -26,7 +26,7 @@ namespace augscope_python {
 namespace {
 
 struct RenderArgs {
-  app::ViewCli view;
+  app::ViewSettings view;
   std::string layout = "step";
   std::string augmentation = "0";
   std::string step = "last";
@@ -44,7 +44,7 @@ std::mutex& glMutex() {
   return mutex;
 }
 
-// The compute part of `augscope render` (app/cmd_render.cpp), for the colour image only.
+// The compute part of `augscope render` (cli/cmd_render.cpp), for the colour image only.
 Rendered renderRun(const RenderArgs& c) {
   const app::Layout layout = app::layoutFromName(c.layout);
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
@@ -100,7 +100,7 @@ py::array_t<std::uint8_t> toNumpy(const cv::Mat& bgra, bool alpha) {
 
 RenderArgs renderArgs(const py::kwargs& kwargs) {
   RenderArgs a;
-  app::ViewCli& v = a.view;
+  app::ViewSettings& v = a.view;
   for (const auto& [key_handle, value] : kwargs) {
     const std::string key = py::str(key_handle);
     if (value.is_none()) continue;

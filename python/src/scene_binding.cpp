@@ -1,6 +1,6 @@
 // Scene: a loaded scene (meshes, SDF, robot) shared by every call, and the two heavy operations on
-// it, augmentation and SDF queries. Augmentation goes through app/augment_pipeline.h exactly as
-// `augscope augment --scene` does (same validation, same seeds, same outputs with out=DIR); the
+// it, augmentation and SDF queries. Augmentation goes through pipeline/augment_pipeline.h exactly
+// as `augscope augment --scene` does (same validation, same seeds, same outputs with out=DIR); the
 // results are written straight into freshly allocated numpy arrays.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "augment/input_error.h"
-#include "augment_pipeline.h"
 #include "bindings.h"
+#include "pipeline/augment_pipeline.h"
 
 namespace py = pybind11;
 

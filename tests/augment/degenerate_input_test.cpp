@@ -4,7 +4,7 @@
 //   the identity, exactly);
 // - zero-area and duplicate triangles: dropped by the loader, so the clean mesh's SDF;
 // - a mesh that is not watertight: the SDF's sign by 3-ray parity vote (sdf.h), counted in
-//   SdfBuildStats::open_meshes (the app warns; tests/app/degenerate_cli_test.cpp);
+//   SdfBuildStats::open_meshes (the app warns; tests/cli/degenerate_cli_test.cpp);
 // - coordinates far from the origin (10 km): the same augmentation as near it;
 // - a single-state recording: an InputError naming the file.
 #include <gtest/gtest.h>

@@ -1,0 +1,56 @@
+// `augscope augment EXAMPLE.json [--scene S] [-n 25] [--seed N] [--attempts K]
+//  [--method optimize|gaussian] [--no-trace] [--valid-model FILE] --out DIR`: augments one
+// recording and writes DIR/augmentations.json, DIR/aug_NNN.json (accepted ones) and DIR/trace.csv
+// (augment/augmentation_io.h), then prints the summary table. Nothing is written unless every
+// input is valid and every augmentation was computed.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "cli/augment_options.h"
+#include "cli/commands.h"
+
+namespace app {
+namespace {
+
+struct AugmentCommand {
+  std::string example;
+  AugmentOptions options;
+};
+
+int runAugment(const AugmentCommand& c) {
+  // Parse and validate.
+  const augment::AugmentSettings settings = augmentSettings(c.options);
+  const std::filesystem::path example_file = c.example;
+  const std::filesystem::path scene_file = sceneFileFor(example_file, c.options.scene);
+  const std::shared_ptr<const SceneResources> resources =
+      loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
+  const augment::AugmentationProblem problem =
+      makeProblem(*resources, loadExampleFor(example_file, *resources), settings);
+
+  // Compute.
+  augment::AugmentationRun run = runHeader(example_file, *resources, problem, settings);
+  const auto start = std::chrono::steady_clock::now();
+  run.augmentations = augment::augmentExample(problem, settings);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Write.
+  augment::writeAugmentationOutputs(run, c.options.out);
+  std::fputs(summaryTable(run).c_str(), stdout);
+  std::printf("wrote %s/augmentations.json, %d recordings, trace.csv\n", c.options.out.c_str(),
+              run.accepted());
+  return 0;
+}
+
+}  // namespace
+
+Runner setupAugment(CLI::App& sub) {
+  auto c = std::make_shared<AugmentCommand>();
+  sub.add_option("example", c->example, "Recording to augment (assets/examples/*.json)")
+      ->required();
+  addAugmentOptions(sub, c->options);
+  return [c] { return runAugment(*c); };
+}
+
+}  // namespace app

@@ -1,0 +1,279 @@
+// `augscope render RUN [--layout step|objectives|progress|sheet] [--aug N] [--step S]
+//  [--steps A,B,C] [--max N] [view options] --out FILE.png [--depth FILE.tiff|FILE.png]
+//  [--mask FILE.png] [--camera-json FILE.json]`: draws a figure of an augmentation run
+// (figures.h) offscreen and writes it as a PNG with its provenance in text chunks; for the step
+// layout also the metric depth, the object-id mask and the camera, so renders can serve as ground
+// truth. Everything is validated before anything is drawn; every file goes through a temporary
+// name and a rename.
+//
+// `augscope render BATCH_DIR --out GALLERY_DIR [--shard I/N] [the same options]` (any --out that
+// is not a .png, nor another image type) draws a gallery: each run's figure, the very bytes the
+// one-run command gives for it, as GALLERY_DIR/<example>.png, with one GL context and renderer for
+// all and each scene loaded once. --shard I/N draws every N-th run of the sorted list starting at
+// the I-th and adds GALLERY_DIR/shard.json (kind "render", shard.h); `augscope merge` of
+// shards 1..N gives the unsharded gallery (which has no shard.json). --depth, --mask and
+// --camera-json are for one run only.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "augment/input_error.h"
+#include "cli/commands.h"
+#include "cli/view_cli.h"
+#include "pipeline/progress.h"
+#include "pipeline/shard.h"
+#include "render/gl_context.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "viz/figures.h"
+
+namespace app {
+namespace {
+
+struct RenderCommand {
+  ViewSettings view;
+  std::string layout = "step";
+  std::string augmentation = "0";
+  std::string step = "last";
+  std::string steps = "first,middle,last";
+  int max = 0;
+  std::string out, depth, mask, camera_json;
+  std::string shard;  // "I/N": gallery shard (empty: all runs)
+};
+
+namespace fs = std::filesystem;
+
+bool hasExtension(const std::string& path, const std::string& ext) {
+  return std::filesystem::path(path).extension() == ext;
+}
+
+std::vector<int> resolveSteps(const augment::AugmentationResult& r, const std::string& list) {
+  std::vector<int> steps;
+  std::stringstream in(list);
+  std::string s;
+  while (std::getline(in, s, ',')) steps.push_back(resolveStep(r, s));
+  if (steps.empty()) throw augment::InputError("--steps is empty");
+  return steps;
+}
+
+// One run's figure, validated: the run, what to draw and the camera's name.
+struct RunFigure {
+  std::unique_ptr<RunData> data;
+  FigureRequest request;
+  std::string camera_name;
+};
+
+RunFigure prepareFigure(const RenderCommand& c, Layout layout, const ViewOptions& view,
+                        const RunSource& source, SceneCache& scenes) {
+  RunFigure f;
+  f.data = std::make_unique<RunData>(loadRunData(source, scenes));
+  const augment::Scene& scene = f.data->resources->scene;
+  FigureRequest& request = f.request;
+  request.layout = layout;
+  request.view = view;
+  request.scale = c.view.scale;
+  request.sheet_max = c.max;
+  request.camera = viewCamera(c.view, scene, layout == Layout::kStep ? 1 : 2);
+  if (layout != Layout::kSheet) {
+    const augment::AugmentationResult& r = augmentationNamed(*f.data, c.augmentation);
+    request.augmentation = r.index;
+    request.steps = layout == Layout::kProgress ? resolveSteps(r, c.steps)
+                                                : std::vector<int>{resolveStep(r, c.step)};
+  }
+  f.camera_name = cameraName(c.view, scene);
+  return f;
+}
+
+render::RenderSettings renderSettings(const RenderCommand& c) {
+  render::RenderSettings settings;
+  settings.samples = c.view.samples;
+  settings.transparent_background = c.view.transparent;
+  return settings;
+}
+
+Figure drawFigure(const RunFigure& f, render::Renderer& renderer, unsigned parts) {
+  renderer.settings().background = f.data->resources->scene.colors.background;
+  FrameScene frame_scene(*f.data);
+  return renderFigure(*f.data, frame_scene, renderer, f.request, parts);
+}
+
+// The options that change a gallery's pixels (a shard manifest's "run"; merge requires them equal).
+nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::path>& runs) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const fs::path& f : runs) files.push_back(f.filename().string());
+  const ViewSettings& v = c.view;
+  return {{"folder", v.source.run},
+          {"files", files},
+          {"scene_override", v.source.scene},
+          {"example_override", v.source.example},
+          {"layout", c.layout},
+          {"aug", c.augmentation},
+          {"step", c.step},
+          {"steps", c.steps},
+          {"max", c.max},
+          {"view", viewSettingsJson(v)}};
+}
+
+int renderGallery(const RenderCommand& c, Layout layout, const ViewOptions& view,
+                  const Shard& shard) {
+  // Validate: every run of the shard loaded and its figure resolved before anything is drawn.
+  if (!c.depth.empty() || !c.mask.empty() || !c.camera_json.empty()) {
+    throw augment::InputError(
+        "--depth, --mask and --camera-json are for one run (--out FILE.png), not a gallery");
+  }
+  const fs::path dir = c.out;
+  if (fs::exists(dir) && !fs::is_directory(dir)) {
+    throw augment::InputError(dir, "--out of a gallery must be a folder");
+  }
+  const std::vector<fs::path> all = runFilesIn(c.view.source.run);
+  std::vector<RunFigure> figures;
+  std::map<std::string, fs::path> names;  // example name -> its run: one PNG per name
+  SceneCache scenes;
+  for (const fs::path& file : shardFiles(all, shard)) {
+    RunSource source = c.view.source;
+    source.run = file.string();
+    try {
+      figures.push_back(prepareFigure(c, layout, view, source, scenes));
+    } catch (const augment::InputError& e) {
+      throw augment::InputError(file.string() + ": " + e.what());  // which run of the gallery
+    }
+    const std::string& name = figures.back().data->run.example_name;
+    const auto [seen, inserted] = names.emplace(name, file);
+    if (!inserted) {
+      throw augment::InputError(file.string() + ": example '" + name + "' is also the run " +
+                                seen->second.string() + " (a gallery has one figure per example)");
+    }
+  }
+
+  // Draw and write, one run at a time.
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw augment::InputError(dir, "cannot create the gallery folder: " + ec.message());
+  std::unique_ptr<render::GlContext> context;
+  std::unique_ptr<render::Renderer> renderer;
+  if (!figures.empty()) {
+    context = render::createOsmesaContext();
+    renderer = std::make_unique<render::Renderer>(*context, renderSettings(c));
+  }
+  std::vector<std::string> written;
+  std::set<fs::path> scene_files;
+  for (const RunFigure& f : figures) {
+    const auto run_start = std::chrono::steady_clock::now();
+    const Figure figure = drawFigure(f, *renderer, render::kColor);
+    const fs::path png = dir / (f.data->run.example_name + ".png");
+    render::writePng(png, figure.image, figureProvenance(*f.data, f.request, f.camera_name));
+    written.push_back(f.data->run.example_name);
+    scene_files.insert(fs::absolute(f.data->resources->scene.file).lexically_normal());
+    std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", png.string().c_str(), figure.image.cols,
+                figure.image.rows, c.layout.c_str(), secondsSince(run_start) * 1e3);
+  }
+  if (shard.enabled) {  // last: a complete shard.json means a complete shard
+    writeShardManifest(dir, shardManifest("render", shard, gallerySettings(c, all), written,
+                                          {scene_files.begin(), scene_files.end()}));
+  }
+  std::printf("render: %zu figures of %zu runs%s -> %s (%zu scene(s) loaded, %.1f s)\n",
+              figures.size(), all.size(), shard.enabled ? (" (shard " + c.shard + ")").c_str() : "",
+              dir.string().c_str(), scenes.size(), secondsSince(start));
+  return 0;
+}
+
+int runRender(const RenderCommand& c) {
+  // Parse and validate.
+  const Layout layout = layoutFromName(c.layout);
+  const Shard shard = parseShard(c.shard);
+  if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
+  const ViewOptions view = viewOptions(c.view, layout == Layout::kObjectives ? "auto" : "off");
+  for (const char* image : {".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".exr"}) {
+    if (hasExtension(c.out, image)) {  // surely meant as an image, not a gallery folder
+      throw augment::InputError(c.out, "--out must be a .png file or a gallery folder");
+    }
+  }
+  if (!hasExtension(c.out, ".png")) return renderGallery(c, layout, view, shard);
+  if (shard.enabled) {
+    throw augment::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
+  }
+  RunSource source = c.view.source;
+  if (!fs::is_regular_file(source.run) &&
+      !fs::exists(fs::path(source.run) / "augmentations.json")) {
+    const std::vector<fs::path> runs = runFilesIn(source.run);  // a batch folder
+    if (runs.size() > 1) {
+      throw augment::InputError(source.run + " holds " + std::to_string(runs.size()) +
+                                " runs; --out FILE.png draws one (give a folder for a gallery)");
+    }
+    source.run = runs.front().string();
+  }
+  if (layout != Layout::kStep && (!c.depth.empty() || !c.mask.empty())) {
+    throw augment::InputError("--depth and --mask need --layout step (one view)");
+  }
+  if (!c.depth.empty() && !hasExtension(c.depth, ".tiff") && !hasExtension(c.depth, ".tif") &&
+      !hasExtension(c.depth, ".png")) {
+    throw augment::InputError(c.depth, "--depth must be a .tiff (float metres) or .png (mm)");
+  }
+  if (!c.mask.empty() && !hasExtension(c.mask, ".png")) {
+    throw augment::InputError(c.mask, "--mask must be a .png file");
+  }
+  SceneCache scenes;
+  const RunFigure f = prepareFigure(c, layout, view, source, scenes);
+
+  // Compute.
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
+  render::Renderer renderer(*context, renderSettings(c));
+  unsigned parts = render::kColor;
+  if (!c.depth.empty()) parts |= render::kDepth;
+  if (!c.mask.empty()) parts |= render::kMask;
+  const Figure figure = drawFigure(f, renderer, parts);
+  const double seconds = secondsSince(start);
+
+  // Write.
+  const render::Provenance provenance = figureProvenance(*f.data, f.request, f.camera_name);
+  render::writePng(c.out, figure.image, provenance);
+  if (!c.depth.empty()) {
+    if (hasExtension(c.depth, ".png")) {
+      render::writeDepthPngMillimetres(c.depth, figure.frame.depth, provenance);
+    } else {
+      render::writeDepthTiff(c.depth, figure.frame.depth);
+      render::writeProvenanceSidecar(c.depth, provenance);
+    }
+  }
+  if (!c.mask.empty()) render::writeMaskPng(c.mask, figure.frame.mask, provenance);
+  if (!c.camera_json.empty()) render::writeCameraJson(c.camera_json, f.request.camera, provenance);
+  std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", c.out.c_str(), figure.image.cols,
+              figure.image.rows, c.layout.c_str(), seconds * 1e3);
+  return 0;
+}
+
+}  // namespace
+
+Runner setupRender(CLI::App& sub) {
+  auto c = std::make_shared<RenderCommand>();
+  addViewOptions(sub, c->view);
+  sub.add_option("--layout", c->layout, "step, objectives, progress or sheet (default step)");
+  sub.add_option("--aug", c->augmentation,
+                 "Augmentation: an index, or accepted / rejected (the first such; default 0)");
+  sub.add_option(
+      "--step", c->step,
+      "Trace step: a number (negative from the end), first, middle, last or peak (highest "
+      "weighted cost; default last)");
+  sub.add_option("--steps", c->steps,
+                 "progress: the steps, comma list (default first,middle,last)");
+  sub.add_option("--max", c->max, "sheet: at most this many augmentations (default all)");
+  sub.add_option("--out", c->out,
+                 "Output PNG, or a gallery folder (one <example>.png per run of a batch folder)")
+      ->required();
+  sub.add_option("--shard", c->shard,
+                 "Gallery: I/N draws every N-th run starting at the I-th and writes shard.json "
+                 "(combine with augscope merge)");
+  sub.add_option("--depth", c->depth,
+                 "step: also write metric depth (.tiff float metres or .png millimetres)");
+  sub.add_option("--mask", c->mask, "step: also write object ids as a 16-bit PNG");
+  sub.add_option("--camera-json", c->camera_json, "Also write the camera (intrinsics, extrinsics)");
+  return [c] { return runRender(*c); };
+}
+
+}  // namespace app

@@ -1,0 +1,75 @@
+// augscope: the command table. Everything a subcommand does lives in its cmd_<name>.cpp.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <string>
+
+#include "augment/input_error.h"
+#include "augscope_version.h"
+#include "cli/commands.h"
+
+namespace {
+
+struct CommandEntry {
+  const char* name;
+  const char* help;
+  app::Runner (*setup)(CLI::App&);
+};
+
+constexpr CommandEntry kCommands[] = {
+    {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
+    {"simulate", "Make recordings from waypoint scripts with the rope simulator and IK",
+     app::setupSimulate},
+    {"generate-scene", "Generate a random engine-bay scene and its recordings from a seed",
+     app::setupGenerateScene},
+    {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
+     app::setupAugment},
+    {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},
+    {"merge", "Merge the outputs of batch/render/evaluate --shard I/N into one folder",
+     app::setupMerge},
+    {"render", "Draw a figure of an augmentation run: step, objectives, progress or sheet",
+     app::setupRender},
+    {"video", "Make an MP4 of an augmentation's optimization, step by step", app::setupVideo},
+    {"view", "Open a window to step through an augmentation run interactively (needs a display)",
+     app::setupView},
+    {"inspect", "Table of augmentations with status, reasons and costs; --report writes figures",
+     app::setupInspect},
+    {"evaluate", "Score runs for validity (re-simulation), relevance and diversity, per method",
+     app::setupEvaluate},
+    {"learn-valid", "Learn the validity objective f(T) from free-space rope simulation",
+     app::setupLearnValid},
+    {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
+     app::setupCompare},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"augscope: see and debug optimization-based augmentation of rope manipulation data"};
+  cli.set_version_flag("--version", AUGSCOPE_VERSION);
+  cli.require_subcommand(1);
+  std::map<std::string, app::Runner> runners;
+  for (const CommandEntry& command : kCommands) {
+    runners[command.name] = command.setup(*cli.add_subcommand(command.name, command.help));
+  }
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every real parse error is bad input, exit code 2.
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (const CommandEntry& command : kCommands) {
+      if (cli.got_subcommand(command.name)) return runners[command.name]();
+    }
+  } catch (const augment::InputError& e) {
+    std::fprintf(stderr, "augscope: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "augscope: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 1;
+}

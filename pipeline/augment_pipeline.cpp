@@ -1,0 +1,175 @@
+#include "pipeline/augment_pipeline.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "augment/input_error.h"
+#include "augment/json_reader.h"
+#include "augment/mesh.h"
+
+namespace app {
+
+augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
+  if (o.count <= 0)
+    throw augment::InputError("-n must be at least 1, got " + std::to_string(o.count));
+  if (o.attempts <= 0) {
+    throw augment::InputError("--attempts must be at least 1, got " + std::to_string(o.attempts));
+  }
+  if (o.method != "optimize" && o.method != "gaussian") {
+    throw augment::InputError("--method is '" + o.method + "', expected optimize or gaussian");
+  }
+  if (o.out.empty()) throw augment::InputError("--out is empty, expected an output folder");
+  augment::AugmentSettings s;
+  s.count = o.count;
+  s.attempts = o.attempts;
+  s.seed = o.seed;
+  s.method = o.method == "gaussian" ? augment::Method::kGaussian : augment::Method::kOptimize;
+  s.trace = !o.no_trace;
+  s.resimulate = !o.no_resim;
+  if (!o.solver.empty()) {
+    augment::SolverKind kind;
+    if (!augment::parseSolverKind(o.solver, &kind)) {
+      throw augment::InputError("--solver is '" + o.solver + "', expected paper or contact");
+    }
+    s.solver = kind;
+  }
+  return s;
+}
+
+std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::path& scene_file,
+                                                         const std::string& cache,
+                                                         const std::string& valid_model) {
+  auto r = std::make_shared<SceneResources>();
+  r->scene = augment::loadScene(scene_file);
+  if (!valid_model.empty()) augment::setValidModel(r->scene, valid_model);
+  // A mesh with holes has no inside by winding number; the SDF then takes its sign from a 3-ray
+  // parity vote (sdf.h). Legal, but worth a warning: depths near the holes are guesses.
+  for (const augment::EnvironmentMesh& m : r->scene.environment) {
+    const augment::WatertightReport w = augment::checkWatertight(m.mesh);
+    if (w.watertight()) continue;
+    std::fprintf(stderr,
+                 "augscope: warning: %s: mesh '%s' (%s) is not watertight (%d boundary, %d "
+                 "non-manifold, %d misoriented edges); its SDF sign comes from a 3-ray parity "
+                 "vote\n",
+                 scene_file.filename().c_str(), m.name.c_str(), m.path.filename().c_str(),
+                 w.boundary_edges, w.nonmanifold_edges, w.misoriented_edges);
+  }
+  r->sdf = augment::sceneSdf(
+      r->scene, cache.empty() ? augment::defaultSdfCacheDir() : std::filesystem::path(cache),
+      &r->sdf_stats);
+  r->geometry = std::make_unique<augment::EnvironmentGeometry>(r->scene);
+  if (!r->scene.robot.urdf.empty()) {
+    r->robot.emplace(augment::RobotModel::load(r->scene.robot));
+    r->robot_collision = std::make_unique<augment::RobotCollision>(*r->robot, *r->geometry);
+  }
+  return r;
+}
+
+std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
+                                   const std::string& scene_override) {
+  if (!scene_override.empty()) return scene_override;
+  const nlohmann::json doc = augment::readJsonFile(example_file);
+  const augment::JsonReader root(doc, example_file);
+  augment::Example only_scene;
+  only_scene.scene = root.at("scene").string();
+  return augment::scenePathOf(only_scene, example_file);
+}
+
+std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& folder) {
+  if (!std::filesystem::is_directory(folder)) {
+    throw augment::InputError(folder.string() + ": not a folder of recordings");
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  return files;
+}
+
+augment::Example loadExampleFor(const std::filesystem::path& example_file,
+                                const SceneResources& resources) {
+  augment::Example example = augment::loadExample(example_file, resources.scene.rope.points);
+  if (resources.robot && !example.joint_names.empty()) {
+    augment::checkJointNames(example, resources.robot->jointNames(), example_file);
+  }
+  if (example.name.empty()) throw augment::InputError(example_file, "name is empty");
+  return example;
+}
+
+augment::AugmentationProblem makeProblem(const SceneResources& resources, augment::Example example,
+                                         const augment::AugmentSettings& settings) {
+  augment::AugmentationProblem problem(resources.scene, resources.sdf,
+                                       resources.robot ? &*resources.robot : nullptr,
+                                       std::move(example));
+  problem.enableExactChecks(*resources.geometry, resources.robot_collision.get());
+  if (settings.resimulate) problem.enableResimulation();
+  return problem;
+}
+
+augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
+                                   const SceneResources& resources,
+                                   const augment::AugmentationProblem& problem,
+                                   const augment::AugmentSettings& settings) {
+  augment::AugmentationRun run;
+  run.source = example_file;
+  run.scene = resources.scene.file;
+  run.example_name = problem.original.name;
+  run.settings = augment::runSettings(resources.scene, settings);
+  run.layout = problem.moved.layout;
+  run.centroid = problem.moved.centroid;
+  return run;
+}
+
+std::string summaryTable(const augment::AugmentationRun& run) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: %zu augmentations, method %s, seed %llu, scene %s\n",
+                run.example_name.c_str(), run.augmentations.size(),
+                std::string(augment::methodName(run.settings.augment.method)).c_str(),
+                static_cast<unsigned long long>(run.settings.augment.seed),
+                run.scene.filename().string().c_str());
+  out << line;
+  std::snprintf(line, sizeof line, "%5s %3s %-9s %9s %9s %9s %9s %9s %9s %8s\n", "aug", "try",
+                "status", "target", "bbox", "valid", "occupancy", "dmin", "robot", "ms");
+  out << line;
+  std::map<std::string, int> reason_counts;
+  for (const augment::AugmentationResult& r : run.augmentations) {
+    const augment::ObjectiveValues& c = r.final_costs;
+    std::snprintf(line, sizeof line, "%5d %3d %-9s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8.3f\n",
+                  r.index, r.attempt, std::string(augment::statusName(r.status)).c_str(),
+                  c[augment::kTargetObjective].cost, c[augment::kBboxObjective].cost,
+                  c[augment::kValidObjective].cost, c[augment::kOccupancyObjective].cost,
+                  c[augment::kDeltaMinDistanceObjective].cost, r.robot_cost, r.seconds * 1e3);
+    out << line;
+    if (!r.accepted()) {
+      for (const std::string& reason : r.reasons) {
+        reason_counts[reason.substr(0, reason.find(':'))]++;
+      }
+    }
+  }
+  for (const augment::AugmentationResult& r : run.augmentations) {
+    if (!r.accepted()) out << "  " << r.describe(run.example_name) << "\n";
+  }
+  const int accepted = run.accepted();
+  const int total = static_cast<int>(run.augmentations.size());
+  std::snprintf(line, sizeof line, "accepted %d/%d, rejected %d", accepted, total,
+                total - accepted);
+  out << line;
+  bool first = true;
+  for (const auto& [what, n] : reason_counts) {
+    out << (first ? " (" : ", ") << what << " " << n;
+    first = false;
+  }
+  if (!first) out << ")";
+  const double rate = run.seconds > 0 ? total / run.seconds : 0.0;
+  std::snprintf(line, sizeof line, "; %.3f s, %.0f augmentations/s\n", run.seconds, rate);
+  out << line;
+  return out.str();
+}
+
+}  // namespace app

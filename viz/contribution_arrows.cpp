@@ -1,0 +1,182 @@
+#include "viz/contribution_arrows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "augment/objectives.h"
+#include "render/colormap.h"
+
+namespace app {
+namespace {
+
+using augment::ContributionKind;
+
+std::optional<ArrowGroup> groupOfKind(ContributionKind kind) {
+  switch (kind) {
+    case ContributionKind::kAttract:
+    case ContributionKind::kRepel:
+    case ContributionKind::kPenetration:
+      return ArrowGroup::kOccupancy;
+    case ContributionKind::kBbox:
+      return ArrowGroup::kBbox;
+    case ContributionKind::kDeltaMinDistance:
+      return ArrowGroup::kDeltaMinDistance;
+    case ContributionKind::kRobot:
+      return ArrowGroup::kRobot;
+  }
+  return std::nullopt;
+}
+
+double groupWeight(ArrowGroup group, const augment::ObjectiveWeights& w) {
+  switch (group) {
+    case ArrowGroup::kBbox:
+      return w.bbox;
+    case ArrowGroup::kValid:
+      return w.valid;
+    case ArrowGroup::kOccupancy:
+      return w.occupancy;
+    case ArrowGroup::kDeltaMinDistance:
+      return w.delta_min_distance;
+    default:
+      return 1.0;
+  }
+}
+
+// The objective behind a rigid group's gradient, or nothing for total (a sum).
+std::optional<augment::ObjectiveId> objectiveOf(ArrowGroup group) {
+  switch (group) {
+    case ArrowGroup::kTarget:
+      return augment::kTargetObjective;
+    case ArrowGroup::kBbox:
+      return augment::kBboxObjective;
+    case ArrowGroup::kValid:
+      return augment::kValidObjective;
+    case ArrowGroup::kOccupancy:
+      return augment::kOccupancyObjective;
+    case ArrowGroup::kDeltaMinDistance:
+      return augment::kDeltaMinDistanceObjective;
+    default:
+      return std::nullopt;
+  }
+}
+
+bool contains(const std::vector<ArrowGroup>& groups, ArrowGroup g) {
+  return std::find(groups.begin(), groups.end(), g) != groups.end();
+}
+
+}  // namespace
+
+std::optional<ArrowGroup> arrowGroupFromName(std::string_view name) {
+  for (int i = 0; i < kArrowGroupCount; ++i) {
+    if (kArrowGroupNames[i] == name) return static_cast<ArrowGroup>(i);
+  }
+  return std::nullopt;
+}
+
+std::string_view arrowGroupName(ArrowGroup group) {
+  return kArrowGroupNames[static_cast<int>(group)];
+}
+
+std::string_view arrowGroupLabel(ArrowGroup group) {
+  static constexpr std::array<std::string_view, kArrowGroupCount> labels = {
+      "target", "bbox", "valid", "occupancy", "delta min dist", "robot (IK)", "total"};
+  return labels[static_cast<int>(group)];
+}
+
+Eigen::Vector3f arrowGroupColor(ArrowGroup group) {
+  // Tableau-like hues, chosen away from the rope's blues, the environment's brown and the
+  // grippers' green.
+  static const std::array<Eigen::Vector3f, kArrowGroupCount> colors = {
+      render::hexColor("#7f7f7f"),  // target: grey (the target ghost is the rope's colour)
+      render::hexColor("#ff7f0e"),  // bbox: orange
+      render::hexColor("#9467bd"),  // valid: purple
+      render::hexColor("#d62728"),  // occupancy: red
+      render::hexColor("#17becf"),  // delta min dist: cyan
+      render::hexColor("#e377c2"),  // robot: pink
+      render::hexColor("#111111"),  // total: black
+  };
+  return colors[static_cast<int>(group)];
+}
+
+Eigen::Vector3f contributionColor(ContributionKind kind) {
+  switch (kind) {
+    case ContributionKind::kRepel:
+      return render::hexColor("#ff9896");
+    case ContributionKind::kPenetration:
+      return render::hexColor("#7b0000");
+    default:
+      return arrowGroupColor(groupOfKind(kind).value_or(ArrowGroup::kTotal));
+  }
+}
+
+std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::TransformedPoints& q,
+                              const augment::ObjectiveWeights& weights,
+                              const std::vector<ArrowGroup>& groups, int rigid_stride) {
+  std::vector<Arrow> arrows;
+  for (const augment::PointContribution& c : step.contributions) {
+    const std::optional<ArrowGroup> group = groupOfKind(c.kind);
+    if (!group || !contains(groups, *group)) continue;
+    const Eigen::Vector3d v = groupWeight(*group, weights) * c.vector;
+    const Eigen::Vector3d& at = q.points[c.point];
+    // Robot: from the tool link (at − v) to the held rope point.
+    const Eigen::Vector3d origin = *group == ArrowGroup::kRobot ? Eigen::Vector3d(at - v) : at;
+    arrows.push_back({origin, v, *group, kPointArrows, contributionColor(c.kind)});
+  }
+
+  // Rigid groups: the motion field of a weighted 6-D gradient, on a subset of the rope.
+  const augment::MovedPointLayout& layout = q.moved->layout;
+  auto addField = [&](ArrowGroup group, const augment::Vector6d& weighted_gradient) {
+    if (weighted_gradient.squaredNorm() == 0) return;
+    for (int s = 0; s < layout.states; ++s) {
+      for (int i = 0; i < layout.rope_points; i += std::max(1, rigid_stride)) {
+        const Eigen::Vector3d& p = q.points[layout.ropeIndex(s, i)];
+        const Eigen::Vector3d v =
+            -(weighted_gradient.head<3>() + weighted_gradient.tail<3>().cross(p - q.centroid));
+        arrows.push_back({p, v, group, kRigidArrows, arrowGroupColor(group)});
+      }
+    }
+  };
+  for (ArrowGroup group : {ArrowGroup::kTarget, ArrowGroup::kValid}) {
+    if (!contains(groups, group)) continue;
+    const augment::ObjectiveId id = *objectiveOf(group);
+    addField(group, groupWeight(group, weights) * step.objectives[id].gradient);
+  }
+  if (contains(groups, ArrowGroup::kTotal)) {
+    augment::Vector6d total = augment::Vector6d::Zero();
+    for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
+      const ArrowGroup group =
+          static_cast<ArrowGroup>(id);  // the first five groups are the objectives
+      total += groupWeight(group, weights) * step.objectives[id].gradient;
+    }
+    addField(ArrowGroup::kTotal, total);
+  }
+  return arrows;
+}
+
+double arrowScale(const std::vector<Arrow>& arrows, ArrowKind kind, double max_length) {
+  double longest = 0;
+  for (const Arrow& a : arrows) {
+    if (a.kind == kind) longest = std::max(longest, a.vector.norm());
+  }
+  return longest > 0 ? max_length / longest : 1.0;
+}
+
+ArrowScales arrowScales(const std::vector<Arrow>& arrows, double max_length) {
+  return {arrowScale(arrows, kPointArrows, max_length),
+          arrowScale(arrows, kRigidArrows, max_length)};
+}
+
+double groupCost(const augment::TraceStep& step, ArrowGroup group) {
+  if (group == ArrowGroup::kRobot) return step.robot_cost;
+  if (group == ArrowGroup::kTotal) {
+    double total = 0;
+    for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
+      total += step.objectives[id].weighted;
+    }
+    return total;
+  }
+  return step.objectives[*objectiveOf(group)].weighted;
+}
+
+}  // namespace app

@@ -1,0 +1,367 @@
+#include "viz/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "augment/input_error.h"
+#include "augscope_version.h"
+#include "render/overlay.h"
+
+namespace app {
+namespace {
+
+using augment::AugmentationResult;
+using augment::TraceStep;
+
+// Overlay sizes follow the panel: 720 rows is scale 1 (text stays readable on small panels).
+render::OverlayStyle panelStyle(int panel_height) {
+  render::OverlayStyle s;
+  s.scale = std::max(0.6, panel_height / 720.0);
+  return s;
+}
+
+int px(const render::OverlayStyle& s, double v) {
+  return static_cast<int>(std::lround(v * s.scale));
+}
+
+cv::Mat blankCanvas(cv::Size size, const RunData& data, bool transparent) {
+  const Eigen::Vector3f& bg = data.resources->scene.colors.background;
+  cv::Scalar fill = render::toScalar(bg);
+  fill[3] = transparent ? 0 : 255;
+  return cv::Mat(size, CV_8UC4, fill);
+}
+
+// A weighted cost as text; L_robot is "not run" before the IK step.
+std::string costText(const TraceStep& step, ArrowGroup g) {
+  const double v = groupCost(step, g);
+  return std::isfinite(v) ? render::formatNumber(v) : "not run yet";
+}
+
+std::string augmentationTitle(const RunData& data, const AugmentationResult& r) {
+  return data.run.example_name + "  aug " + std::to_string(r.index) + " (" +
+         std::string(augment::statusName(r.status)) + ")";
+}
+
+// The weighted cost of every objective over the steps, for the inset plot.
+std::vector<render::PlotSeries> costSeries(const AugmentationResult& r,
+                                           const std::vector<ArrowGroup>& groups) {
+  std::vector<render::PlotSeries> series;
+  for (ArrowGroup g : groups) {
+    render::PlotSeries s{std::string(arrowGroupLabel(g)), arrowGroupColor(g), {}};
+    for (const TraceStep& step : r.trace.steps) {
+      const double v = groupCost(step, g);
+      s.y.push_back(std::isfinite(v) ? v : 0.0);
+    }
+    series.push_back(std::move(s));
+  }
+  return series;
+}
+
+std::vector<render::LegendEntry> legendEntries(const std::vector<ArrowGroup>& groups) {
+  std::vector<render::LegendEntry> entries;
+  for (ArrowGroup g : groups) {
+    if (g == ArrowGroup::kOccupancy) {
+      entries.push_back(
+          {"occupancy: attract", contributionColor(augment::ContributionKind::kAttract)});
+      entries.push_back({"occupancy: repel", contributionColor(augment::ContributionKind::kRepel)});
+      entries.push_back(
+          {"occupancy: penetration", contributionColor(augment::ContributionKind::kPenetration)});
+    } else {
+      entries.push_back({std::string(arrowGroupLabel(g)), arrowGroupColor(g)});
+    }
+  }
+  return entries;
+}
+
+void drawSdfColorbar(cv::Mat& image, const render::Colormap& cmap,
+                     const render::OverlayStyle& style) {
+  const int w = px(style, 18), h = image.rows / 3;
+  const int x = image.cols - w - px(style, 70);
+  render::drawColorbar(image, cv::Rect(x, px(style, 50), w, h), cmap, "SDF (m)", style);
+}
+
+void markRejected(cv::Mat& image, const render::OverlayStyle& style) {
+  cv::rectangle(image, cv::Rect(0, 0, image.cols, image.rows), cv::Scalar(40, 40, 214, 255),
+                std::max(2, px(style, 6)));
+}
+
+// Pastes tiles into a grid (row-major) below an optional header band with the figure's title.
+cv::Mat composeGrid(const RunData& data, const std::vector<cv::Mat>& tiles, int cols,
+                    const std::string& title, bool transparent) {
+  const cv::Size tile = tiles.front().size();
+  const render::OverlayStyle style = panelStyle(tile.height);
+  const int gap = std::max(2, px(style, 4));
+  const int rows = (static_cast<int>(tiles.size()) + cols - 1) / cols;
+  const int header = title.empty() ? 0 : px(style, 52);
+  cv::Mat canvas = blankCanvas(cv::Size(cols * tile.width + (cols - 1) * gap,
+                                        header + rows * tile.height + (rows - 1) * gap),
+                               data, transparent);
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
+    tiles[i].copyTo(canvas(cv::Rect(c * (tile.width + gap), header + r * (tile.height + gap),
+                                    tile.width, tile.height)));
+  }
+  if (!title.empty()) render::drawTitle(canvas, title, style);
+  return canvas;
+}
+
+struct PanelSpec {
+  const AugmentationResult* aug = nullptr;
+  int step = -1;
+  std::optional<augment::RigidTransform> X;
+  ViewOptions view;
+  std::string title;
+  bool values = true;  // the cost table
+  bool legend = true;  // arrow colours
+  bool plot = true;    // inset cost plot
+  std::vector<ArrowGroup> plot_groups;
+};
+
+cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render::Camera& camera,
+                    const PanelSpec& p, unsigned parts, render::Frame* frame_out) {
+  scene.show({p.aug, p.step, p.X}, p.view);
+  render::Frame frame = renderer.render(camera, scene.layers(), parts | render::kColor);
+  cv::Mat image = frame.color.clone();
+  const render::OverlayStyle style = panelStyle(camera.height());
+  const cv::Rect title = render::drawTitle(image, p.title, style);
+  int y = title.y + title.height + px(style, 8);
+  if (p.aug && p.step >= 0 && p.values) {
+    const TraceStep& step = p.aug->trace.steps[p.step];
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (ArrowGroup g : p.view.groups) {
+      rows.emplace_back(std::string(arrowGroupLabel(g)), costText(step, g));
+    }
+    const cv::Rect box = render::drawLabelledValues(image, {px(style, 10), y}, rows, style);
+    y = box.y + box.height + px(style, 8);
+  }
+  if (p.legend) {
+    // Only the groups this frame has arrows for (occupancy: only the kinds present).
+    std::vector<render::LegendEntry> entries;
+    for (const render::LegendEntry& e : legendEntries(p.view.groups)) {
+      for (const Arrow& a : scene.arrows()) {
+        if (a.color == e.color) {
+          entries.push_back(e);
+          break;
+        }
+      }
+    }
+    render::drawLegend(image, {px(style, 10), y}, entries, style);
+  }
+  if (const auto cmap = scene.sdfColormap()) drawSdfColorbar(image, *cmap, style);
+  if (p.plot && p.aug && p.step >= 0 && !p.plot_groups.empty()) {
+    const int w = image.cols * 3 / 10, h = image.rows / 4;
+    render::PlotOptions options;
+    options.title = "weighted cost per step";
+    options.marker_x = p.step;
+    render::drawInsetPlot(image,
+                          {image.cols - w - px(style, 10), image.rows - h - px(style, 10), w, h},
+                          costSeries(*p.aug, p.plot_groups), options, style);
+  }
+  if (frame_out) *frame_out = std::move(frame);
+  return image;
+}
+
+std::string stepTitle(const AugmentationResult& r, int step) {
+  return "step " + std::to_string(step) + "/" + std::to_string(r.trace.steps.size() - 1) + "  " +
+         phaseText(r.trace.steps[step]);
+}
+
+// The groups of the plot: every objective, the robot term and the total.
+std::vector<ArrowGroup> allGroups() {
+  std::vector<ArrowGroup> g;
+  for (int i = 0; i < kArrowGroupCount; ++i) g.push_back(static_cast<ArrowGroup>(i));
+  return g;
+}
+
+}  // namespace
+
+std::string phaseText(const augment::TraceStep& s) {
+  std::string t(augment::tracePhaseName(s.phase));
+  if (s.phase == augment::TracePhase::kDescent) {
+    t += " (outer " + std::to_string(s.outer) + ", inner " + std::to_string(s.inner) + ")";
+  } else if (s.phase == augment::TracePhase::kTarget) {
+    t += " (outer " + std::to_string(s.outer) + ")";
+  }
+  return t;
+}
+
+Layout layoutFromName(const std::string& name) {
+  if (name == "step") return Layout::kStep;
+  if (name == "objectives") return Layout::kObjectives;
+  if (name == "progress") return Layout::kProgress;
+  if (name == "sheet") return Layout::kSheet;
+  throw augment::InputError("--layout is '" + name +
+                            "', expected step, objectives, progress or sheet");
+}
+
+Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& renderer,
+                    const FigureRequest& request, unsigned parts) {
+  Figure figure;
+  const render::Camera& camera = request.camera;
+  const render::OverlayStyle style = panelStyle(camera.height());
+  const bool transparent = renderer.settings().transparent_background;
+  const std::string suffix = request.subtitle.empty() ? "" : "  " + request.subtitle;
+
+  if (request.layout == Layout::kSheet) {
+    std::vector<cv::Mat> tiles;
+    PanelSpec original;
+    original.view = request.view;
+    original.view.groups.clear();
+    original.view.sdf.mode = SdfSlice::Mode::kOff;
+    original.title = data.run.example_name + "  original";
+    tiles.push_back(renderPanel(scene, renderer, camera, original, render::kColor, nullptr));
+    int shown = 0;
+    for (const AugmentationResult& r : data.run.augmentations) {
+      if (request.sheet_max > 0 && shown == request.sheet_max) break;
+      ++shown;
+      PanelSpec p = original;
+      p.aug = &r;
+      p.view.target_ghost = false;
+      p.view.robot_alpha = 0.35f;  // the sheet is about where the rope went
+      p.title =
+          "aug " + std::to_string(r.index) + "  " + std::string(augment::statusName(r.status));
+      if (!r.accepted() && !r.reasons.empty()) {
+        p.title += ": " + r.reasons.front().substr(0, r.reasons.front().find(':'));
+      }
+      cv::Mat tile = renderPanel(scene, renderer, camera, p, render::kColor, nullptr);
+      if (!r.accepted()) markRejected(tile, style);
+      tiles.push_back(std::move(tile));
+    }
+    const int n = static_cast<int>(tiles.size());
+    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+    const int accepted = data.run.accepted();
+    figure.image = composeGrid(data, tiles, cols,
+                               data.run.example_name + ": original and " + std::to_string(shown) +
+                                   " augmentations (" + std::to_string(accepted) + "/" +
+                                   std::to_string(data.run.augmentations.size()) +
+                                   " accepted, rejected framed red), seed " +
+                                   std::to_string(data.run.settings.augment.seed) + suffix,
+                               transparent);
+    return figure;
+  }
+
+  const AugmentationResult& r = augmentationAt(data, request.augmentation);
+  if (request.steps.empty()) throw augment::InputError("no step given");
+  const std::vector<ArrowGroup> plot_groups = allGroups();
+
+  if (request.layout == Layout::kStep) {
+    PanelSpec p;
+    p.aug = &r;
+    p.step = request.steps.front();
+    p.X = request.X;
+    p.view = request.view;
+    p.title = augmentationTitle(data, r) + "  " + stepTitle(r, p.step) + suffix;
+    p.plot_groups = plot_groups;
+    figure.image = renderPanel(scene, renderer, camera, p, parts, &figure.frame);
+    return figure;
+  }
+
+  if (request.layout == Layout::kObjectives) {
+    const int step = request.steps.front();
+    std::vector<ArrowGroup> groups;
+    for (ArrowGroup g : request.view.groups) {
+      if (g != ArrowGroup::kTotal) groups.push_back(g);
+    }
+    groups.push_back(ArrowGroup::kTotal);
+    // One arrow scale for all panels, so lengths compare across objectives.
+    std::vector<Arrow> all;
+    for (ArrowGroup g : groups) {
+      ViewOptions v = request.view;
+      v.groups = {g};
+      const std::vector<Arrow> a = scene.arrowsFor({&r, step, std::nullopt}, v);
+      all.insert(all.end(), a.begin(), a.end());
+    }
+    const ArrowScales scales = arrowScales(all, request.view.arrow_length);
+    std::vector<cv::Mat> tiles;
+    for (ArrowGroup g : groups) {
+      PanelSpec p;
+      p.aug = &r;
+      p.step = step;
+      p.view = request.view;
+      p.view.groups = {g};
+      for (int k = 0; k < 2; ++k) {
+        if (p.view.arrow_scales[k] <= 0) p.view.arrow_scales[k] = scales[k];
+      }
+      p.view.target_ghost = request.view.target_ghost && g == ArrowGroup::kTarget;
+      // The SDF slice belongs to the objectives defined by it.
+      if (g != ArrowGroup::kOccupancy && g != ArrowGroup::kDeltaMinDistance) {
+        p.view.sdf.mode = SdfSlice::Mode::kOff;
+      }
+      p.title = std::string(arrowGroupLabel(g)) + "  " + costText(r.trace.steps[step], g);
+      p.values = false;
+      p.plot = false;
+      tiles.push_back(renderPanel(scene, renderer, camera, p, render::kColor, nullptr));
+    }
+    // The last tile: the cost plot of all objectives with this step marked.
+    cv::Mat plot = blankCanvas(tiles.front().size(), data, transparent);
+    render::PlotOptions options;
+    options.title = "weighted cost per step (log); marker: step " + std::to_string(step);
+    options.marker_x = step;
+    const int m = px(style, 12);
+    render::drawInsetPlot(plot, {m, m, plot.cols - 2 * m, plot.rows * 3 / 5},
+                          costSeries(r, plot_groups), options, style);
+    render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, legendEntries(plot_groups), style);
+    tiles.push_back(plot);
+    const int cols = static_cast<int>(std::ceil(tiles.size() / 2.0));
+    figure.image = composeGrid(data, tiles, cols,
+                               augmentationTitle(data, r) + "  " + stepTitle(r, step) +
+                                   "  (one arrow scale for all panels)" + suffix,
+                               transparent);
+    return figure;
+  }
+
+  // Progress: the same augmentation at several steps, one arrow scale.
+  std::vector<Arrow> all;
+  for (int step : request.steps) {
+    const std::vector<Arrow> a = scene.arrowsFor({&r, step, std::nullopt}, request.view);
+    all.insert(all.end(), a.begin(), a.end());
+  }
+  ViewOptions view = request.view;
+  const ArrowScales scales = arrowScales(all, view.arrow_length);
+  for (int k = 0; k < 2; ++k) {
+    if (view.arrow_scales[k] <= 0) view.arrow_scales[k] = scales[k];
+  }
+  std::vector<cv::Mat> tiles;
+  for (size_t i = 0; i < request.steps.size(); ++i) {
+    PanelSpec p;
+    p.aug = &r;
+    p.step = request.steps[i];
+    p.view = view;
+    p.title = stepTitle(r, p.step);
+    p.legend = i == 0;
+    p.plot_groups = plot_groups;
+    tiles.push_back(renderPanel(scene, renderer, camera, p, render::kColor, nullptr));
+  }
+  figure.image = composeGrid(data, tiles, static_cast<int>(tiles.size()),
+                             augmentationTitle(data, r) + "  progress" + suffix, transparent);
+  return figure;
+}
+
+render::Provenance figureProvenance(const RunData& data, const FigureRequest& request,
+                                    const std::string& camera_name) {
+  static constexpr const char* kLayoutNames[] = {"step", "objectives", "progress", "sheet"};
+  render::Provenance p{
+      {"Software", std::string("augscope ") + AUGSCOPE_VERSION},
+      {"scene", data.resources->scene.file.string()},
+      {"example", data.run.example_name},
+      {"run", data.file.string()},
+      {"seed", std::to_string(data.run.settings.augment.seed)},
+      {"layout", kLayoutNames[static_cast<int>(request.layout)]},
+      {"camera", camera_name},
+  };
+  if (request.layout != Layout::kSheet) {
+    const AugmentationResult& r = augmentationAt(data, request.augmentation);
+    p["augmentation"] = std::to_string(r.index);
+    p["augmentation_seed"] = std::to_string(r.seed);
+    std::string steps;
+    for (int s : request.steps) {
+      if (!steps.empty()) steps += ',';  // not "…" + string&&: GCC 12 -Wrestrict false positive
+      steps += std::to_string(s);
+    }
+    p["step"] = steps;
+  }
+  return p;
+}
+
+}  // namespace app

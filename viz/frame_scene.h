@@ -1,0 +1,97 @@
+// FrameScene: the adapter from an augmentation run to render/ layers. It owns the layers of one
+// view (environment and robot meshes built once; rope, grippers, ghosts, arrows and the SDF slice
+// rebuilt per frame) and shows one step of one augmentation, or an augmentation's final result, or
+// the original example. It knows the method's data; the layers only see arrays.
+//
+// What a step shows: the rope of every state moved by the step's transform X (dark to light blue
+// by state), the grippers at the moved rope ends, the robot at the joints of one state (recorded
+// joints, translucent, before IK has run; the IK solution from the IK step on; links within the
+// scene's collision margin of the environment in red), the original rope
+// as a translucent ghost, the target X_target as a fainter one, the workspace box, the SDF slice
+// and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "augment/se3.h"
+#include "pipeline/run_data.h"
+#include "render/camera.h"
+#include "render/colormap.h"
+#include "render/layer.h"
+#include "viz/contribution_arrows.h"
+
+namespace app {
+
+// A signed-distance slice: a plane normal to world axis `axis` at `offset`, or automatic (a
+// horizontal plane two rope radii below the moved rope point closest to the environment).
+struct SdfSlice {
+  enum class Mode { kOff, kAuto, kFixed } mode = Mode::kAuto;
+  int axis = 1;
+  double offset = 0;
+  double range = 0.1;  // the colormap spans [-range, range] metres
+};
+// "off", "auto", or "x=0.1" / "y=0.7" / "z=0.3". Throws InputError otherwise.
+SdfSlice parseSdfSlice(const std::string& text);
+
+struct ViewOptions {
+  bool rope = true;
+  bool robot = true;
+  bool grippers = true;
+  bool original_ghost = true;
+  bool target_ghost = true;
+  bool workspace = true;
+  bool arrows_on_top = true;  // arrows drawn over everything (points inside a mesh show theirs)
+  SdfSlice sdf;
+  std::vector<ArrowGroup> groups;  // arrows to draw
+  int robot_state = -1;            // whose joints the robot shows; negative counts from the end
+  float robot_alpha = 1.0f;        // after IK (before it the robot is drawn at 0.4 of this)
+  ArrowScales arrow_scales{0,
+                           0};  // metres per unit by kind; 0: longest of the frame = arrow_length
+  double arrow_length = 0.12;
+};
+
+// What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
+// result (its augmented example; works without a trace and for the Gaussian baseline).
+struct FrameContent {
+  const augment::AugmentationResult* aug = nullptr;
+  int step = -1;
+  std::optional<augment::RigidTransform> X;  // overrides the step's transform (video in-betweens)
+};
+
+class FrameScene {
+ public:
+  explicit FrameScene(const RunData& data);
+  ~FrameScene();
+  FrameScene(const FrameScene&) = delete;
+  FrameScene& operator=(const FrameScene&) = delete;
+
+  // Rebuilds the per-frame layers.
+  void show(const FrameContent& content, const ViewOptions& options);
+  std::vector<render::Layer*> layers() const;
+
+  // After show(): the arrows drawn and their scale (metres per unit), the SDF colormap if a slice
+  // is shown, and the transform used.
+  const std::vector<Arrow>& arrows() const { return arrows_; }
+  const ArrowScales& arrowScales() const { return arrow_scales_; }
+  std::optional<render::Colormap> sdfColormap() const;
+  const augment::RigidTransform& transform() const { return X_; }
+
+  // The arrows a content would show (for a figure-wide scale across panels).
+  std::vector<Arrow> arrowsFor(const FrameContent& content, const ViewOptions& options) const;
+
+  // Mask ids (render/'s object-id mask): environment meshes 1..n in scene order, then these.
+  static constexpr std::uint16_t kRopeId = 100, kGripperId = 101, kRobotId = 102, kArrowId = 103;
+
+ private:
+  struct Layers;
+  const RunData& data_;
+  std::unique_ptr<Layers> layers_;
+  std::vector<Arrow> arrows_;
+  ArrowScales arrow_scales_{1, 1};
+  augment::RigidTransform X_;
+};
+
+}  // namespace app
