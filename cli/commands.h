@@ -28,5 +28,6 @@ Runner setupInspect(CLI::App& sub);
 Runner setupEvaluate(CLI::App& sub);
 Runner setupView(CLI::App& sub);
 Runner setupLearnValid(CLI::App& sub);
+Runner setupExport(CLI::App& sub);
 
 }  // namespace app

@@ -39,6 +39,9 @@ constexpr CommandEntry kCommands[] = {
      app::setupEvaluate},
     {"learn-valid", "Learn the validity objective f(T) from free-space rope simulation",
      app::setupLearnValid},
+    {"export",
+     "Export runs as an HDF5 training dataset (robomimic layout), or one back as recordings",
+     app::setupExport},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      app::setupCompare},
 };

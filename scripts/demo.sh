@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up everything (Debian packages), builds, and runs the main job on the bundled engine-bay
 # scene: the scene report, 25 augmentations of the rope draped over the engine (in contact) with
-# their figures and a video of one optimization, and a batch over every bundled recording.
+# their figures and a video of one optimization, a batch over every bundled recording, and that
+# batch as an HDF5 training set (out/dataset.hdf5).
 # Outputs go to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,4 +23,5 @@ $A render out/draped_engine --layout step --aug accepted --step peak --sdf-slice
   --mask out/draped_engine_step_mask.png --camera-json out/draped_engine_step_camera.json
 $A video out/draped_engine --aug accepted --out out/draped_engine.mp4
 $A batch assets/examples --seed 0 --out out/batch
+$A export out/batch --include-rejected --force --out out/dataset.hdf5
 echo "demo.sh: outputs in $(pwd)/out"

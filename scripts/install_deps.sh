@@ -14,6 +14,7 @@ packages=(
   liburdfdom-dev         # urdfdom: URDF parsing
   libtinyxml-dev         # TinyXML: the test oracle's own URDF reader (tests/common/urdf_kinematics)
   liborocos-kdl-dev      # orocos KDL: forward/inverse kinematics
+  libhdf5-dev            # HDF5: the training-dataset export (augscope export)
   nlohmann-json3-dev     # nlohmann-json: scene, recording and output JSON
   libcli11-dev           # CLI11: command line
   libgtest-dev libgmock-dev  # GoogleTest
@@ -22,6 +23,7 @@ packages=(
   xvfb xdotool imagemagick x11-utils  # the `view` test: virtual display, keys, window screenshots
   python3-dev pybind11-dev python3-numpy python3-pytest  # the Python package and its tests
   python3-distributed    # Dask: dataset-scale runs across worker processes or machines
+  python3-h5py           # h5py: the Python dataset reader (augscope.dataset)
   clang libclang-rt-14-dev  # libFuzzer targets (clang with -fsanitize=fuzzer)
 )
 

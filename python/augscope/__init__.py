@@ -21,6 +21,16 @@ import numpy as np
 from . import _augscope
 from ._augscope import InputError, __version__, read_image
 
+
+
+def __getattr__(name):
+    # augscope.dataset (h5py) loads on first use, so `import augscope` does not need h5py.
+    if name == "dataset":
+        import importlib
+        return importlib.import_module(".dataset", __name__)
+    raise AttributeError(f"module 'augscope' has no attribute {name!r}")
+
+
 __all__ = ["Scene", "Augmentations", "InputError", "recording", "render", "render_png",
            "evaluate", "read_image", "__version__"]
 
