@@ -143,9 +143,9 @@ void writeDemo(const hdf5::File& f, const Demo& d, int index, const FlatArrays& 
   hdf5::writeInts(f, group + "/dones", {samples}, dones.data());
 }
 
-void writeFile(const Dataset& dataset, const fs::path& path, const fs::path& shown_as) {
-  const FlatArrays flat = flatten(dataset, shown_as);
-  hdf5::File f = hdf5::File::create(path, shown_as);
+void writeFile(const Dataset& dataset, const fs::path& path, const fs::path& out) {
+  const FlatArrays flat = flatten(dataset, out);
+  hdf5::File f = hdf5::File::create(path, out);
   const hsize_t states = static_cast<hsize_t>(flat.state_offsets.back());
   const hsize_t actions = static_cast<hsize_t>(flat.action_offsets.back());
   const hsize_t demos = dataset.demos.size();

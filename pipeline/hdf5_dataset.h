@@ -28,7 +28,7 @@ namespace app {
 
 class Hdf5DatasetWriter : public DatasetWriter {
  public:
-  // Writes out.tmp-<pid> and renames it to out.
+  // Builds the file in memory, writes it under a temporary name and renames it to `out`.
   void write(const Dataset& dataset, const std::filesystem::path& out) const override;
 };
 

@@ -1,6 +1,7 @@
 #include "pipeline/hdf5_file.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 #include "augment/input_error.h"
@@ -25,6 +26,9 @@ void check(const File& f, herr_t status, const std::string& what) {
 
 void quietLibrary() {
   static const bool once = [] {
+    // No library shutdown at exit: after a failed H5Fclose (a full disk) it would close that file
+    // again and crash. Every file is closed by its owner; the process frees the rest.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // our messages name the object instead
     return true;
   }();
@@ -214,14 +218,17 @@ void Handle::reset() {
 File File::create(const fs::path& path, const fs::path& shown_as) {
   quietLibrary();
   File f;
-  f.path_ = shown_as.empty() ? path : shown_as;
+  f.path_ = shown_as;
   // The 1.10 format: virtual datasets need it, and its object headers are smaller.
   const Handle fapl(check(f, H5Pcreate(H5P_FILE_ACCESS), "file properties"), H5Pclose);
   check(f, H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110), "file format");
+  constexpr size_t kGrowth = 64 << 10;  // the file on disk is sized in these steps
+  check(f, H5Pset_fapl_core(fapl.get(), kGrowth, /*backing_store=*/1), "memory file");
   const Handle fcpl = untimed(f, H5P_FILE_CREATE);  // the root group's times
-  f.file_ = Handle(
-      check(f, H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), "cannot be created"),
-      H5Fclose);
+  errno = 0;
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
+  if (id < 0) fail(f, std::string("cannot be created: ") + std::strerror(errno ? errno : EIO));
+  f.file_ = Handle(id, H5Fclose);
   return f;
 }
 
@@ -238,10 +245,11 @@ File File::open(const fs::path& path) {
 
 void File::close() {
   if (file_.get() < 0) return;
-  const herr_t flushed = H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
-  const herr_t closed = H5Fclose(file_.get());
-  file_ = Handle();
-  if (flushed < 0 || closed < 0) fail(*this, "could not be written (disk full?)");
+  // Released either way: a failed close is not retried.
+  errno = 0;
+  if (H5Fclose(file_.release()) < 0) {
+    fail(*this, std::string("could not be written: ") + std::strerror(errno ? errno : EIO));
+  }
 }
 
 void createGroup(const File& f, const std::string& name) {

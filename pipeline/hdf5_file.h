@@ -26,6 +26,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
   void reset();
+  // Gives up ownership without closing.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -34,13 +40,15 @@ class Handle {
 
 class File {
  public:
-  // Truncates. Messages name `shown_as` (e.g. the final name of a file written under a temporary
-  // one), or the path when it is empty.
-  static File create(const std::filesystem::path& path, const std::filesystem::path& shown_as = {});
+  // A new file (truncating `path`) built in memory (HDF5's core driver) and written to `path`
+  // in one piece by close(): a full disk then fails close() cleanly, where a failed write in the
+  // middle of the library's own flushing would leave it half-closed. Messages name `shown_as`
+  // (e.g. the final name of a file written under a temporary one).
+  static File create(const std::filesystem::path& path, const std::filesystem::path& shown_as);
   static File open(const std::filesystem::path& path);         // read only
   const std::filesystem::path& path() const { return path_; }  // as messages name it
   hid_t id() const { return file_.get(); }
-  // Flushes and closes; throws when the library reports a failure (e.g. a full disk).
+  // Writes the file and closes it; throws when the write fails (e.g. a full disk).
   void close();
 
  private:

@@ -22,7 +22,6 @@ from . import _augscope
 from ._augscope import InputError, __version__, read_image
 
 
-
 def __getattr__(name):
     # augscope.dataset (h5py) loads on first use, so `import augscope` does not need h5py.
     if name == "dataset":

@@ -1,8 +1,8 @@
 // `augscope export` end to end: runs of two bundled recordings (one by the paper solver, so it has
 // rejections) go to HDF5 and back to recordings; every value comes back to the last bit, every
 // record matches the run, the split keeps each example's demos together, and exported demos can be
-// augmented again. Bad input (mixed scenes, an existing output, a file that is not HDF5) exits 2
-// with one line naming the file and leaves nothing under the final name.
+// augmented again. Bad input (mixed scenes, an existing output, a file that is not HDF5, a full
+// disk) exits 2 with one line naming the file and leaves nothing under the final name.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -219,6 +219,20 @@ TEST_F(ExportCommand, BadInputExits2WithOneLineAndNoFile) {
   testing_common::expectRefused(
       {"export", (*dir_ / "runs").string(), "--format", "parquet", "--out", back.string()},
       "--format is 'parquet'", back);
+  // A full disk, made by a file-size limit (SIGXFSZ ignored, so writes fail with EFBIG): once when
+  // the file is created, once when it is written at close.
+  for (const char* limit_kb : {"32", "96"}) {
+    const fs::path full = *dir_ / "full.hdf5";
+    const auto r = testing_common::runProgram(
+        "/bin/bash", {"-c", std::string("trap '' XFSZ; ulimit -f ") + limit_kb + "; exec \"$@\"",
+                      "bash", testing_common::augscopeBinary().string(), "export",
+                      (*dir_ / "runs").string(), "--include-rejected", "--out", full.string()});
+    EXPECT_EQ(r.exit_code, 2) << limit_kb << ": " << r.err;
+    EXPECT_EQ(testing_common::lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("full.hdf5: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(full));
+  }
   // No temporary file is left beside the outputs.
   for (const auto& e : fs::directory_iterator(*dir_)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
