@@ -132,7 +132,8 @@ void writeDemo(const hdf5::File& f, const Demo& d, int index, const FlatArrays& 
       hdf5::writeRowView(f, group + "/" + obs + "/" + key, std::string("/flat/") + key, start,
                          samples);
     }
-    hdf5::setAttribute(f, group + "/" + obs + "/joints", "joint_names", flat.joint_names);
+    hdf5::setFixedStringsAttribute(f, group + "/" + obs + "/joints", "joint_names",
+                                   flat.joint_names);
   }
   hdf5::writeRowView(f, group + "/actions", "/flat/actions",
                      static_cast<hsize_t>(flat.action_offsets[index]), samples);

@@ -55,11 +55,15 @@ Handle utf8String(const File& f, size_t size) {
   return type;
 }
 
-// Creation properties of a group or dataset without modification times, so that the same
-// dataset gives the same bytes.
+// Creation properties of a group or dataset: no modification times, so that the same dataset
+// gives the same bytes, and attributes kept in the object header (the default moves more than 8
+// into a B-tree and heap of their own, several KB per demo).
 Handle untimed(const File& f, hid_t property_class) {
   Handle plist(check(f, H5Pcreate(property_class), "creation properties"), H5Pclose);
   check(f, H5Pset_obj_track_times(plist.get(), 0), "creation properties");
+  if (property_class != H5P_FILE_CREATE) {
+    check(f, H5Pset_attr_phase_change(plist.get(), 64, 0), "creation properties");
+  }
   return plist;
 }
 
@@ -229,6 +233,9 @@ File File::create(const fs::path& path, const fs::path& shown_as) {
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id < 0) fail(f, std::string("cannot be created: ") + std::strerror(errno ? errno : EIO));
   f.file_ = Handle(id, H5Fclose);
+  // Dataset headers sized to what they hold (the default leaves ~100 unused bytes in each); a
+  // header that gains an attribute grows by a continuation block.
+  check(f, H5Fset_dset_no_attrs_hint(id, 1), "dataset header hint");
   return f;
 }
 
@@ -303,18 +310,30 @@ void writeInts(const File& f, const std::string& name, const std::vector<hsize_t
   writeArray(f, name, dims, H5T_STD_I64LE, H5T_NATIVE_INT64, sizeof(std::int64_t), data);
 }
 
+// The values padded with NULs to the longest (at least 1 byte), and their fixed-length type.
+struct FixedStrings {
+  Handle type;
+  size_t size = 1;
+  std::vector<char> bytes;
+};
+
+FixedStrings packFixed(const File& f, const std::vector<std::string>& values) {
+  FixedStrings p;
+  for (const std::string& v : values) p.size = std::max(p.size, v.size());
+  p.type = Handle(check(f, H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  check(f, H5Tset_size(p.type.get(), p.size), "string type");
+  check(f, H5Tset_strpad(p.type.get(), H5T_STR_NULLPAD), "string type");
+  p.bytes.assign(p.size * values.size(), '\0');
+  for (size_t i = 0; i < values.size(); ++i) {
+    std::memcpy(p.bytes.data() + i * p.size, values[i].data(), values[i].size());
+  }
+  return p;
+}
+
 void writeFixedStrings(const File& f, const std::string& name,
                        const std::vector<std::string>& values) {
-  size_t size = 1;
-  for (const std::string& v : values) size = std::max(size, v.size());
-  Handle type(check(f, H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
-  check(f, H5Tset_size(type.get(), size), "string type");
-  check(f, H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "string type");
-  std::vector<char> bytes(size * values.size(), '\0');
-  for (size_t i = 0; i < values.size(); ++i) {
-    std::memcpy(bytes.data() + i * size, values[i].data(), values[i].size());
-  }
-  writeArray(f, name, {values.size()}, type.get(), type.get(), size, bytes.data());
+  const FixedStrings p = packFixed(f, values);
+  writeArray(f, name, {values.size()}, p.type.get(), p.type.get(), p.size, p.bytes.data());
 }
 
 void writeRowView(const File& f, const std::string& name, const std::string& source, hsize_t first,
@@ -401,6 +420,13 @@ void setAttribute(const File& f, const std::string& owner, const std::string& ke
   for (const std::string& v : values) pointers.push_back(v.c_str());
   writeAttribute(f, owner, key, type.get(), type.get(), simpleSpace(f, {values.size()}),
                  pointers.data());
+}
+
+void setFixedStringsAttribute(const File& f, const std::string& owner, const std::string& key,
+                              const std::vector<std::string>& values) {
+  const FixedStrings p = packFixed(f, values);
+  writeAttribute(f, owner, key, p.type.get(), p.type.get(), simpleSpace(f, {values.size()}),
+                 p.bytes.data());
 }
 
 void setAttribute(const File& f, const std::string& owner, const std::string& key,

@@ -87,6 +87,10 @@ void setAttribute(const File& f, const std::string& owner, const std::string& ke
                   const std::string& value);
 void setAttribute(const File& f, const std::string& owner, const std::string& key,
                   const std::vector<std::string>& values);
+// Fixed-length byte strings (numpy dtype S; h5py reads bytes): stored in the object header, where
+// variable-length ones each cost a global-heap object.
+void setFixedStringsAttribute(const File& f, const std::string& owner, const std::string& key,
+                              const std::vector<std::string>& values);
 void setAttribute(const File& f, const std::string& owner, const std::string& key,
                   std::int64_t value);
 void setAttributeU64(const File& f, const std::string& owner, const std::string& key,

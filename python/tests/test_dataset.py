@@ -47,7 +47,8 @@ def test_layout_shapes_dtypes_and_attributes(exported):
             assert g["next_obs/rope"].shape == (n, 25, 3)
             assert g["obs/grippers"].shape == (n, 2, 3)
             assert g["obs/joints"].shape == (n, 14)
-            assert list(g["obs/joints"].attrs["joint_names"]) == list(data.attrs["joint_names"])
+            names = [n.decode() for n in g["obs/joints"].attrs["joint_names"]]  # bytes (dtype S)
+            assert names == list(data.attrs["joint_names"])
             assert g["actions"].shape == (n, 6) and g["actions"].dtype == np.float64
             assert g["dones"][-1] == 1 and g["dones"][:-1].sum() == 0
             # next_obs is obs one state later.
