@@ -220,6 +220,15 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   }
   expectDims(f, group + "/actions", {n, 6});
   const std::vector<double> actions = hdf5::readDoubles(f, group + "/actions");
+  // Recordings hold finite numbers only (JSON would write the others as null).
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  bool all_finite = finite(actions);
+  for (const std::vector<std::vector<double>>& arrays : obs) {
+    for (const std::vector<double>& values : arrays) all_finite = all_finite && finite(values);
+  }
+  if (!all_finite) throw augment::InputError(f.path(), group + " holds a non-finite number");
   // States 0..N−1 from obs, state N from the last next_obs.
   for (hsize_t s = 0; s <= n; ++s) {
     const std::vector<std::vector<double>>& from = s < n ? obs[0] : obs[1];
@@ -229,9 +238,6 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
     const std::vector<Eigen::Vector3d> g = points(from[1], row * 2, 2);
     state.grippers = {g[0], g[1]};
     state.joints.assign(from[2].begin() + row * j, from[2].begin() + (row + 1) * j);
-    for (double x : from[0]) {
-      if (!std::isfinite(x)) throw augment::InputError(f.path(), group + " has a non-finite rope");
-    }
     d.example.states.push_back(std::move(state));
   }
   for (hsize_t a = 0; a < n; ++a) {
@@ -272,7 +278,10 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
     for (int c = 0; c < 4; ++c) d.transform(r, c) = transform[r * 4 + c];
   for (int k = 0; k < 6; ++k) d.tangent(k) = tangent[k];
   if (hdf5::hasAttribute(f, group, "resim_error")) {
-    d.resim_error = hdf5::doublesAttribute(f, group, "resim_error").at(0);
+    const std::vector<double> resim = hdf5::doublesAttribute(f, group, "resim_error");
+    if (resim.size() != 1)
+      throw augment::InputError(f.path(), group + " resim_error is not one number");
+    d.resim_error = resim.front();
   }
   return d;
 }

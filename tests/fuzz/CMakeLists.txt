@@ -3,10 +3,13 @@
 # targets add libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
 # tests/fuzz/corpus/scene (scripts/test.sh's fuzz stage runs them all). Crashes found become
 # regression inputs in tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
-set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations compare)
+set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations compare dataset)
 foreach(name ${FUZZ_TARGETS})
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
   target_link_libraries(${name}_fuzz PRIVATE augment render augscope_warnings)
+  if(name STREQUAL "dataset")  # edits its input through the HDF5 library, reads it back
+    target_link_libraries(${name}_fuzz PRIVATE augscope_pipeline PkgConfig::HDF5)
+  endif()
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name}_fuzz PRIVATE AUGSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Every committed regression input (and the seed corpus) must run clean: libFuzzer given files
