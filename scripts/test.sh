@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 start=$(date +%s)
 bash scripts/build.sh build
-ctest --test-dir build --output-on-failure -j2 --timeout 600
+ctest --test-dir build --output-on-failure --no-tests=error -j2 --timeout 600
 echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # Then one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; skip it with
 # AUGSCOPE_SANITIZE_TESTS=0). It carries libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so the
@@ -31,7 +31,7 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   # EvaluateCommand.* draws its map through OSMesa (see above); EvaluateCommandInput.* runs here.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
-    ctest --test-dir build-asan --output-on-failure -j2 --timeout 900 \
+    ctest --test-dir build-asan --output-on-failure --no-tests=error -j2 --timeout 900 \
       -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\."
   echo "test.sh: sanitizer build and tests took $(( $(date +%s) - start )) s"
 fi
@@ -40,13 +40,15 @@ fi
 # finding is left in build-asan/findings/ and fails the stage; commit it under
 # tests/fuzz/regressions/<target>/.
 fuzzSmoke() {
-  local target=$1 corpus
+  local target=$1 corpus status
   corpus=$(mktemp -d)
   cp -r "tests/fuzz/corpus/$target/." "$corpus/"
   LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
     build-asan/tests/fuzz/${target}_fuzz "$corpus" -max_total_time="${AUGSCOPE_FUZZ_SECONDS:-25}" \
     -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="build-asan/findings/$target-" >"build-asan/findings/$target.log" 2>&1 || true
+    -artifact_prefix="build-asan/findings/$target-" >"build-asan/findings/$target.log" 2>&1 &&
+    status=0 || status=$?
+  echo "$status" >"build-asan/findings/$target.status"  # libFuzzer's: 0 unless it found something
   rm -rf "$corpus"
 }
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ] && [ "${AUGSCOPE_FUZZ_TESTS:-1}" = "1" ]; then
@@ -66,10 +68,17 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ] && [ "${AUGSCOPE_FUZZ_TESTS:-1}" = 
   wait
   found=0
   for target in "${targets[@]}"; do
-    echo "fuzz $target: $(grep -E "^stat::number_of_executed_units" "build-asan/findings/$target.log")"
+    units=$(sed -n 's/^stat::number_of_executed_units: *//p' "build-asan/findings/$target.log")
+    echo "fuzz $target: ${units:-0} inputs, exit status $(cat "build-asan/findings/$target.status")"
     grep -E "^(==|SUMMARY)" "build-asan/findings/$target.log" || true
-    if ls build-asan/findings/"$target"-* >/dev/null 2>&1; then
+    if ls build-asan/findings/"$target"-* >/dev/null 2>&1 ||
+       [ "$(cat "build-asan/findings/$target.status")" != "0" ]; then
       echo "test.sh: fuzz target $target found a crash: build-asan/findings/$target-*" >&2
+      found=1
+    fi
+    # A target that did not start (or ran a handful of inputs) tested nothing.
+    if [ "${units:-0}" -lt "${AUGSCOPE_FUZZ_MIN_UNITS:-50}" ]; then
+      echo "test.sh: fuzz target $target ran ${units:-0} inputs, fewer than ${AUGSCOPE_FUZZ_MIN_UNITS:-50}" >&2
       found=1
     fi
   done

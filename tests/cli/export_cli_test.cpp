@@ -1,5 +1,5 @@
-// `augscope export` end to end: runs of two bundled recordings (one by the paper solver, so it has
-// rejections) go to HDF5 and back to recordings; every value comes back to the last bit, every
+// `augscope export` end to end: runs of two bundled recordings (one by the Gaussian baseline, so it
+// has rejections) go to HDF5 and back to recordings; every value comes back to the last bit, every
 // record matches the run, the split keeps each example's demos together, and exported demos can be
 // augmented again. Bad input (mixed scenes, an existing output, a file that is not HDF5, a full
 // disk) exits 2 with one line naming the file and leaves nothing under the final name.
@@ -71,7 +71,9 @@ class ExportCommand : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(testing_common::freshDir("export"));
-    augmentInto(example("draped_engine"), *dir_ / "runs" / "draped", {"--solver", "paper"});
+    // The Gaussian baseline in contact: rejections, quickly (also under the sanitizers).
+    augmentInto(example("draped_engine"), *dir_ / "runs" / "draped",
+                {"--method", "gaussian", "--no-resim"});
     augmentInto(example("hanging_free"), *dir_ / "runs" / "hanging");
   }
   static void TearDownTestSuite() {
@@ -98,7 +100,7 @@ TEST_F(ExportCommand, RoundTripKeepsEveryValueAndEveryRecord) {
   EXPECT_EQ(dataset.masks.at("accepted").size(), static_cast<size_t>(accepted));
   EXPECT_EQ(dataset.masks.at("rejected").size(), static_cast<size_t>(12 - accepted));
   EXPECT_EQ(dataset.masks.at("original"), (std::vector<int>{0, 7}));
-  EXPECT_LT(draped.accepted(), 6) << "the paper solver's draped run should have rejections";
+  EXPECT_LT(draped.accepted(), 6) << "the Gaussian draped run should have rejections";
   EXPECT_NE(r.out.find("14 demos"), std::string::npos) << r.out;
 
   int compared = 0;
