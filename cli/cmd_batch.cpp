@@ -6,20 +6,18 @@
 // Each example is written when its last augmentation is done; --resume skips finished ones.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "augment/input_error.h"
 #include "cli/augment_options.h"
 #include "cli/commands.h"
 #include "pipeline/batch_resume.h"
+#include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
 #include "pipeline/shard.h"
 
@@ -103,30 +101,21 @@ int runBatch(const BatchCommand& c) {
   // Each example is written as soon as its last augmentation is done, so a killed batch keeps
   // every finished example (and --resume skips them).
   const int total = static_cast<int>(todo.size()) * settings.count;
-  const int threads = std::min(
-      total, c.threads > 0 ? c.threads
-                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
+  const int threads = total > 0 ? threadCount(c.threads, total) : 0;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return secondsSince(start); };
+  std::mutex jobs_mutex;  // guards done_per_job
   std::vector<int> done_per_job(jobs.size(), 0);
-  std::exception_ptr failure;  // the first error of any worker (e.g. a full disk), rethrown below
-  auto worker = [&] {
-    for (int item = next++; item < total; item = next++) {
-      try {
+  parallelFor(
+      total, threads,
+      [&](int item) {
         Job& job = jobs[todo[item / settings.count]];
         const int index = item % settings.count;
         job.run.augmentations[index] = augment::augmentOne(*job.problem, settings, index);
         bool job_done = false;
         {
-          const int finished = ++done;
-          const std::lock_guard<std::mutex> lock(progress_mutex);
+          const std::lock_guard<std::mutex> lock(jobs_mutex);
           job_done = ++done_per_job[todo[item / settings.count]] == settings.count;
-          if (finished == total || finished % std::max(1, total / 100) == 0) {
-            drawProgress("augmentations", finished, total, elapsed());
-          }
         }
         if (job_done) {
           double busy = 0;
@@ -136,20 +125,8 @@ int runBatch(const BatchCommand& c) {
               job.run, std::filesystem::path(c.options.out) / job.run.example_name);
           job.accepted = job.run.accepted();
         }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-        next = total;  // stop handing out work
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) {
-    std::fputc('\n', stderr);
-    std::rethrow_exception(failure);
-  }
+      },
+      progressBar("augmentations"));
   const double seconds = elapsed();
 
   // Write.

@@ -7,17 +7,15 @@
 // items are (transform, state) pairs with fixed outputs, so the file is identical for any -j.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <mutex>
-#include <thread>
 
 #include "augment/input_error.h"
 #include "augment/valid_labels.h"
 #include "cli/commands.h"
 #include "pipeline/augment_pipeline.h"
+#include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
 
 namespace app {
@@ -76,37 +74,14 @@ int runLearnValid(const LearnValidCommand& c) {
   const int k_states = static_cast<int>(states.size());
   const int total = c.samples * k_states;
   std::vector<double> per_item(total, 0.0);
-  const int threads = std::min(
-      total, c.threads > 0 ? c.threads
-                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
-  std::atomic<int> next{0}, done{0};
-  std::mutex progress_mutex;
-  int drawn = 0;  // the count last drawn (under progress_mutex)
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (int item = next++; item < total; item = next++) {
-      try {
+  const int threads = threadCount(c.threads, total);
+  parallelFor(
+      total, threads,
+      [&](int item) {
         per_item[item] = augment::validLabel(free, sim, held, states[item % k_states],
                                              transforms[item / k_states]);
-        const int finished = ++done;
-        if (finished == total || finished % std::max(1, total / 100) == 0) {
-          const std::lock_guard<std::mutex> lock(progress_mutex);
-          if (finished > drawn) {  // never step back when another thread drew a later count
-            drawn = finished;
-            drawProgress("simulations", finished, total, elapsed());
-          }
-        }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-        next = total;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      progressBar("simulations"));
   const double sampling_seconds = elapsed();
 
   std::vector<augment::Vector6d> inputs;

@@ -1,19 +1,18 @@
 #include "viz/evaluate_runs.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "augment/evaluation.h"
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "pipeline/evaluation_scores.h"
+#include "pipeline/parallel_for.h"
 #include "pipeline/run_data.h"
 #include "pipeline/shard.h"
 #include "viz/evaluation_report.h"
@@ -39,22 +38,15 @@ struct Job {
 };
 
 void scoreAll(std::vector<Job>& jobs, int threads) {
-  std::atomic<size_t> next{0};
-  const auto work = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
-      Job& j = jobs[i];
-      const SceneResources& r = *j.run->resources;
-      j.score.resim = augment::resimulationError(r.sdf, augment::ropeSimSettings(r.scene),
-                                                 augment::heldIndices(r.scene), *j.example);
-      j.score.relevance =
-          augment::relevance(r.sdf, augment::relevanceRule(r.scene), j.run->original, *j.example);
-      for (const augment::State& s : j.example->states) j.score.ropes.push_back(s.rope);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  parallelFor(static_cast<int>(jobs.size()), threads, [&](int i) {
+    Job& j = jobs[i];
+    const SceneResources& r = *j.run->resources;
+    j.score.resim = augment::resimulationError(r.sdf, augment::ropeSimSettings(r.scene),
+                                               augment::heldIndices(r.scene), *j.example);
+    j.score.relevance =
+        augment::relevance(r.sdf, augment::relevanceRule(r.scene), j.run->original, *j.example);
+    for (const augment::State& s : j.example->states) j.score.ropes.push_back(s.rope);
+  });
 }
 
 }  // namespace
@@ -120,10 +112,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   }
 
   // Compute.
-  const int threads = c.threads > 0
-                          ? c.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  scoreAll(jobs, threads);
+  scoreAll(jobs, c.threads);
   std::vector<ScoredExample> scored;
   for (Job& j : jobs) scored.push_back(std::move(j.score));  // the ropes are not copied
   if (!shard.enabled) {

@@ -1,0 +1,77 @@
+// parallelFor, the pool of batch, evaluate and learn-valid: every index exactly once for any thread
+// count, results in index order, the first exception rethrown on the calling thread (where the
+// hand-written pools it replaced could call std::terminate), progress counts that never go back.
+#include "pipeline/parallel_for.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace {
+
+TEST(ParallelFor, RunsEveryIndexOnceForAnyThreadCount) {
+  for (int threads : {0, 1, 2, 3, 8}) {
+    constexpr int kCount = 1000;
+    std::vector<std::atomic<int>> calls(kCount);
+    std::vector<int> squares(kCount, -1);
+    app::parallelFor(kCount, threads, [&](int i) {
+      ++calls[i];
+      squares[i] = i * i;
+    });
+    for (int i = 0; i < kCount; ++i) {
+      ASSERT_EQ(calls[i].load(), 1) << "index " << i << ", threads " << threads;
+      ASSERT_EQ(squares[i], i * i);
+    }
+  }
+}
+
+TEST(ParallelFor, NothingToDoCallsNothing) {
+  int calls = 0;
+  app::parallelFor(0, 4, [&](int) { ++calls; }, [&](int, int) { ++calls; });
+  EXPECT_EQ(calls, 0);
+}
+
+TEST(ParallelFor, RethrowsTheFirstErrorOnTheCallingThreadAndStopsHandingOutWork) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> started{0};
+  try {
+    app::parallelFor(10000, 2, [&](int i) {
+      ++started;
+      if (i == 17) throw std::invalid_argument("bad item 17");
+    });
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "bad item 17");
+    EXPECT_EQ(std::this_thread::get_id(), caller);
+  }
+  EXPECT_GE(started.load(), 18);
+  EXPECT_LT(started.load(), 10000) << "work went on after the failure";
+}
+
+TEST(ParallelFor, ProgressNeverGoesBackAndEndsAtTheCount) {
+  std::vector<int> seen;
+  std::mutex mutex;
+  app::parallelFor(
+      500, 4, [](int) {},
+      [&](int done, int count) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        EXPECT_EQ(count, 500);
+        seen.push_back(done);
+      });
+  ASSERT_GE(seen.size(), 2u);
+  for (size_t k = 1; k < seen.size(); ++k) EXPECT_GT(seen[k], seen[k - 1]);
+  EXPECT_EQ(seen.back(), 500);
+}
+
+TEST(ParallelFor, ThreadCountIsBetweenOneAndTheWork) {
+  EXPECT_EQ(app::threadCount(4, 2), 2);
+  EXPECT_EQ(app::threadCount(1, 100), 1);
+  EXPECT_GE(app::threadCount(0, 100), 1);
+  EXPECT_EQ(app::threadCount(3, 0), 1);
+}
+
+}  // namespace
