@@ -2,13 +2,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/seed_option.h"
+
 namespace app {
 
 void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
   sub.add_option("--scene", o.scene, "Scene file (default: the scene the example names)");
   sub.add_option("-n,--count", o.count, "Augmentations per example (default 25)");
-  sub.add_option("--seed", o.seed,
-                 "Run seed; every augmentation's seed derives from it (default 0)");
+  addSeedOption(sub, o.seed, "Run seed; every augmentation's seed derives from it (default 0)");
   sub.add_option(
       "--attempts", o.attempts,
       "Draws per augmentation: rejected ones are redrawn up to this many times (default 1)");

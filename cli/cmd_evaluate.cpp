@@ -27,6 +27,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/seed_option.h"
 #include "viz/evaluate_runs.h"
 
 namespace app {
@@ -45,7 +46,7 @@ Runner setupEvaluate(CLI::App& sub) {
                  "Runs: augmentations.json files, run folders, or batch folders (all of one scene)")
       ->required();
   sub.add_option("--out", c->out, "Output folder")->required();
-  sub.add_option("--seed", c->seed, "Seed of the bootstrap intervals (default 0)");
+  addSeedOption(sub, c->seed, "Seed of the bootstrap intervals (default 0)");
   sub.add_option("--bootstrap", c->bootstrap, "Bootstrap resamples per method (default 1000)");
   sub.add_option("--worst", c->worst, "Length of worst.txt (default 10)");
   sub.add_flag("--include-rejected", c->include_rejected,

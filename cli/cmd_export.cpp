@@ -12,6 +12,7 @@
 
 #include "augment/input_error.h"
 #include "cli/commands.h"
+#include "cli/seed_option.h"
 #include "pipeline/dataset.h"
 #include "pipeline/hdf5_dataset.h"
 #include "pipeline/progress.h"
@@ -88,7 +89,7 @@ Runner setupExport(CLI::App& sub) {
   sub.add_option("--out", c->out, "Output file (hdf5) or folder (recordings)")->required();
   sub.add_flag("--include-rejected", c->options.include_rejected,
                "Export rejected augmentations too, as their rejected state (mask/rejected)");
-  sub.add_option("--seed", c->options.seed, "Seed of the train/valid split (default 0)");
+  addSeedOption(sub, c->options.seed, "Seed of the train/valid split (default 0)");
   sub.add_option("--valid-fraction", c->options.valid_fraction,
                  "Fraction of the source examples in mask/valid (default 0.1)");
   sub.add_flag("--force", c->force, "Replace an existing output");

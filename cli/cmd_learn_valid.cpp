@@ -14,6 +14,7 @@
 #include "augment/input_error.h"
 #include "augment/valid_labels.h"
 #include "cli/commands.h"
+#include "cli/seed_option.h"
 #include "pipeline/augment_pipeline.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
@@ -141,7 +142,7 @@ Runner setupLearnValid(CLI::App& sub) {
                  "Folder of recordings for the test states (default: the scene's examples)");
   sub.add_option("--samples", c->samples, "Transforms to label (default 2000)");
   sub.add_option("--states", c->states, "Test states per transform (default 4)");
-  sub.add_option("--seed", c->seed, "Seed of the transform draws (default 0)");
+  addSeedOption(sub, c->seed, "Seed of the transform draws (default 0)");
   sub.add_option("--centers", c->centers, "Kernel centres of the model at most (default 256)");
   sub.add_option("-j,--threads", c->threads, "Worker threads (default: all cores)");
   sub.add_option("--out", c->out, "Model file to write (JSON)")->required();

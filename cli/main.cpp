@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
   CLI::App cli{"augscope: see and debug optimization-based augmentation of rope manipulation data"};
   cli.set_version_flag("--version", AUGSCOPE_VERSION);
   cli.require_subcommand(1);
+  // Bad options are bad input like any other: one line, exit code 2.
+  cli.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "augscope: error: " + std::string(e.what()) + " (see --help)\n";
+  });
   std::map<std::string, app::Runner> runners;
   for (const CommandEntry& command : kCommands) {
     runners[command.name] = command.setup(*cli.add_subcommand(command.name, command.help));
