@@ -30,7 +30,7 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   # FuzzRegression.* replays every committed fuzz finding and seed through its fuzz target.
   # EvaluateCommand.* draws its map through OSMesa (see above); EvaluateCommandInput.* runs here.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
+    LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt:print_suppressions=0 \
     ctest --test-dir build-asan --output-on-failure --no-tests=error -j2 --timeout 900 \
       -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\."
   echo "test.sh: sanitizer build and tests took $(( $(date +%s) - start )) s"
@@ -43,7 +43,7 @@ fuzzSmoke() {
   local target=$1 corpus status
   corpus=$(mktemp -d)
   cp -r "tests/fuzz/corpus/$target/." "$corpus/"
-  LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt \
+  LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt:print_suppressions=0 \
     build-asan/tests/fuzz/${target}_fuzz "$corpus" -max_total_time="${AUGSCOPE_FUZZ_SECONDS:-25}" \
     -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="build-asan/findings/$target-" >"build-asan/findings/$target.log" 2>&1 &&
