@@ -6,14 +6,13 @@ import os
 import signal
 import time
 
+import distributed  # a declared dependency (python3-distributed): missing is a failure, not a skip
 import numpy as np
 import pytest
 
-distributed = pytest.importorskip("distributed")
-
-import augscope  # noqa: E402
-import augscope.dask  # noqa: E402
-from conftest import SCENE, example_path  # noqa: E402
+import augscope
+import augscope.dask
+from conftest import SCENE, example_path
 
 EXAMPLES = [example_path(n) for n in ("hanging_free", "on_platform", "draped_engine",
                                       "snagged_tank", "under_engine_pull", "hanging_above_engine")]

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "common/run_command.h"
+#include "common/skip_unless_ci.h"
 
 namespace {
 
@@ -317,7 +318,7 @@ TEST(FullDisk, GivesOneErrorLineAndNoCorruptFile) {
     if (!disk.mounted()) {
       const std::string reason = strerror(errno);
       fs::remove_all(root);
-      GTEST_SKIP() << "cannot mount a tmpfs here (needs root / CAP_SYS_ADMIN): " << reason;
+      AUGSCOPE_SKIP_UNLESS_CI("cannot mount a tmpfs here (needs root / CAP_SYS_ADMIN): " << reason);
     }
     // augment: the traces of 3 augmentations do not fit in 64 KiB.
     expectOneLineDiskError(runAugscope({"augment", example("draped_engine").string(), "-n", "3",

@@ -21,6 +21,7 @@
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
 #include "common/run_command.h"
+#include "common/skip_unless_ci.h"
 #include "render/image_io.h"
 
 namespace {
@@ -222,7 +223,9 @@ class ViewUnderXvfb : public ViewCommand {
   void SetUp() override {
     for (const char* name : {"Xvfb", "xdotool", "import", "timeout"}) {
       const std::optional<fs::path> p = findProgram(name);
-      if (!p) GTEST_SKIP() << name << " is not installed (scripts/install_deps.sh installs it)";
+      if (!p) {
+        AUGSCOPE_SKIP_UNLESS_CI(name << " is not installed (scripts/install_deps.sh installs it)");
+      }
       tools_[name] = *p;
     }
     dir_ = testing_common::freshDir("view_xvfb");
