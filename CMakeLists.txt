@@ -61,15 +61,15 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
-# The Python module (python/): on by default when Debian's pybind11 and Python headers are found,
-# off in sanitizer and fuzzing builds (the interpreter would need the sanitizer runtime preloaded).
+# The Python module (python/): on by default, so a machine without Debian's pybind11 or Python
+# headers fails to configure (python/CMakeLists.txt finds them REQUIRED) rather than dropping the
+# Python tests without a word; off in sanitizer and fuzzing builds (the interpreter would need the
+# sanitizer runtime preloaded).
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the augscope module (with numpy)")
-find_package(Python3 COMPONENTS Interpreter Development QUIET)
-find_package(pybind11 CONFIG QUIET)
-if(Python3_FOUND AND pybind11_FOUND AND NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
-  set(AUGSCOPE_PYTHON_DEFAULT ON)
-else()
+if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
   set(AUGSCOPE_PYTHON_DEFAULT OFF)
+else()
+  set(AUGSCOPE_PYTHON_DEFAULT ON)
 endif()
 option(AUGSCOPE_PYTHON "Build the Python module (python/)" ${AUGSCOPE_PYTHON_DEFAULT})
 if(AUGSCOPE_PYTHON)
