@@ -26,7 +26,6 @@ fs::path canonicalOrAbsolute(const fs::path& p) {
 
 Demo originalDemo(augment::Example example, const std::string& source) {
   Demo d;
-  d.original = true;
   d.source = source;
   d.example_name = example.name;
   d.status = "original";
@@ -71,7 +70,7 @@ Dataset datasetFromRuns(const std::vector<fs::path>& run_files, const DatasetOpt
   nlohmann::json runs = nlohmann::json::array();
   std::set<fs::path> sources_seen;
   for (const fs::path& given : run_files) {
-    const fs::path file = fs::is_directory(given) ? given / "augmentations.json" : given;
+    const fs::path file = runFile(given);
     const nlohmann::json root = augment::readJsonFile(file);
     const augment::AugmentationRun run = augment::augmentationsFromJson(root, file);
     const fs::path scene = canonicalOrAbsolute(runSceneFile(file, run));

@@ -20,8 +20,7 @@ namespace app {
 // One demo: an original example or one augmentation of it.
 struct Demo {
   augment::Example example;  // states, actions, joint names, label; scene as written
-  bool original = false;
-  std::string source;  // the source example file, as the run names it
+  std::string source;        // the source example file, as the run names it
   std::string example_name;
   std::string run;  // the augmentations.json it came from (empty for an original)
   int augmentation_index = -1, attempt = 0;  // -1 for an original
@@ -33,6 +32,9 @@ struct Demo {
   Eigen::Matrix<double, 6, 1> tangent = Eigen::Matrix<double, 6, 1>::Zero();  // [t; ω]
   std::map<std::string, double> weighted_costs;  // final, per objective, plus "robot"
   std::optional<double> resim_error;             // metres, when re-simulation ran
+
+  bool original() const { return status == "original"; }
+  const char* kind() const { return original() ? "original" : "augmentation"; }
 };
 
 struct Dataset {
@@ -49,8 +51,8 @@ struct DatasetOptions {
   double valid_fraction = 0.1;    // of the source examples (at least one when there are two)
 };
 
-// Reads the runs (augmentations.json files, in the given order) and their original examples.
-// Every run must be of one scene (InputError naming the run that is not).
+// Reads the runs (augmentations.json files or their folders, in the given order) and their
+// original examples. Every run must be of one scene (InputError naming the run that is not).
 Dataset datasetFromRuns(const std::vector<std::filesystem::path>& run_files,
                         const DatasetOptions& options);
 

@@ -77,7 +77,7 @@ nlohmann::json demoRecord(const Demo& d) {
     for (int c = 0; c < 4; ++c) transform[r * 4 + c] = d.transform(r, c);
   for (int k = 0; k < 6; ++k) tangent[k] = d.tangent(k);
   return {{"name", d.example.name},
-          {"kind", d.original ? "original" : "augmentation"},
+          {"kind", d.kind()},
           {"source", d.source},
           {"example", d.example_name},
           {"run", d.run},
@@ -104,11 +104,11 @@ void writeDemo(const hdf5::File& f, const Demo& d, int index, const FlatArrays& 
   hdf5::createGroup(f, group + "/next_obs");
   hdf5::setAttribute(f, group, "num_samples", static_cast<std::int64_t>(samples));
   hdf5::setAttribute(f, group, "name", d.example.name);
-  hdf5::setAttribute(f, group, "kind", std::string(d.original ? "original" : "augmentation"));
+  hdf5::setAttribute(f, group, "kind", std::string(d.kind()));
   hdf5::setAttribute(f, group, "source", d.source);
   hdf5::setAttribute(f, group, "example", d.example_name);
   hdf5::setAttribute(f, group, "status", d.status);
-  if (!d.original) {
+  if (!d.original()) {
     hdf5::setAttribute(f, group, "run", d.run);
     hdf5::setAttribute(f, group, "augmentation_index",
                        static_cast<std::int64_t>(d.augmentation_index));
@@ -246,14 +246,17 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   }
   d.example.name = hdf5::stringAttribute(f, group, "name");
   d.example.scene = scene;
-  const std::string kind = hdf5::stringAttribute(f, group, "kind");
-  if (kind != "original" && kind != "augmentation") {
-    throw augment::InputError(f.path(), group + " kind is '" + kind + "'");
-  }
-  d.original = kind == "original";
   d.source = hdf5::stringAttribute(f, group, "source");
   d.example_name = hdf5::stringAttribute(f, group, "example");
   d.status = hdf5::stringAttribute(f, group, "status");
+  if (d.status != "original" && d.status != "accepted" && d.status != "rejected") {
+    throw augment::InputError(f.path(), group + " status is '" + d.status + "'");
+  }
+  // kind is derived from status; a file where they disagree was not written by us.
+  const std::string kind = hdf5::stringAttribute(f, group, "kind");
+  if (kind != d.kind()) {
+    throw augment::InputError(f.path(), group + " kind is '" + kind + "' for status " + d.status);
+  }
   if (hdf5::hasAttribute(f, group, "label")) {
     const std::string label = hdf5::stringAttribute(f, group, "label");
     d.example.label = nlohmann::json::parse(label, nullptr, false);
@@ -261,7 +264,7 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
       throw augment::InputError(f.path(), group + " label is not JSON");
     }
   }
-  if (d.original) return d;
+  if (d.original()) return d;
   d.run = hdf5::stringAttribute(f, group, "run");
   d.augmentation_index = static_cast<int>(hdf5::intAttribute(f, group, "augmentation_index"));
   d.attempt = static_cast<int>(hdf5::intAttribute(f, group, "attempt"));
@@ -290,8 +293,10 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
 
 void Hdf5DatasetWriter::write(const Dataset& dataset, const fs::path& out) const {
   if (dataset.demos.empty()) throw augment::InputError(out, "would hold no demos");
-  const fs::path tmp =
-      out.parent_path() / ("." + out.filename().string() + ".tmp-" + std::to_string(getpid()));
+  // The temporary-name scheme of render/image_io.cpp, which batch --resume and the crash-safety
+  // tests recognize.
+  const fs::path tmp = out.parent_path() / ("." + out.stem().string() + ".tmp" +
+                                            std::to_string(getpid()) + out.extension().string());
   try {
     writeFile(dataset, tmp, out);
     fs::rename(tmp, out);

@@ -9,8 +9,6 @@
 namespace app {
 namespace fs = std::filesystem;
 
-namespace {
-
 fs::path runFile(const std::string& given) {
   if (given.empty()) throw augment::InputError("no run given, expected augmentations.json or DIR");
   fs::path p = given;
@@ -18,6 +16,8 @@ fs::path runFile(const std::string& given) {
   if (!fs::exists(p)) throw augment::InputError(p, "does not exist");
   return p;
 }
+
+namespace {
 
 fs::path sourceFile(const RunData& d, const std::string& override_path) {
   if (!override_path.empty()) return override_path;

@@ -54,6 +54,10 @@ class SceneCache {
 RunData loadRunData(const RunSource& source);
 RunData loadRunData(const RunSource& source, SceneCache& scenes);
 
+// The augmentations.json an argument names: the file, or the one in the folder (InputError when
+// there is none).
+std::filesystem::path runFile(const std::string& given);
+
 // The original example of a run read from run_file: "source" as written (relative to the working
 // folder of the run that wrote it), else relative to the run's folder and its parents. InputError
 // naming run_file when none exists.

@@ -107,7 +107,7 @@ TEST_F(ExportCommand, RoundTripKeepsEveryValueAndEveryRecord) {
   for (const auto* run : {&draped, &hanging}) {
     const int base = run == &draped ? 0 : 7;
     const app::Demo& original = dataset.demos[base];
-    EXPECT_TRUE(original.original);
+    EXPECT_TRUE(original.original());
     expectSameValues(original.example, augment::loadExample(run->source), "original");
     for (int i = 0; i < 6; ++i) {
       const augment::AugmentationResult& a = run->augmentations[i];
@@ -237,7 +237,7 @@ TEST_F(ExportCommand, BadInputExits2WithOneLineAndNoFile) {
   }
   // No temporary file is left beside the outputs.
   for (const auto& e : fs::directory_iterator(*dir_)) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
 }
 

@@ -46,12 +46,10 @@ const std::string& validFileBytes() {
     dataset.env_args = {{"scene", (fuzz::workDir() / "scenes/none.json").string()}};
     app::Demo original;
     original.example = syntheticExample(0);
-    original.original = true;
     original.status = "original";
     original.source = original.example_name = "rope";
     app::Demo augmented = original;
     augmented.example = syntheticExample(0.5);
-    augmented.original = false;
     augmented.status = "rejected";
     augmented.reasons = {"occupancy: 3 points changed", "robot: link inside"};
     augmented.run = "run/augmentations.json";
