@@ -1,6 +1,7 @@
-// `augscope render RUN [--layout step|objectives|progress|sheet] [--aug N] [--step S]
-//  [--steps A,B,C] [--max N] [view options] --out FILE.png [--depth FILE.tiff|FILE.png]
-//  [--mask FILE.png] [--camera-json FILE.json]`: draws a figure of an augmentation run
+// `augscope render RUN [--layout step|objectives|progress|sheet|compare] [--aug N] [--step S]
+//  [--steps A,B,C] [--max N] [--with RUN2 ...] [view options] --out FILE.png
+//  [--depth FILE.tiff|FILE.png] [--mask FILE.png] [--camera-json FILE.json]`: draws a figure of an
+// augmentation run
 // (figures.h) offscreen and writes it as a PNG with its provenance in text chunks; for the step
 // layout also the metric depth, the object-id mask and the camera, so renders can serve as ground
 // truth. Everything is validated before anything is drawn; every file goes through a temporary
@@ -13,6 +14,10 @@
 // the I-th and adds GALLERY_DIR/shard.json (kind "render", shard.h); `augscope merge` of
 // shards 1..N gives the unsharded gallery (which has no shard.json). --depth, --mask and
 // --camera-json are for one run only.
+//
+// `--layout compare --with RUN2 [--with RUN3 ...]` puts runs of the same example made with the same
+// seed side by side (e.g. `augscope augment EX --solver paper` and `--solver contact`): their
+// augmentation i is the same draw, so each column compares the methods on one target.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -42,7 +47,8 @@ struct RenderCommand {
   std::string steps = "first,middle,last";
   int max = 0;
   std::string out, depth, mask, camera_json;
-  std::string shard;  // "I/N": gallery shard (empty: all runs)
+  std::string shard;              // "I/N": gallery shard (empty: all runs)
+  std::vector<std::string> with;  // compare: the other runs
 };
 
 namespace fs = std::filesystem;
@@ -78,7 +84,7 @@ RunFigure prepareFigure(const RenderCommand& c, Layout layout, const ViewOptions
   request.scale = c.view.scale;
   request.sheet_max = c.max;
   request.camera = viewCamera(c.view, scene, layout == Layout::kStep ? 1 : 2);
-  if (layout != Layout::kSheet) {
+  if (layout != Layout::kSheet && layout != Layout::kCompare) {
     const augment::AugmentationResult& r = augmentationNamed(*f.data, c.augmentation);
     request.augmentation = r.index;
     request.steps = layout == Layout::kProgress ? resolveSteps(r, c.steps)
@@ -86,6 +92,24 @@ RunFigure prepareFigure(const RenderCommand& c, Layout layout, const ViewOptions
   }
   f.camera_name = cameraName(c.view, scene);
   return f;
+}
+
+// Runs side by side must show the same draws: one example, one scene, one run seed.
+void checkComparable(const RunData& a, const RunData& b) {
+  const auto fail = [&](const std::string& what) {
+    throw augment::InputError(b.file, what +
+                                          " (--with needs a run of the same example, scene and "
+                                          "seed as " +
+                                          a.file.string() + ")");
+  };
+  if (b.run.example_name != a.run.example_name) {
+    fail("is of example '" + b.run.example_name + "', not '" + a.run.example_name + "'");
+  }
+  if (b.resources != a.resources) fail("is on another scene");
+  if (b.run.settings.augment.seed != a.run.settings.augment.seed) {
+    fail("has seed " + std::to_string(b.run.settings.augment.seed) + ", not " +
+         std::to_string(a.run.settings.augment.seed));
+  }
 }
 
 render::RenderSettings renderSettings(const RenderCommand& c) {
@@ -193,7 +217,12 @@ int runRender(const RenderCommand& c) {
       throw augment::InputError(c.out, "--out must be a .png file or a gallery folder");
     }
   }
-  if (!hasExtension(c.out, ".png")) return renderGallery(c, layout, view, shard);
+  if (!hasExtension(c.out, ".png")) {
+    if (layout == Layout::kCompare || !c.with.empty()) {
+      throw augment::InputError(c.out, "--layout compare draws one figure: --out must be a .png");
+    }
+    return renderGallery(c, layout, view, shard);
+  }
   if (shard.enabled) {
     throw augment::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
   }
@@ -217,8 +246,21 @@ int runRender(const RenderCommand& c) {
   if (!c.mask.empty() && !hasExtension(c.mask, ".png")) {
     throw augment::InputError(c.mask, "--mask must be a .png file");
   }
+  if ((layout == Layout::kCompare) != !c.with.empty()) {
+    throw augment::InputError(layout == Layout::kCompare
+                                  ? "--layout compare needs the runs to compare: --with RUN"
+                                  : "--with is for --layout compare");
+  }
   SceneCache scenes;
-  const RunFigure f = prepareFigure(c, layout, view, source, scenes);
+  RunFigure f = prepareFigure(c, layout, view, source, scenes);
+  std::vector<std::unique_ptr<RunData>> others;
+  for (const std::string& with : c.with) {
+    RunSource other = c.view.source;
+    other.run = with;
+    others.push_back(std::make_unique<RunData>(loadRunData(other, scenes)));
+    checkComparable(*f.data, *others.back());
+    f.request.compare.push_back(others.back().get());
+  }
 
   // Compute.
   const auto start = std::chrono::steady_clock::now();
@@ -253,7 +295,8 @@ int runRender(const RenderCommand& c) {
 Runner setupRender(CLI::App& sub) {
   auto c = std::make_shared<RenderCommand>();
   addViewOptions(sub, c->view);
-  sub.add_option("--layout", c->layout, "step, objectives, progress or sheet (default step)");
+  sub.add_option("--layout", c->layout,
+                 "step, objectives, progress, sheet or compare (default step)");
   sub.add_option("--aug", c->augmentation,
                  "Augmentation: an index, or accepted / rejected (the first such; default 0)");
   sub.add_option(
@@ -262,7 +305,9 @@ Runner setupRender(CLI::App& sub) {
       "weighted cost; default last)");
   sub.add_option("--steps", c->steps,
                  "progress: the steps, comma list (default first,middle,last)");
-  sub.add_option("--max", c->max, "sheet: at most this many augmentations (default all)");
+  sub.add_option("--max", c->max, "sheet, compare: at most this many augmentations (default all)");
+  sub.add_option("--with", c->with,
+                 "compare: another run of the same example and seed (repeat for more rows)");
   sub.add_option("--out", c->out,
                  "Output PNG, or a gallery folder (one <example>.png per run of a batch folder)")
       ->required();

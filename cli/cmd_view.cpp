@@ -140,6 +140,7 @@ std::vector<std::vector<std::string>> statusItems(const ViewerState& s, bool rec
   }
   if (!s.view.original_ghost) shown.push_back("no original ghost");
   if (!s.view.target_ghost) shown.push_back("no target ghost");
+  if (s.view.contacts) shown.push_back("contacts");
   shown.push_back("camera " + s.data->resources->scene.cameras[s.preset].name +
                   (s.camera_moved ? " (moved)" : ""));
   if (recording) shown.push_back("REC " + std::to_string(static_cast<int>(recorded_s)) + " s");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "augment/input_error.h"
@@ -72,6 +73,28 @@ std::vector<render::LegendEntry> legendEntries(const std::vector<ArrowGroup>& gr
     }
   }
   return entries;
+}
+
+// The legend entries of a frame's marks (contacts by support, the original's, penetrations),
+// appended to `entries` unless already there.
+void addMarkEntries(const FrameMarks& marks, std::vector<render::LegendEntry>& entries) {
+  const auto add = [&](const std::string& label, const Eigen::Vector3f& color) {
+    for (const render::LegendEntry& e : entries) {
+      if (e.label == label) return;
+    }
+    entries.push_back({label, color});
+  };
+  for (int k = 0; k < kSupportCount; ++k) {
+    const Support support = static_cast<Support>(k);
+    for (const ContactMark& m : marks.contacts) {
+      if (m.support == support) {
+        add(std::string(supportLabel(support)), supportColor(support));
+        break;
+      }
+    }
+  }
+  if (!marks.original_contacts.empty()) add("original contact", kOriginalContactColor);
+  if (!marks.penetrations.empty()) add("tube penetration", kCollisionColor);
 }
 
 void drawSdfColorbar(cv::Mat& image, const render::Colormap& cmap,
@@ -146,6 +169,7 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
         }
       }
     }
+    addMarkEntries(scene.marks(), entries);
     render::drawLegend(image, {px(style, 10), y}, entries, style);
   }
   if (const auto cmap = scene.sdfColormap()) drawSdfColorbar(image, *cmap, style);
@@ -174,6 +198,63 @@ std::vector<ArrowGroup> allGroups() {
   return g;
 }
 
+// "solver contact", "solver paper" or "gaussian": what made a run.
+std::string runMethodLabel(const RunData& data) {
+  const augment::RunSettings& s = data.run.settings;
+  if (s.augment.method == augment::Method::kGaussian) return "gaussian";
+  return "solver " + std::string(augment::solverKindName(s.solver.kind));
+}
+
+// A sheet's tile of an augmentation's final result: status, first reason, re-simulation error;
+// rejected ones framed red. Collects the marks' legend entries.
+cv::Mat sheetTile(FrameScene& scene, render::Renderer& renderer, const FigureRequest& request,
+                  const AugmentationResult& r, const std::string& prefix,
+                  std::vector<render::LegendEntry>& legend) {
+  PanelSpec p;
+  p.view = request.view;
+  p.view.groups.clear();
+  p.view.sdf.mode = SdfSlice::Mode::kOff;
+  p.view.target_ghost = false;
+  p.view.robot_alpha = 0.35f;  // the sheet is about where the rope went
+  p.legend = false;
+  p.aug = &r;
+  p.title =
+      prefix + "aug " + std::to_string(r.index) + "  " + std::string(augment::statusName(r.status));
+  if (!r.accepted() && !r.reasons.empty()) {
+    p.title += ": " + r.reasons.front().substr(0, r.reasons.front().find(':'));
+  }
+  if (r.check.resim_ran) {
+    char resim[32];
+    std::snprintf(resim, sizeof resim, "  resim %.1f mm", r.check.resim_error * 1e3);
+    p.title += resim;
+  }
+  cv::Mat tile = renderPanel(scene, renderer, request.camera, p, render::kColor, nullptr);
+  addMarkEntries(scene.marks(), legend);
+  if (!r.accepted()) markRejected(tile, panelStyle(request.camera.height()));
+  return tile;
+}
+
+// A sheet's tile of the original example.
+cv::Mat originalTile(FrameScene& scene, render::Renderer& renderer, const FigureRequest& request,
+                     const std::string& title, std::vector<render::LegendEntry>& legend) {
+  PanelSpec p;
+  p.view = request.view;
+  p.view.groups.clear();
+  p.view.sdf.mode = SdfSlice::Mode::kOff;
+  p.legend = false;
+  p.title = title;
+  cv::Mat tile = renderPanel(scene, renderer, request.camera, p, render::kColor, nullptr);
+  addMarkEntries(scene.marks(), legend);
+  return tile;
+}
+
+// The figure-wide legend of the marks, on the first tile under its title.
+void drawSheetLegend(cv::Mat& tile, const std::vector<render::LegendEntry>& legend) {
+  if (legend.empty()) return;
+  const render::OverlayStyle style = panelStyle(tile.rows);
+  render::drawLegend(tile, {px(style, 10), px(style, 44)}, legend, style);
+}
+
 }  // namespace
 
 std::string phaseText(const augment::TraceStep& s) {
@@ -191,8 +272,9 @@ Layout layoutFromName(const std::string& name) {
   if (name == "objectives") return Layout::kObjectives;
   if (name == "progress") return Layout::kProgress;
   if (name == "sheet") return Layout::kSheet;
+  if (name == "compare") return Layout::kCompare;
   throw augment::InputError("--layout is '" + name +
-                            "', expected step, objectives, progress or sheet");
+                            "', expected step, objectives, progress, sheet or compare");
 }
 
 Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& renderer,
@@ -204,30 +286,17 @@ Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& re
   const std::string suffix = request.subtitle.empty() ? "" : "  " + request.subtitle;
 
   if (request.layout == Layout::kSheet) {
+    std::vector<render::LegendEntry> legend;
     std::vector<cv::Mat> tiles;
-    PanelSpec original;
-    original.view = request.view;
-    original.view.groups.clear();
-    original.view.sdf.mode = SdfSlice::Mode::kOff;
-    original.title = data.run.example_name + "  original";
-    tiles.push_back(renderPanel(scene, renderer, camera, original, render::kColor, nullptr));
+    tiles.push_back(
+        originalTile(scene, renderer, request, data.run.example_name + "  original", legend));
     int shown = 0;
     for (const AugmentationResult& r : data.run.augmentations) {
       if (request.sheet_max > 0 && shown == request.sheet_max) break;
       ++shown;
-      PanelSpec p = original;
-      p.aug = &r;
-      p.view.target_ghost = false;
-      p.view.robot_alpha = 0.35f;  // the sheet is about where the rope went
-      p.title =
-          "aug " + std::to_string(r.index) + "  " + std::string(augment::statusName(r.status));
-      if (!r.accepted() && !r.reasons.empty()) {
-        p.title += ": " + r.reasons.front().substr(0, r.reasons.front().find(':'));
-      }
-      cv::Mat tile = renderPanel(scene, renderer, camera, p, render::kColor, nullptr);
-      if (!r.accepted()) markRejected(tile, style);
-      tiles.push_back(std::move(tile));
+      tiles.push_back(sheetTile(scene, renderer, request, r, "", legend));
     }
+    drawSheetLegend(tiles.front(), legend);
     const int n = static_cast<int>(tiles.size());
     const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
     const int accepted = data.run.accepted();
@@ -238,6 +307,59 @@ Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& re
                                    " accepted, rejected framed red), seed " +
                                    std::to_string(data.run.settings.augment.seed) + suffix,
                                transparent);
+    return figure;
+  }
+
+  if (request.layout == Layout::kCompare) {
+    // One row per run, the same augmentation index in one column, wrapped into bands.
+    if (request.compare.empty()) throw augment::InputError("compare: no runs to compare with");
+    std::vector<const RunData*> runs{&data};
+    for (const RunData* other : request.compare) runs.push_back(other);
+    int count = static_cast<int>(data.run.augmentations.size());
+    for (const RunData* run : runs) {
+      count = std::min(count, static_cast<int>(run->run.augmentations.size()));
+    }
+    if (request.sheet_max > 0) count = std::min(count, request.sheet_max);
+    const int columns_total = count + 1;  // the original first
+    const int runs_n = static_cast<int>(runs.size());
+    // At most kCompareColumns per band, the bands equally full.
+    constexpr int kCompareColumns = 8;
+    const int bands = (columns_total + kCompareColumns - 1) / kCompareColumns;
+    const int cols = (columns_total + bands - 1) / bands;
+    std::vector<std::vector<cv::Mat>> rows(runs_n);  // per run, its tiles in column order
+    std::vector<render::LegendEntry> legend;
+    std::string counts;
+    for (int k = 0; k < runs_n; ++k) {
+      const RunData& run = *runs[k];
+      FrameScene own(run);
+      FrameScene& frame_scene = k == 0 ? scene : own;
+      const std::string label = runMethodLabel(run);
+      int accepted = 0;
+      for (int i = 0; i < count; ++i) accepted += run.run.augmentations[i].accepted();
+      const std::string summary =
+          label + ": " + std::to_string(accepted) + "/" + std::to_string(count) + " accepted";
+      counts += (counts.empty() ? "" : ", ") + summary;
+      rows[k].push_back(originalTile(frame_scene, renderer, request, summary, legend));
+      for (int i = 0; i < count; ++i) {
+        rows[k].push_back(sheetTile(frame_scene, renderer, request, run.run.augmentations[i],
+                                    label + "  ", legend));
+      }
+    }
+    drawSheetLegend(rows.front().front(), legend);
+    const cv::Mat blank = blankCanvas(rows.front().front().size(), data, transparent);
+    std::vector<cv::Mat> tiles;
+    for (int b = 0; b < bands; ++b) {
+      for (int k = 0; k < runs_n; ++k) {
+        for (int j = b * cols; j < (b + 1) * cols; ++j) {
+          tiles.push_back(j < columns_total ? rows[k][j] : blank);
+        }
+      }
+    }
+    figure.image = composeGrid(
+        data, tiles, cols,
+        data.run.example_name + ": the same " + std::to_string(count) + " draws (seed " +
+            std::to_string(data.run.settings.augment.seed) + ") by " + counts + suffix,
+        transparent);
     return figure;
   }
 
@@ -340,7 +462,8 @@ Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& re
 
 render::Provenance figureProvenance(const RunData& data, const FigureRequest& request,
                                     const std::string& camera_name) {
-  static constexpr const char* kLayoutNames[] = {"step", "objectives", "progress", "sheet"};
+  static constexpr const char* kLayoutNames[] = {"step", "objectives", "progress", "sheet",
+                                                 "compare"};
   render::Provenance p{
       {"Software", std::string("augscope ") + AUGSCOPE_VERSION},
       {"scene", data.resources->scene.file.string()},
@@ -350,7 +473,14 @@ render::Provenance figureProvenance(const RunData& data, const FigureRequest& re
       {"layout", kLayoutNames[static_cast<int>(request.layout)]},
       {"camera", camera_name},
   };
-  if (request.layout != Layout::kSheet) {
+  if (request.layout == Layout::kCompare) {
+    std::string runs;
+    for (const RunData* other : request.compare) {
+      runs += (runs.empty() ? "" : ",") + other->file.string();
+    }
+    p["compare"] = runs;
+  }
+  if (request.layout != Layout::kSheet && request.layout != Layout::kCompare) {
     const AugmentationResult& r = augmentationAt(data, request.augmentation);
     p["augmentation"] = std::to_string(r.index);
     p["augmentation_seed"] = std::to_string(r.seed);

@@ -5,7 +5,12 @@
 //   objectives  one panel per chosen objective showing only its contribution, plus the total, and
 //               a panel with the cost plot; same camera, one arrow scale and one SDF range for all;
 //   progress    the same augmentation at several steps side by side (one arrow scale);
-//   sheet       the original and many augmentations' final results, rejected ones marked.
+//   sheet       the original and many augmentations' final results, rejected ones marked;
+//   compare     the same draws by several runs of one example (e.g. the paper and contact solvers
+//               on one seed): one row per run, one column per augmentation index, wrapped into
+//               bands; each row starts with the original and the run's acceptance count.
+// The sheet and compare tiles show each augmentation's status, first reason and re-simulation
+// error; contact marks and tube penetrations get one legend on the first tile.
 #pragma once
 
 #include <map>
@@ -21,7 +26,7 @@
 
 namespace app {
 
-enum class Layout { kStep, kObjectives, kProgress, kSheet };
+enum class Layout { kStep, kObjectives, kProgress, kSheet, kCompare };
 // Throws InputError for an unknown name.
 Layout layoutFromName(const std::string& name);
 
@@ -34,8 +39,9 @@ struct FigureRequest {
   ViewOptions view;                          // view.groups: the objectives to show
   render::Camera camera;                     // one panel's camera (its size is the panel size)
   double scale = 1;                          // overlay scale (print resolution)
-  int sheet_max = 0;                         // sheet: at most this many augmentations (0: all)
-  std::string subtitle;                      // appended to the title (video: frame info)
+  int sheet_max = 0;                    // sheet, compare: at most this many augmentations (0: all)
+  std::vector<const RunData*> compare;  // compare: the runs beside the main one (same example)
+  std::string subtitle;                 // appended to the title (video: frame info)
 };
 
 struct Figure {

@@ -61,10 +61,6 @@ SdfSlice parseSdfSlice(const std::string& text) {
                             "', expected off, auto, or AXIS=OFFSET such as y=0.7 (metres)");
 }
 
-namespace {
-const Eigen::Vector3f kCollisionRed(0.85f, 0.1f, 0.1f);  // robot links that collide
-}  // namespace
-
 struct FrameScene::Layers {
   std::vector<std::unique_ptr<render::Layer>> environment;
   std::vector<std::unique_ptr<render::MeshLayer>>
@@ -74,6 +70,9 @@ struct FrameScene::Layers {
   std::vector<char> robot_red;                          // drawn red: the link collides
   std::vector<std::unique_ptr<render::Layer>> dynamic;  // rebuilt by show()
   std::unique_ptr<render::HeatmapPlaneLayer> sdf;
+  // The original's tube depths, so penetrations are judged as the acceptance check judges them.
+  std::optional<augment::ExactReference> exact;
+  augment::ExactSettings exact_settings;
 };
 
 FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_unique<Layers>()) {
@@ -108,6 +107,11 @@ FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_uni
       layers_->robot_red.push_back(0);
       layers_->robot.push_back(std::move(layer));
     }
+  }
+  if (data.resources->geometry) {
+    layers_->exact_settings = augment::exactSettings(scene);
+    layers_->exact = augment::exactReference(*data.resources->geometry, data.resources->sdf,
+                                             data.original, data.moved, layers_->exact_settings);
   }
 }
 
@@ -178,6 +182,67 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
         1.5f));
   }
 
+  // Marks: newly penetrating tube segments (red, over everything) of a candidate the check judges
+  // (the final result, or a step from IK on; during the descent the occupancy arrows show
+  // penetration), and with `contacts` the contact points with their support normals.
+  marks_ = {};
+  if (aug && after_ik && layers_->exact) {
+    // exactCheck reads the ropes from an example and the occupancy from moved points; only the
+    // ropes matter here (a Gaussian result is not a rigid move of the moved points).
+    augment::Example drawn = original;
+    for (int s = 0; s < states; ++s) drawn.states[s].rope = rope[s];
+    marks_.penetrations =
+        augment::exactCheck(*data_.resources->geometry, data_.resources->sdf, *layers_->exact,
+                            drawn, augment::TransformedPoints(data_.moved, X_),
+                            layers_->exact_settings)
+            .penetrations;
+    if (!marks_.penetrations.empty()) {
+      std::vector<Points> segments;
+      for (const augment::TubePenetration& p : marks_.penetrations) {
+        segments.push_back({rope[p.state][p.segment], rope[p.state][p.segment + 1]});
+      }
+      auto layer =
+          std::make_unique<render::TubeLayer>("penetrations", std::move(segments), 1.15 * radius,
+                                              Colors(marks_.penetrations.size(), kCollisionColor));
+      layer->id = kRopeId;
+      layer->on_top = true;
+      dynamic.push_back(std::move(layer));
+    }
+  }
+  if (options.contacts) {
+    const double threshold = augment::exactSettings(scene).threshold;
+    marks_.contacts = contactMarks(data_.resources->sdf, rope, threshold);
+    if (aug && options.original_ghost) {
+      marks_.original_contacts =
+          contactMarks(data_.resources->sdf, ropes(original, {}, c), threshold);
+    }
+    const auto add_marks = [&](const std::vector<ContactMark>& marks, bool is_original) {
+      if (marks.empty()) return;
+      Points points, origins, normals;
+      Colors colors;
+      for (const ContactMark& m : marks) {
+        points.push_back(m.surface_W);
+        origins.push_back(m.surface_W);
+        normals.push_back(4 * radius * m.normal_W);
+        colors.push_back(is_original ? kOriginalContactColor : supportColor(m.support));
+      }
+      const std::string name = is_original ? "contacts/original" : "contacts";
+      auto dots = std::make_unique<render::PointsLayer>(
+          name + "/points", points, (is_original ? 0.35 : 0.5) * radius, colors);
+      auto arrows = std::make_unique<render::ArrowsLayer>(name + "/normals", origins, normals,
+                                                          colors, 1.0, 0.12 * radius);
+      for (render::Layer* layer :
+           {static_cast<render::Layer*>(dots.get()), static_cast<render::Layer*>(arrows.get())}) {
+        layer->id = kArrowId;
+        layer->on_top = true;  // the marks lie on the surface under the rope
+      }
+      dynamic.push_back(std::move(dots));
+      dynamic.push_back(std::move(arrows));
+    };
+    add_marks(marks_.original_contacts, true);
+    add_marks(marks_.contacts, false);
+  }
+
   // Robot at one state's joints: recorded joints (translucent) until IK has run.
   const int robot_state = options.robot_state < 0 ? states + options.robot_state
                                                   : std::min(options.robot_state, states - 1);
@@ -204,7 +269,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
       });
       if (red != (layers_->robot_red[i] != 0)) {
         layers_->robot[i]->setVertexColors(
-            red ? render::Colors(layers_->robot_vertices[i], kCollisionRed) : render::Colors{});
+            red ? render::Colors(layers_->robot_vertices[i], kCollisionColor) : render::Colors{});
         layers_->robot_red[i] = red;
       }
     }

@@ -9,6 +9,9 @@
 // scene's collision margin of the environment in red), the original rope
 // as a translucent ghost, the target X_target as a fainter one, the workspace box, the SDF slice
 // and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
+// Rope segments that the acceptance check would call newly penetrating (exact_check.h, on the
+// exact geometry) are drawn red over everything, for the final result and the steps from IK on. With `contacts`, the contact points of the shown
+// rope and of the original are marked with their support normals (contact_marks.h).
 #pragma once
 
 #include <memory>
@@ -16,11 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "augment/exact_check.h"
 #include "augment/se3.h"
 #include "pipeline/run_data.h"
 #include "render/camera.h"
 #include "render/colormap.h"
 #include "render/layer.h"
+#include "viz/contact_marks.h"
 #include "viz/contribution_arrows.h"
 
 namespace app {
@@ -44,6 +49,7 @@ struct ViewOptions {
   bool target_ghost = true;
   bool workspace = true;
   bool arrows_on_top = true;  // arrows drawn over everything (points inside a mesh show theirs)
+  bool contacts = false;      // contact points and support normals (shown rope and original)
   SdfSlice sdf;
   std::vector<ArrowGroup> groups;  // arrows to draw
   int robot_state = -1;            // whose joints the robot shows; negative counts from the end
@@ -55,6 +61,16 @@ struct ViewOptions {
 
 // What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
 // result (its augmented example; works without a trace and for the Gaussian baseline).
+inline const Eigen::Vector3f kCollisionColor{0.85f, 0.1f, 0.1f};  // colliding links and segments
+inline const Eigen::Vector3f kOriginalContactColor{0.25f, 0.25f, 0.28f};
+
+// What a frame marked, for legends and titles.
+struct FrameMarks {
+  std::vector<ContactMark> contacts;           // of the shown rope (with ViewOptions::contacts)
+  std::vector<ContactMark> original_contacts;  // of the original (contacts and its ghost shown)
+  std::vector<augment::TubePenetration> penetrations;  // of the shown rope, deepest first
+};
+
 struct FrameContent {
   const augment::AugmentationResult* aug = nullptr;
   int step = -1;
@@ -78,6 +94,7 @@ class FrameScene {
   const ArrowScales& arrowScales() const { return arrow_scales_; }
   std::optional<render::Colormap> sdfColormap() const;
   const augment::RigidTransform& transform() const { return X_; }
+  const FrameMarks& marks() const { return marks_; }
 
   // The arrows a content would show (for a figure-wide scale across panels).
   std::vector<Arrow> arrowsFor(const FrameContent& content, const ViewOptions& options) const;
@@ -92,6 +109,7 @@ class FrameScene {
   std::vector<Arrow> arrows_;
   ArrowScales arrow_scales_{1, 1};
   augment::RigidTransform X_;
+  FrameMarks marks_;
 };
 
 }  // namespace app

@@ -28,6 +28,7 @@ struct ViewSettings {
   double sdf_range = 0.1;
   bool no_rope = false, no_robot = false, no_original = false, no_target = false,
        no_workspace = false;
+  bool contacts = false;
   bool arrows_depth_tested = false;
   int robot_state = -1;
   double arrow_length = 0.12;

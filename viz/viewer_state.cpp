@@ -200,6 +200,10 @@ ViewerAction handleKey(ViewerState& s, int code) {
     case 'r':
       s.view.robot = !s.view.robot;
       return redraw();
+    case 'k':
+      s.view.contacts = !s.view.contacts;
+      s.note = s.view.contacts ? "contacts on" : "contacts off";
+      return redraw();
     case 's':
       s.sdf_mode =
           s.sdf_mode == SdfSlice::Mode::kOff ? SdfSlice::Mode::kAuto : SdfSlice::Mode::kOff;

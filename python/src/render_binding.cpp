@@ -58,6 +58,10 @@ Rendered renderRun(const RenderArgs& c) {
   request.scale = c.view.scale;
   request.sheet_max = c.max;
   request.camera = app::viewCamera(c.view, scene, layout == app::Layout::kStep ? 1 : 2);
+  if (layout == app::Layout::kCompare) {
+    throw augment::InputError(
+        "the compare layout is augscope render's (--with RUN); render() draws one run");
+  }
   if (layout != app::Layout::kSheet) {
     const augment::AugmentationResult& r = app::augmentationNamed(data, c.augmentation);
     request.augmentation = r.index;
@@ -154,6 +158,8 @@ RenderArgs renderArgs(const py::kwargs& kwargs) {
       v.no_target = !value.cast<bool>();
     else if (key == "workspace")
       v.no_workspace = !value.cast<bool>();
+    else if (key == "contacts")
+      v.contacts = value.cast<bool>();
     else if (key == "arrows_depth_tested")
       v.arrows_depth_tested = value.cast<bool>();
     else if (key == "robot_state")

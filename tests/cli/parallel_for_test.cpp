@@ -31,7 +31,8 @@ TEST(ParallelFor, RunsEveryIndexOnceForAnyThreadCount) {
 
 TEST(ParallelFor, NothingToDoCallsNothing) {
   int calls = 0;
-  app::parallelFor(0, 4, [&](int) { ++calls; }, [&](int, int) { ++calls; });
+  app::parallelFor(
+      0, 4, [&](int) { ++calls; }, [&](int, int) { ++calls; });
   EXPECT_EQ(calls, 0);
 }
 

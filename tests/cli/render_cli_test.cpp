@@ -214,6 +214,78 @@ TEST_F(RenderCommand, SheetFramesRejectedAugmentationsRed) {
   }
 }
 
+// True where a tile's left edge, half way down, is the red frame of a rejected augmentation.
+bool framedRed(const cv::Mat& image, int top, int left, int tile_height) {
+  const cv::Vec4b c = image.at<cv::Vec4b>(top + tile_height / 2, left + 1);
+  return c[2] > 180 && c[1] < 80 && c[0] < 80;
+}
+
+TEST_F(RenderCommand, CompareShowsTheSameDrawsOfEachRunInOneColumn) {
+  ASSERT_EQ(runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(),
+                         "-n", "4", "--seed", "3", "--solver", "paper", "--no-trace", "--cache",
+                         testCacheDir(), "--out", out("paper").string()})
+                .exit_code,
+            0);
+  const auto r = render({"--layout", "compare", "--with", out("paper").string(), "--contacts",
+                         "--size", "320x180", "--out", out("compare.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat image = readBgra(out("compare.png"));
+  // 2 runs x (original + 4) tiles: one band of 5 columns and 2 rows; gaps 2, title 31.
+  ASSERT_EQ(image.size(), cv::Size(5 * 320 + 4 * 2, 31 + 2 * 180 + 2));
+  const augment::AugmentationRun runs[2] = {
+      augment::loadAugmentations(out("run/augmentations.json")),
+      augment::loadAugmentations(out("paper/augmentations.json"))};
+  int rejected = 0;
+  for (int k = 0; k < 2; ++k) {
+    for (int column = 0; column < 5; ++column) {
+      const int top = 31 + k * 182, left = column * 322;
+      const bool red = framedRed(image, top, left, 180);
+      if (column == 0) {
+        EXPECT_FALSE(red) << "the original of run " << k;
+        continue;
+      }
+      const augment::AugmentationResult& a = runs[k].augmentations[column - 1];
+      EXPECT_EQ(a.seed, runs[0].augmentations[column - 1].seed);  // the same draw in a column
+      EXPECT_EQ(red, !a.accepted()) << "run " << k << " augmentation " << column - 1;
+      rejected += !a.accepted();
+    }
+  }
+  EXPECT_GE(rejected, 2);  // the paper solver loses the drape: both kinds of tile are checked
+  EXPECT_NE(render::readPngText(out("compare.png")).at("compare").find("paper"), std::string::npos);
+
+  // Refused: another seed, another example, --with without compare, compare without --with, and
+  // a gallery folder.
+  ASSERT_EQ(runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(),
+                         "-n", "2", "--seed", "4", "--no-trace", "--cache", testCacheDir(), "--out",
+                         out("seed4").string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(runAugscope({"augment", (sourceDir() / "assets/examples/hanging_free.json").string(),
+                         "-n", "2", "--seed", "3", "--no-trace", "--cache", testCacheDir(), "--out",
+                         out("hanging").string()})
+                .exit_code,
+            0);
+  const fs::path target = out("bad_compare.png");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--layout", "compare", "--with", out("seed4").string()}, "has seed 4, not 3"},
+      {{"--layout", "compare", "--with", out("hanging").string()}, "is of example 'hanging_free'"},
+      {{"--with", out("paper").string()}, "--with is for --layout compare"},
+      {{"--layout", "compare"}, "needs the runs to compare"},
+  };
+  for (auto [args, message] : bad) {
+    args.insert(args.end(), {"--out", target.string()});
+    const auto refused = render(args);
+    EXPECT_EQ(refused.exit_code, 2) << message;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(target)) << message;
+  }
+  const auto gallery = render({"--layout", "compare", "--with", out("paper").string(), "--out",
+                               out("compare_gallery").string()});
+  EXPECT_EQ(gallery.exit_code, 2);
+  EXPECT_FALSE(fs::exists(out("compare_gallery")));
+}
+
 TEST_F(RenderCommand, ScaleAndTransparency) {
   const auto r = render({"--size", "320x180", "--scale", "2", "--transparent", "--no-workspace",
                          "--camera", "top", "--out", out("scaled.png").string()});

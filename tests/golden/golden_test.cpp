@@ -62,11 +62,19 @@ fs::path runFolder(const std::string& name) {
   if (made.count(name)) return made[name];
   const json& r = cases()["runs"][name];
   const fs::path dir = testing_common::freshDir("golden_run_" + name);
-  const auto result = runAugscope(
-      {"augment",
-       (sourceDir() / "assets/examples" / (r["example"].get<std::string>() + ".json")).string(),
-       "-n", std::to_string(r["n"].get<int>()), "--seed", std::to_string(r["seed"].get<int>()),
-       "--cache", testCacheDir(), "--out", dir.string()});
+  std::vector<std::string> args = {
+      "augment",
+      (sourceDir() / "assets/examples" / (r["example"].get<std::string>() + ".json")).string(),
+      "-n",
+      std::to_string(r["n"].get<int>()),
+      "--seed",
+      std::to_string(r["seed"].get<int>()),
+      "--cache",
+      testCacheDir(),
+      "--out",
+      dir.string()};
+  if (r.contains("solver")) args.insert(args.end(), {"--solver", r["solver"]});
+  const auto result = runAugscope(args);
   EXPECT_EQ(result.exit_code, 0) << result.err;
   return made[name] = dir;
 }
@@ -84,6 +92,9 @@ testing_common::CommandResult renderCase(const json& c, const fs::path& out,
   std::vector<std::string> args = {"render", runFolder(c["run"]).string(), "--cache",
                                    testCacheDir()};
   for (const json& a : c["args"]) args.push_back(a);
+  for (const json& other : c.value("with", json::array())) {
+    args.insert(args.end(), {"--with", runFolder(other).string()});
+  }
   args.insert(args.end(), extra.begin(), extra.end());
   args.insert(args.end(), {"--out", out.string()});
   return runAugscope(args);
