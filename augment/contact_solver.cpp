@@ -3,6 +3,7 @@
 #include "augment/contact_solver.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -96,7 +97,12 @@ class Corrector {
       Eigen::Vector3d g;
       const double s = p_.sdf->value(q.points[dm.point], &g);
       const double wd = std::sqrt(o.weights.delta_min_distance);
-      sys.add(pointRow(wd * g, q.points[dm.point], q.centroid), wd * (s - dm.original_sdf));
+      const double change = s - dm.original_sdf;
+      const double excess =
+          std::abs(change) - kDminBand * p_.scene->acceptance.max_delta_min_distance;
+      if (excess > 0)
+        sys.add(pointRow(wd * g, q.points[dm.point], q.centroid),
+                wd * std::copysign(excess, change));
     }
     double valid_cost = 0;
     Vector6d valid_gradient = Vector6d::Zero();
@@ -259,23 +265,24 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
   };
 
   RigidTransform X;  // the last feasible transform
-  const RigidTransform start = X;
-  for (int k = 1; k <= settings.path_steps; ++k) {
-    const double s = double(k) / settings.path_steps;
-    const RigidTransform on_path = interpolate(start, X_path_end, s);
-    record(on_path, TracePhase::kTarget, k - 1, 0, difference(X, on_path),
-           1.0 / settings.path_steps);
-    RigidTransform candidate = correct(on_path, k - 1);
+  RigidTransform from = X, to = X_path_end;
+  int steps = settings.path_steps, slides = 0, outer = 0;
+  const Eigen::Vector4d unscale(1, 1, 1, 1 / ell);  // scaled G coordinates [t; ℓ ω_z] -> G's
+  for (int k = 1; k <= steps; ++k, ++outer) {
+    const double s = double(k) / steps;
+    const RigidTransform on_path = interpolate(from, to, s);
+    record(on_path, TracePhase::kTarget, outer, 0, difference(X, on_path), 1.0 / steps);
+    RigidTransform candidate = correct(on_path, outer);
     if (feasible(candidate)) {
       X = candidate;
       continue;
     }
-    // Bisect between the last feasible transform and this increment, then stop there.
+    // Bisect between the last feasible transform and this increment.
     double lo = 0, hi = 1;
-    const RigidTransform from = X;
+    const RigidTransform edge_from = X;
     for (int b = 0; b < settings.bisections; ++b) {
       const double mid = 0.5 * (lo + hi);
-      const RigidTransform probe = correct(interpolate(from, on_path, mid), k - 1);
+      const RigidTransform probe = correct(interpolate(edge_from, on_path, mid), outer);
       if (feasible(probe)) {
         lo = mid;
         X = probe;
@@ -283,7 +290,25 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
         hi = mid;
       }
     }
-    break;
+    if (slides == settings.slides) break;
+    // Slide (step 4): the rest of the way without the direction the infeasible increment's
+    // residuals constrain most.
+    q.set(problem.moved, candidate);
+    const Normal sys = corrector.normal(q);
+    const Eigen::Matrix4d A =
+        unscale.asDiagonal() * (G.transpose() * sys.JtJ * G) * unscale.asDiagonal();
+    if (!(A.trace() > 0)) break;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(A);  // ascending eigenvalues
+    const Eigen::Vector4d v = eigen.eigenvectors().col(3);
+    Eigen::Vector4d d = G.transpose() * difference(X, X_path_end);
+    d[3] *= ell;
+    d -= v * v.dot(d);
+    if (!(d.norm() >= kMinSlide)) break;
+    from = X;
+    to = perturbLeft(X, G * unscale.cwiseProduct(d));
+    steps -= k - 1;  // the increments left
+    k = 0;
+    ++slides;
   }
   if (trace && !trace->steps.empty() &&
       (trace->steps.back().X.R != X.R || trace->steps.back().X.t != X.t)) {

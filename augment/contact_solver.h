@@ -23,7 +23,10 @@
 //                 original or the surface, with half the acceptance's tolerance to spare),
 //                 rows ±∇SDF(q)ᵀ [I, −[q − c']×];
 //      r_bbox   = √β_bbox × each recorded point's workspace violation per axis;
-//      r_dmin   = √β_dmin × (SDF(q_d) − SDF(p_d)) on the originally closest point;
+//      r_dmin   = √β_dmin × sign(Δ) (|Δ| − b)₊ on the originally closest point, Δ = SDF(q_d) −
+//                 SDF(p_d), b = kDminBand × max_delta_min_distance: the check only asks |Δ| within
+//                 its limit, so inside the band the point is free (a pull back to Δ = 0 there
+//                 would cost travel, and it held hanging ropes above the workspace's top);
 //      r_valid  = √(β_valid cost_valid) with the valid objective's gradient / (2 r);
 //      r_held   = clearance_h − SDF(q_h) for each held rope point below its clearance
 //                 min(SDF(p_h), kHandReach): the grippers must not come closer to the
@@ -39,7 +42,15 @@
 //    kept: of the original contacts still in contact, at most max_occupancy_flips / 2 may have an
 //    up-component of the normal (n · ẑ) that changed by more than kSupportChange (a rope on a top
 //    face must not end on a side face). An infeasible increment is bisected `bisections` times
-//    between the last feasible X and it; the path ends at the last feasible X.
+//    between the last feasible X and it.
+// 4. Slide along the edge instead of stopping there, up to `slides` times. At the edge X_e, the
+//    residuals of the infeasible increment name the direction they constrain most: the
+//    eigenvector v of the largest eigenvalue of D Gᵀ JᵀJ G D (D = diag(1, 1, 1, 1/ℓ), so yaw is
+//    measured as the metres it moves points). The rest of the way, d = D⁻¹ Gᵀ difference(X_e, X_P),
+//    loses that direction, d' = (I − v vᵀ) d, and the path goes on from X_e toward
+//    perturbLeft(X_e, G D d') in the increments left. A rope stopped by the workspace's top keeps
+//    moving sideways; one at the end of its support keeps the motion along the support. It ends
+//    when |d'| < kMinSlide or no residual is active; the result is the last feasible X.
 // The result is deterministic and needs no randomness beyond the target.
 #pragma once
 
@@ -50,11 +61,14 @@ namespace augment {
 inline constexpr double kBlockedShare = 0.02;
 inline constexpr double kSupportChange = 0.5;
 inline constexpr double kHandReach = 0.08;  // metres: about a gripper's extent from its tool point
+inline constexpr double kDminBand = 0.25;   // share of max_delta_min_distance free of r_dmin
+inline constexpr double kMinSlide = 0.01;   // metres (scaled): shorter re-aimed ways end the path
 
 struct ContactSolverSettings {
   int path_steps = 8;
   int correction_steps = 6;
   int bisections = 3;
+  int slides = 3;
   double damping = 1e-4;  // μ
 };
 
