@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 
+#include "augment/contact_solver.h"
 #include "augment/gaussian.h"
 #include "augment/seeds.h"
 #include "common/synthetic_scene.h"
@@ -91,6 +92,30 @@ TEST_F(SolverTest, BboxProjectsTheRopeBackIntoTheWorkspace) {
   p.objectives.bbox.evaluate(TransformedPoints(p.moved, X), &violation, nullptr, nullptr);
   EXPECT_LT(violation, scene_.acceptance.max_bbox_violation);
   EXPECT_GT(X.t.x(), 0.2) << "moved toward the target as far as the workspace allows";
+}
+
+// The contact solver at the workspace's +x face: without slides it stops where the straight path
+// leaves the workspace; with them it keeps the target's y motion, which the face does not block.
+// (Δd− weighs nothing here: it would trade some of the y motion for height over the box.)
+TEST_F(SolverTest, ContactSolverSlidesAlongTheWorkspaceEdge) {
+  scene_.weights.delta_min_distance = 0;
+  const AugmentationProblem p = problem(testing_common::syntheticExample(0.2));  // free space
+  const RigidTransform target = tangent(0.6, 0.25, 0, 0, 0, 0);
+  ContactSolverSettings stop, slide;
+  stop.slides = 0;
+  slide.slides = 3;
+  const RigidTransform X_stop = solveTransformKeepingContacts(p, target, nullptr, stop);
+  const RigidTransform X_slide = solveTransformKeepingContacts(p, target, nullptr, slide);
+  for (const RigidTransform& X : {X_stop, X_slide}) {
+    double violation = 0;
+    p.objectives.bbox.evaluate(TransformedPoints(p.moved, X), &violation, nullptr, nullptr);
+    EXPECT_LE(violation, scene_.acceptance.max_bbox_violation);
+    EXPECT_GT(X.t.x(), 0.25) << "as far toward +x as the workspace allows";
+    EXPECT_LT(X.t.x(), 0.33);
+  }
+  EXPECT_LT(X_stop.t.y(), 0.2) << "the straight path's share of y at the face";
+  EXPECT_GT(X_slide.t.y(), 0.24) << "the slide keeps the y motion to the target's 0.25";
+  EXPECT_NEAR(X_slide.t.z(), 0, 0.01);
 }
 
 TEST_F(SolverTest, DrapedAugmentationsThatAreAcceptedKeepTheirContact) {
