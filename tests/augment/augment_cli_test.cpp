@@ -135,12 +135,23 @@ struct BadInput {
 
 class AugmentBadInput : public ::testing::TestWithParam<BadInput> {};
 
-TEST_P(AugmentBadInput, ExitsNonZeroWithOneLineAndWritesNothing) {
+TEST_P(AugmentBadInput, ExitsTwoWithOneLineAndWritesNothing) {
   const fs::path root = testing_common::freshDir("augment_bad");
   // A scene that expects 30 rope points, with absolute mesh and robot paths.
   std::string scene = slurp(sourceDir() / "scenes/engine_bay.json");
   scene = std::regex_replace(scene, std::regex("\\.\\./assets/"),
                              (sourceDir() / "assets").string() + "/");
+  // Robots whose wrist mesh is missing or has a hole (not watertight: inside tests would lie).
+  for (const std::string kind : {"missing", "open"}) {
+    const fs::path robot = root / ("robot_" + kind);
+    fs::copy(sourceDir() / "assets/robot", robot, fs::copy_options::recursive);
+    std::ofstream(root / ("scene_" + kind + ".json")) << std::regex_replace(
+        scene, std::regex((sourceDir() / "assets/robot/").string()), robot.string() + "/");
+  }
+  fs::remove(root / "robot_missing/wrist.obj");
+  std::string wrist = slurp(root / "robot_open/wrist.obj");
+  wrist.erase(wrist.rfind("\nf "));  // the last face
+  std::ofstream(root / "robot_open/wrist.obj") << wrist << "\n";
   scene = std::regex_replace(scene, std::regex("\"points\": 25"), "\"points\": 30");
   std::ofstream(root / "scene30.json") << scene;
   std::ofstream(root / "broken.json") << "{\"format\": ";
@@ -153,7 +164,7 @@ TEST_P(AugmentBadInput, ExitsNonZeroWithOneLineAndWritesNothing) {
     args.push_back(a);
   }
   const auto r = runAugscope(args);
-  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_EQ(lineCount(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out)) << "nothing written";
@@ -170,6 +181,14 @@ INSTANTIATE_TEST_SUITE_P(
             "MissingScene",
             {"augment", "EXAMPLES/hanging_free.json", "--scene", "ROOT/none.json", "--out", "OUT"},
             "none.json"},
+        BadInput{"RobotMeshMissing",
+                 {"augment", "EXAMPLES/hanging_free.json", "--scene", "ROOT/scene_missing.json",
+                  "--out", "OUT"},
+                 "wrist.obj"},
+        BadInput{"RobotMeshNotWatertight",
+                 {"augment", "EXAMPLES/hanging_free.json", "--scene", "ROOT/scene_open.json",
+                  "--out", "OUT"},
+                 "not watertight"},
         BadInput{"WrongScene",
                  {"augment", "EXAMPLES/hanging_free.json", "--scene", "ROOT/scene30.json", "--out",
                   "OUT"},
