@@ -128,12 +128,14 @@ augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
 std::string summaryTable(const augment::AugmentationRun& run) {
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%s: %zu augmentations, method %s, seed %llu, scene %s\n",
+  std::snprintf(line, sizeof line,
+                "%s: %zu augmentations, method %s, seed %llu, scene %s (final costs weighted)\n",
                 run.example_name.c_str(), run.augmentations.size(),
                 std::string(augment::methodName(run.settings.augment.method)).c_str(),
                 static_cast<unsigned long long>(run.settings.augment.seed),
                 run.scene.filename().string().c_str());
   out << line;
+  // The final costs weighted (β L), as inspect and the figures show them.
   std::snprintf(line, sizeof line, "%5s %3s %-9s %9s %9s %9s %9s %9s %9s %8s\n", "aug", "try",
                 "status", "target", "bbox", "valid", "occupancy", "dmin", "robot", "ms");
   out << line;
@@ -142,9 +144,9 @@ std::string summaryTable(const augment::AugmentationRun& run) {
     const augment::ObjectiveValues& c = r.final_costs;
     std::snprintf(line, sizeof line, "%5d %3d %-9s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8.3f\n",
                   r.index, r.attempt, std::string(augment::statusName(r.status)).c_str(),
-                  c[augment::kTargetObjective].cost, c[augment::kBboxObjective].cost,
-                  c[augment::kValidObjective].cost, c[augment::kOccupancyObjective].cost,
-                  c[augment::kDeltaMinDistanceObjective].cost, r.robot_cost, r.seconds * 1e3);
+                  c[augment::kTargetObjective].weighted, c[augment::kBboxObjective].weighted,
+                  c[augment::kValidObjective].weighted, c[augment::kOccupancyObjective].weighted,
+                  c[augment::kDeltaMinDistanceObjective].weighted, r.robot_cost, r.seconds * 1e3);
     out << line;
     if (!r.accepted()) {
       for (const std::string& reason : r.reasons) {

@@ -74,8 +74,9 @@ augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
                                    const augment::AugmentationProblem& problem,
                                    const augment::AugmentSettings& settings);
 
-// The summary table: one row per augmentation with status and final costs, then one line per
-// rejected augmentation with its reasons, seed and transform, then the totals.
+// The summary table: one row per augmentation with status and final weighted costs (β L, as inspect
+// shows them), then one line per rejected augmentation with its reasons, seed and transform, then
+// the totals.
 std::string summaryTable(const augment::AugmentationRun& run);
 
 }  // namespace app
