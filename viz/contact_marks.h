@@ -29,6 +29,7 @@ struct ContactMark {
   Eigen::Vector3d surface_W;  // the mark, on the surface
   Eigen::Vector3d normal_W;   // unit support normal
   Support support = Support::kTop;
+  bool gained = false;  // set by the caller: the original point was not in contact
 };
 
 Support supportOf(const Eigen::Vector3d& normal_W);

@@ -87,12 +87,19 @@ void addMarkEntries(const FrameMarks& marks, std::vector<render::LegendEntry>& e
   for (int k = 0; k < kSupportCount; ++k) {
     const Support support = static_cast<Support>(k);
     for (const ContactMark& m : marks.contacts) {
-      if (m.support == support) {
+      if (m.support == support && !m.gained) {
         add(std::string(supportLabel(support)), supportColor(support));
         break;
       }
     }
   }
+  for (const ContactMark& m : marks.contacts) {
+    if (m.gained) {
+      add("contact gained", kGainedContactColor);
+      break;
+    }
+  }
+  if (!marks.lost.empty()) add("contact lost", kLostContactColor);
   if (!marks.original_contacts.empty()) add("original contact", kOriginalContactColor);
   if (!marks.penetrations.empty()) add("tube penetration", kCollisionColor);
 }

@@ -212,9 +212,20 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   if (options.contacts) {
     const double threshold = augment::exactSettings(scene).threshold;
     marks_.contacts = contactMarks(data_.resources->sdf, rope, threshold);
-    if (aug && options.original_ghost) {
-      marks_.original_contacts =
+    if (aug) {
+      // Against the original's contacts, point by point: gained ones and lost ones stand out.
+      const std::vector<ContactMark> before =
           contactMarks(data_.resources->sdf, ropes(original, {}, c), threshold);
+      const auto in = [](const std::vector<ContactMark>& marks, const ContactMark& m) {
+        return std::any_of(marks.begin(), marks.end(), [&](const ContactMark& o) {
+          return o.state == m.state && o.point == m.point;
+        });
+      };
+      for (ContactMark& m : marks_.contacts) m.gained = !in(before, m);
+      for (const ContactMark& m : before) {
+        if (!in(marks_.contacts, m)) marks_.lost.push_back(rope[m.state][m.point]);
+      }
+      if (options.original_ghost) marks_.original_contacts = before;
     }
     const auto add_marks = [&](const std::vector<ContactMark>& marks, bool is_original) {
       if (marks.empty()) return;
@@ -224,7 +235,9 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
         points.push_back(m.surface_W);
         origins.push_back(m.surface_W);
         normals.push_back(4 * radius * m.normal_W);
-        colors.push_back(is_original ? kOriginalContactColor : supportColor(m.support));
+        colors.push_back(is_original ? kOriginalContactColor
+                         : m.gained  ? kGainedContactColor
+                                     : supportColor(m.support));
       }
       const std::string name = is_original ? "contacts/original" : "contacts";
       auto dots = std::make_unique<render::PointsLayer>(
@@ -241,6 +254,14 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
     };
     add_marks(marks_.original_contacts, true);
     add_marks(marks_.contacts, false);
+    if (!marks_.lost.empty()) {
+      auto lost =
+          std::make_unique<render::PointsLayer>("contacts/lost", marks_.lost, 0.6 * radius,
+                                                Colors(marks_.lost.size(), kLostContactColor));
+      lost->id = kArrowId;
+      lost->on_top = true;
+      dynamic.push_back(std::move(lost));
+    }
   }
 
   // Robot at one state's joints: recorded joints (translucent) until IK has run.

@@ -10,8 +10,11 @@
 // as a translucent ghost, the target X_target as a fainter one, the workspace box, the SDF slice
 // and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
 // Rope segments that the acceptance check would call newly penetrating (exact_check.h, on the
-// exact geometry) are drawn red over everything, for the final result and the steps from IK on. With `contacts`, the contact points of the shown
-// rope and of the original are marked with their support normals (contact_marks.h).
+// exact geometry) are drawn red over everything, for the final result and the steps from IK on.
+// With `contacts`, the contact points of the shown rope and of the original are marked with their
+// support normals (contact_marks.h); a contact the original point did not have is pink, and a rope
+// point that lost its original contact is a red dot (the occupancy arrows' repel and attract
+// colours).
 #pragma once
 
 #include <memory>
@@ -63,11 +66,15 @@ struct ViewOptions {
 // result (its augmented example; works without a trace and for the Gaussian baseline).
 inline const Eigen::Vector3f kCollisionColor{0.85f, 0.1f, 0.1f};  // colliding links and segments
 inline const Eigen::Vector3f kOriginalContactColor{0.25f, 0.25f, 0.28f};
+// As the occupancy arrows: attract (a lost contact) and repel (a new one).
+inline const Eigen::Vector3f kLostContactColor{0.839f, 0.153f, 0.157f};
+inline const Eigen::Vector3f kGainedContactColor{1.0f, 0.596f, 0.588f};
 
 // What a frame marked, for legends and titles.
 struct FrameMarks {
   std::vector<ContactMark> contacts;           // of the shown rope (with ViewOptions::contacts)
   std::vector<ContactMark> original_contacts;  // of the original (contacts and its ghost shown)
+  std::vector<Eigen::Vector3d> lost;  // shown rope points whose original point was in contact
   std::vector<augment::TubePenetration> penetrations;  // of the shown rope, deepest first
 };
 

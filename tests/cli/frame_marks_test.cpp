@@ -147,4 +147,41 @@ TEST_F(FrameMarks, ContactsAreThePointsInContactWithTheirSupport) {
   EXPECT_GE(originals, 8 * 10);
 }
 
+// Gained and lost contacts, point by point against the original. This checks the bookkeeping, so
+// contact is decided by the rule the marks use (SDF grid below θ; the geometry is checked above).
+TEST_F(FrameMarks, GainedAndLostContactsAreThoseTheOriginalDidNotOrDidHave) {
+  const app::RunData data = load("paper");  // its ropes leave the engine top and touch new faces
+  const double threshold = augment::exactSettings(data.resources->scene).threshold;
+  const auto contact = [&](const Eigen::Vector3d& p) {
+    return data.resources->sdf.value(p) < threshold ? 1 : -1;
+  };
+  app::FrameScene frame(data);
+  app::ViewOptions options;
+  options.contacts = true;
+  int gained = 0, lost = 0;
+  for (const augment::AugmentationResult& r : data.run.augmentations) {
+    frame.show({&r, -1, std::nullopt}, options);
+    const app::FrameMarks& marks = frame.marks();
+    for (size_t s = 0; s < r.augmented.states.size(); ++s) {
+      for (size_t i = 0; i < r.augmented.states[s].rope.size(); ++i) {
+        const Eigen::Vector3d& p = r.augmented.states[s].rope[i];
+        const int before = contact(data.original.states[s].rope[i]), now = contact(p);
+        const auto mark = std::find_if(marks.contacts.begin(), marks.contacts.end(), [&](auto& m) {
+          return m.state == static_cast<int>(s) && m.point == static_cast<int>(i);
+        });
+        const bool is_lost = std::find(marks.lost.begin(), marks.lost.end(), p) != marks.lost.end();
+        EXPECT_EQ(is_lost, before > 0 && now < 0) << "aug " << r.index << " " << s << "," << i;
+        if (now > 0) {
+          ASSERT_NE(mark, marks.contacts.end());
+          EXPECT_EQ(mark->gained, before < 0) << "aug " << r.index << " " << s << "," << i;
+        }
+        gained += now > 0 && before < 0;
+        lost += is_lost;
+      }
+    }
+  }
+  EXPECT_GE(gained, 5);
+  EXPECT_GE(lost, 20);
+}
+
 }  // namespace
