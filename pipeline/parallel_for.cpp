@@ -1,5 +1,7 @@
 #include "pipeline/parallel_for.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -52,15 +54,24 @@ void parallelFor(int count, int threads, const std::function<void(int)>& work,
   worker();  // the calling thread works too
   for (std::thread& t : pool) t.join();
   if (failure) {
-    if (drawn > 0 && drawn < count) std::fputc('\n', stderr);  // end the progress line
+    if (drawn > 0 && drawn < count && isatty(fileno(stderr)))
+      std::fputc('\n', stderr);  // end the bar
     std::rethrow_exception(failure);
   }
 }
 
 ProgressCallback progressBar(const std::string& unit) {
   const auto start = std::chrono::steady_clock::now();
-  return [unit, start](int done, int count) {
-    drawProgress(unit.c_str(), done, count, secondsSince(start));
+  if (isatty(fileno(stderr))) {
+    return [unit, start](int done, int count) {
+      drawProgress(unit.c_str(), done, count, secondsSince(start));
+    };
+  }
+  return [unit, start, tenth = -1](int done, int count) mutable {
+    const int now = count > 0 ? done * 10 / count : 10;
+    if (now == tenth) return;
+    tenth = now;
+    printProgressLine(unit.c_str(), done, count, secondsSince(start));
   };
 }
 

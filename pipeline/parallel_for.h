@@ -19,8 +19,9 @@ int threadCount(int requested, int count);
 void parallelFor(int count, int threads, const std::function<void(int)>& work,
                  const ProgressCallback& progress = {});
 
-// A progress callback that draws the bar of pipeline/progress.h for `unit` ("augmentations"),
-// with the seconds since it was made (parallelFor ends a bar an exception cut short).
+// A progress callback for `unit` ("augmentations") with the seconds since it was made: the bar of
+// pipeline/progress.h on a terminal (parallelFor ends a bar an exception cut short), else its
+// plain lines.
 ProgressCallback progressBar(const std::string& unit);
 
 }  // namespace app

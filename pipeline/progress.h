@@ -1,6 +1,7 @@
-// The progress bar of the long commands (batch, learn-valid) on stderr: "[####....] 12/225 <unit>,
-// 3.4 s", redrawn in place; the caller serializes calls and throttles them (e.g. every 1%). Also
-// the elapsed-time helper the commands' reports use.
+// The progress of the long commands (batch, learn-valid) on stderr. On a terminal a bar,
+// "[####....] 12/225 <unit>, 3.4 s", redrawn in place; into a file or pipe plain lines, one per
+// tenth of the work, so a log holds no carriage-return fragments. The caller serializes calls and
+// throttles them (e.g. every 1%). Also the elapsed-time helper the commands' reports use.
 #pragma once
 
 #include <chrono>
@@ -21,6 +22,12 @@ inline void drawProgress(const char* unit, int done, int total, double seconds) 
   bar.resize(kWidth, '.');
   std::fprintf(stderr, "\r[%s] %d/%d %s, %.1f s", bar.c_str(), done, total, unit, seconds);
   if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+// The line for a log: "12/225 <unit>, 3.4 s".
+inline void printProgressLine(const char* unit, int done, int total, double seconds) {
+  std::fprintf(stderr, "%d/%d %s, %.1f s\n", done, total, unit, seconds);
   std::fflush(stderr);
 }
 

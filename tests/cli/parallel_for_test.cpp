@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "common/run_command.h"
 
 namespace {
 
@@ -76,3 +80,26 @@ TEST(ParallelFor, ThreadCountIsBetweenOneAndTheWork) {
 }
 
 }  // namespace
+
+// Into a pipe (not a terminal) the progress is plain lines, one per tenth, with no carriage
+// returns: a log of a batch stays readable.
+TEST(ProgressBar, IsPlainLinesWhenStderrIsNotATerminal) {
+  const std::filesystem::path out = testing_common::freshDir("progress_lines");
+  const auto r = testing_common::runAugscope(
+      {"batch", (testing_common::sourceDir() / "assets/examples").string(), "-n", "4", "--method",
+       "gaussian", "--no-trace", "--no-resim", "--cache", testing_common::testCacheDir(), "--out",
+       (out / "batch").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+  int lines = 0;
+  std::istringstream in(r.err);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(" augmentations, ") != std::string::npos &&
+        line.find("/36 ") != std::string::npos)
+      ++lines;
+  }
+  EXPECT_GE(lines, 2);   // at least the first and the last
+  EXPECT_LE(lines, 11);  // at most one per tenth
+  EXPECT_NE(r.err.find("36/36 augmentations, "), std::string::npos) << r.err;
+  std::filesystem::remove_all(out);
+}
