@@ -147,10 +147,15 @@ int runBatch(const BatchCommand& c) {
     std::printf("shard %d/%d: %zu of %zu recordings\n", shard.index, shard.count, jobs.size(),
                 all_files.size());
   }
+  // Two rates: the whole batch's (wall time, writing included) and the augmentation work's alone
+  // (the summed time of the augmentations, per thread), so a gap between them shows overhead.
+  double work = 0;
+  for (const size_t j : todo) work += jobs[j].run.seconds;
   std::printf(
-      "batch: %zu examples, %d augmentations, accepted %d, %d threads, %.3f s, %.0f "
-      "augmentations/s\n",
-      jobs.size(), total, accepted, threads, seconds, seconds > 0 ? total / seconds : 0.0);
+      "batch: %zu examples, %d augmentations, accepted %d, %d threads, %.3f s: %.1f "
+      "augmentations/s overall, %.1f augmentations/s per thread of augmentation work\n",
+      jobs.size(), total, accepted, threads, seconds, seconds > 0 ? total / seconds : 0.0,
+      work > 0 ? total / work : 0.0);
   return 0;
 }
 
