@@ -31,6 +31,8 @@ void addViewOptions(CLI::App& sub, ViewSettings& o) {
   sub.add_flag("--no-original", o.no_original, "Do not draw the original rope as a ghost");
   sub.add_flag("--no-target", o.no_target, "Do not draw the target transform's ghost");
   sub.add_flag("--no-workspace", o.no_workspace, "Do not draw the workspace box");
+  sub.add_flag("--no-xray", o.no_xray,
+               "Do not show the rope's hidden parts through the meshes that hide them");
   sub.add_flag("--contacts", o.contacts,
                "Mark contact points and their support normals (yellow top face, magenta side, "
                "cyan underside; the original's grey)");

@@ -90,6 +90,11 @@ class Layer {
   // Annotations that must never hide (arrows inside a mesh): drawn last over everything, depth
   // tested only against each other, and left out of the depth and mask outputs.
   bool on_top = false;
+  // X-ray (> 0, opaque layers only): where something else hides this layer, it shows through at
+  // this alpha (a second colour pass with the depth test reversed, after the translucent layers;
+  // not in the depth and mask outputs). Back faces are culled in that pass (triangles wound
+  // counter-clockwise seen from outside), so a layer does not show through itself.
+  float xray_alpha = 0.0f;
   // Translucent layers get a depth pre-pass so that only their front surface blends; a layer that
   // cannot overlap itself on screen (a plane) turns it off to save a pass.
   bool depth_prepass = true;

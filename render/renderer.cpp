@@ -450,6 +450,21 @@ Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, 
       }
       layer->draw(camera, target);
     }
+    // X-ray: the hidden parts of opaque layers, where their depth is behind what was drawn.
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_GREATER);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    for (Layer* layer : opaque) {
+      if (layer->xray_alpha <= 0) continue;
+      const float alpha = layer->alpha;
+      layer->alpha = layer->xray_alpha;
+      layer->draw(camera, target);
+      layer->alpha = alpha;
+    }
+    glDisable(GL_CULL_FACE);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_TRUE);
     if (!on_top.empty()) {
       glClear(GL_DEPTH_BUFFER_BIT);
       for (Layer* layer : on_top) layer->draw(camera, target);

@@ -156,6 +156,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   if (options.rope) {
     auto tube = std::make_unique<render::TubeLayer>("rope", rope, radius, state_colors);
     tube->id = kRopeId;
+    tube->xray_alpha = options.xray ? kXrayAlpha : 0.0f;
     dynamic.push_back(std::move(tube));
   }
   if (options.grippers) {

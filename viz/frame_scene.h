@@ -53,6 +53,7 @@ struct ViewOptions {
   bool workspace = true;
   bool arrows_on_top = true;  // arrows drawn over everything (points inside a mesh show theirs)
   bool contacts = false;      // contact points and support normals (shown rope and original)
+  bool xray = true;           // the rope shows through what hides it (render/layer.h xray_alpha)
   SdfSlice sdf;
   std::vector<ArrowGroup> groups;  // arrows to draw
   int robot_state = -1;            // whose joints the robot shows; negative counts from the end
@@ -64,6 +65,7 @@ struct ViewOptions {
 
 // What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
 // result (its augmented example; works without a trace and for the Gaussian baseline).
+inline constexpr float kXrayAlpha = 0.3f;  // the hidden rope: see-through, its depth still read
 inline const Eigen::Vector3f kCollisionColor{0.85f, 0.1f, 0.1f};  // colliding links and segments
 inline const Eigen::Vector3f kOriginalContactColor{0.25f, 0.25f, 0.28f};
 // As the occupancy arrows: attract (a lost contact) and repel (a new one).

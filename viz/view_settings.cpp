@@ -28,6 +28,7 @@ nlohmann::json viewSettingsJson(const ViewSettings& o) {
           {"no_target", o.no_target},
           {"no_workspace", o.no_workspace},
           {"contacts", o.contacts},
+          {"no_xray", o.no_xray},
           {"arrows_depth_tested", o.arrows_depth_tested},
           {"robot_state", o.robot_state},
           {"arrow_length", o.arrow_length}};
@@ -69,6 +70,7 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
   v.target_ghost = !o.no_target;
   v.workspace = !o.no_workspace;
   v.contacts = o.contacts;
+  v.xray = !o.no_xray;
   v.arrows_on_top = !o.arrows_depth_tested;
   v.robot_state = o.robot_state;
   if (!(o.arrow_length > 0 && o.arrow_length < 10)) {

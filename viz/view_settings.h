@@ -29,6 +29,7 @@ struct ViewSettings {
   bool no_rope = false, no_robot = false, no_original = false, no_target = false,
        no_workspace = false;
   bool contacts = false;
+  bool no_xray = false;
   bool arrows_depth_tested = false;
   int robot_state = -1;
   double arrow_length = 0.12;

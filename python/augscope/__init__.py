@@ -205,7 +205,8 @@ def render(run, **options):
     "objectives", "progress", "sheet"), aug (index, "accepted", "rejected"), step, steps, max,
     camera, azimuth, elevation, distance, size ("WxH"), scale, samples, transparent (then
     HxWx4 RGBA), objectives, sdf_slice, sdf_range, rope/robot/original/target/workspace (False
-    hides), contacts (True marks contact points and support normals), arrows_depth_tested,
+    hides), xray (False hides the rope's occluded parts), contacts (True marks contact points and
+    support normals), arrows_depth_tested,
     robot_state, arrow_length, scene, example, cache."""
     return _augscope.render(**_render_kwargs(run, options))
 

@@ -225,6 +225,33 @@ TEST(Renderer, MaskHoldsIdsAndSkipsGhosts) {
   }
 }
 
+// A blue tube behind a red unlit wall: hidden without x-ray; with it, the wall's pixels over the
+// tube are 0.3 tube + 0.7 wall, the visible tube keeps its own colour (it does not show through
+// itself), and the depth and mask outputs are those of the wall.
+TEST(Renderer, XrayShowsTheHiddenPartOnlyInColour) {
+  Renderer renderer(context());
+  const Camera cam = frontCamera();
+  auto wall = quad("wall", {-0.3, 0, -0.3}, {0.3, 0, 0}, {0, 0, 0.6}, {1, 0, 0});  // x in [-0.3, 0]
+  wall->lit = false;
+  wall->id = 1;
+  TubeLayer tube("tube", {{{-0.25, 0.1, 0}, {0.25, 0.1, 0}}}, 0.02, {{0, 0, 1}});
+  tube.id = 2;
+  const Eigen::Vector2d hidden = *cam.project({-0.15, 0.1, 0}), seen = *cam.project({0.15, 0.1, 0});
+  const Frame off = renderer.render(cam, {wall.get(), &tube}, kColor | kDepth | kMask);
+  tube.xray_alpha = 0.3f;
+  const Frame on = renderer.render(cam, {wall.get(), &tube}, kColor | kDepth | kMask);
+  const cv::Vec4b wall_only = at(off.color, int(hidden.y()), int(hidden.x()));
+  EXPECT_EQ(wall_only[2], 255);  // red wall, the tube hidden
+  EXPECT_EQ(wall_only[0], 0);
+  const cv::Vec4b through = at(on.color, int(hidden.y()), int(hidden.x()));
+  const cv::Vec4b tube_pixel = at(off.color, int(seen.y()), int(seen.x()));
+  EXPECT_NEAR(through[2], 0.7 * 255, 2.0);             // red: the wall's share
+  EXPECT_NEAR(through[0], 0.3 * tube_pixel[0], 12.0);  // blue: the tube's lit colour's share
+  EXPECT_EQ(at(on.color, int(seen.y()), int(seen.x())), tube_pixel);  // the visible tube: unchanged
+  EXPECT_EQ(cv::countNonZero(on.mask != off.mask), 0);
+  EXPECT_EQ(cv::countNonZero(on.depth != off.depth), 0);
+}
+
 TEST(Renderer, TransparentBackgroundHasZeroAlpha) {
   Renderer renderer(context());
   renderer.settings().transparent_background = true;
