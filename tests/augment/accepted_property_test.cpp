@@ -1,5 +1,7 @@
 // What "accepted" promises, checked on every accepted augmentation of every bundled recording over
-// several seeds, each property by a method other than the one the product decides it with:
+// several seeds, and of every recording of a generated scene (augscope generate-scene, a bay the
+// method was not tuned on), each property by a method other than the one the product decides it
+// with:
 // - rigid: every pairwise distance of rope points (all states), grippers and actions is kept,
 //   from raw coordinates;
 // - no new tube penetration: the exact oracle (common/exact_geometry.h: brute-force distances and
@@ -11,7 +13,7 @@
 // - the grippers hold the rope ends: forward kinematics of the augmented joints puts each tool
 //   within max_ik_error of its held rope point, and the recorded gripper positions are those
 //   points.
-// The set must not be empty: at least kMinAccepted accepted augmentations are checked.
+// The set must not be empty: each scene has its minimum count of accepted augmentations.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -34,7 +36,6 @@ namespace fs = std::filesystem;
 using testing_common::ExactEnvironment;
 using testing_common::RobotSurfaceSampler;
 
-constexpr int kMinAccepted = 120;
 constexpr double kOracleSpacing = 2.5e-4;  // tube samples of the oracle (its error: half of it)
 
 std::vector<Eigen::Vector3d> allPoints(const Example& e) {
@@ -63,8 +64,10 @@ double tubeDepth(const ExactEnvironment& env, const Points& rope, int j, double 
   return env.tubeDepth(rope[j], rope[j + 1], radius, kOracleSpacing);
 }
 
-TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
-  const Scene scene = loadScene(testing_common::sourceDir() / "scenes/engine_bay.json");
+// Every accepted augmentation of the recordings in `examples` (8 per recording and seed).
+void checkAccepted(const fs::path& scene_file, const fs::path& examples,
+                   const std::vector<std::uint64_t>& seeds, int min_accepted) {
+  const Scene scene = loadScene(scene_file);
   const SignedDistanceField sdf = sceneSdf(scene, defaultSdfCacheDir());
   const RobotModel robot = RobotModel::load(scene.robot);
   const EnvironmentGeometry geometry(scene);
@@ -76,11 +79,10 @@ TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
                             kTubeSampleSpacing;  // both sides' sampling bounds, rounded up
 
   int accepted = 0, checked_states = 0;
-  for (const auto& entry :
-       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
+  for (const auto& entry : fs::directory_iterator(examples)) {
     if (entry.path().extension() != ".json") continue;
     const Example original = loadExample(entry.path(), scene.rope.points);
-    for (std::uint64_t seed : {0u, 1u}) {
+    for (std::uint64_t seed : seeds) {
       AugmentSettings settings;
       settings.count = 8;
       settings.seed = seed;
@@ -133,8 +135,22 @@ TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
       }
     }
   }
-  EXPECT_GE(accepted, kMinAccepted);
-  EXPECT_GE(checked_states, 3 * kMinAccepted);
+  EXPECT_GE(accepted, min_accepted);
+  EXPECT_GE(checked_states, 3 * min_accepted);
+}
+
+TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
+  checkAccepted(testing_common::sourceDir() / "scenes/engine_bay.json",
+                testing_common::sourceDir() / "assets/examples", {0, 1}, 120);
+}
+
+TEST(AcceptedAugmentations, HoldTheSameOnAGeneratedScene) {
+  const fs::path dir = testing_common::freshDir("accepted_generated");
+  const auto made = testing_common::runAugscope(
+      {"generate-scene", "--seed", "5", "--out", (dir / "scene").string()});
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  checkAccepted(dir / "scene/scene.json", dir / "scene/examples", {0}, 60);
+  fs::remove_all(dir);
 }
 
 }  // namespace
