@@ -29,5 +29,6 @@ Runner setupEvaluate(CLI::App& sub);
 Runner setupView(CLI::App& sub);
 Runner setupLearnValid(CLI::App& sub);
 Runner setupExport(CLI::App& sub);
+Runner setupExportWeb(CLI::App& sub);
 
 }  // namespace app

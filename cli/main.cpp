@@ -42,6 +42,8 @@ constexpr CommandEntry kCommands[] = {
     {"export",
      "Export runs as an HDF5 training dataset (robomimic layout), or one back as recordings",
      app::setupExport},
+    {"export-web", "Write a folder that shows runs in a web browser, offline (three.js)",
+     app::setupExportWeb},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      app::setupCompare},
 };

@@ -25,6 +25,8 @@ packages=(
   python3-distributed    # Dask: dataset-scale runs across worker processes or machines
   python3-h5py           # h5py: the Python dataset reader (augscope.dataset)
   clang libclang-rt-14-dev  # libFuzzer targets (clang with -fsanitize=fuzzer)
+  libjs-three            # three.js r111: the web viewer that `export-web` writes copies it
+  chromium               # headless browser: the web viewer's tests (tests/cli/export_web_test.cpp)
 )
 
 missing=()

@@ -121,37 +121,49 @@ std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::Tra
     const Eigen::Vector3d& at = q.points[c.point];
     // Robot: from the tool link (at − v) to the held rope point.
     const Eigen::Vector3d origin = *group == ArrowGroup::kRobot ? Eigen::Vector3d(at - v) : at;
-    arrows.push_back({origin, v, *group, kPointArrows, contributionColor(c.kind)});
+    arrows.push_back({origin, v, *group, kPointArrows, contributionColor(c.kind), c.point});
   }
 
   // Rigid groups: the motion field of a weighted 6-D gradient, on a subset of the rope.
   const augment::MovedPointLayout& layout = q.moved->layout;
-  auto addField = [&](ArrowGroup group, const augment::Vector6d& weighted_gradient) {
-    if (weighted_gradient.squaredNorm() == 0) return;
+  for (ArrowGroup group : {ArrowGroup::kTarget, ArrowGroup::kValid, ArrowGroup::kTotal}) {
+    if (!contains(groups, group)) continue;
+    const augment::Vector6d weighted_gradient = rigidGradient(step, group, weights);
+    if (weighted_gradient.squaredNorm() == 0) continue;
     for (int s = 0; s < layout.states; ++s) {
       for (int i = 0; i < layout.rope_points; i += std::max(1, rigid_stride)) {
-        const Eigen::Vector3d& p = q.points[layout.ropeIndex(s, i)];
+        const int point = layout.ropeIndex(s, i);
+        const Eigen::Vector3d& p = q.points[point];
         const Eigen::Vector3d v =
             -(weighted_gradient.head<3>() + weighted_gradient.tail<3>().cross(p - q.centroid));
-        arrows.push_back({p, v, group, kRigidArrows, arrowGroupColor(group)});
+        arrows.push_back({p, v, group, kRigidArrows, arrowGroupColor(group), point});
       }
     }
-  };
-  for (ArrowGroup group : {ArrowGroup::kTarget, ArrowGroup::kValid}) {
-    if (!contains(groups, group)) continue;
-    const augment::ObjectiveId id = *objectiveOf(group);
-    addField(group, groupWeight(group, weights) * step.objectives[id].gradient);
-  }
-  if (contains(groups, ArrowGroup::kTotal)) {
-    augment::Vector6d total = augment::Vector6d::Zero();
-    for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
-      const ArrowGroup group =
-          static_cast<ArrowGroup>(id);  // the first five groups are the objectives
-      total += groupWeight(group, weights) * step.objectives[id].gradient;
-    }
-    addField(ArrowGroup::kTotal, total);
   }
   return arrows;
+}
+
+augment::Vector6d rigidGradient(const augment::TraceStep& step, ArrowGroup group,
+                                const augment::ObjectiveWeights& weights) {
+  if (group == ArrowGroup::kTarget || group == ArrowGroup::kValid) {
+    return groupWeight(group, weights) * step.objectives[*objectiveOf(group)].gradient;
+  }
+  augment::Vector6d total = augment::Vector6d::Zero();
+  if (group != ArrowGroup::kTotal) return total;
+  for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
+    // The first five groups are the objectives.
+    total += groupWeight(static_cast<ArrowGroup>(id), weights) * step.objectives[id].gradient;
+  }
+  return total;
+}
+
+bool isPointGroup(ArrowGroup group) {
+  return group == ArrowGroup::kOccupancy || group == ArrowGroup::kBbox ||
+         group == ArrowGroup::kDeltaMinDistance || group == ArrowGroup::kRobot;
+}
+
+std::optional<ArrowGroup> groupOfContribution(augment::ContributionKind kind) {
+  return groupOfKind(kind);
 }
 
 double arrowScale(const std::vector<Arrow>& arrows, ArrowKind kind, double max_length) {

@@ -50,6 +50,7 @@ struct Arrow {
   ArrowGroup group = ArrowGroup::kTotal;
   ArrowKind kind = kPointArrows;
   Eigen::Vector3f color;  // the group's colour, or a shade of it (occupancy attract/repel/guard)
+  int point = -1;         // the moved point (MovedPoints index) whose contribution it shows
 };
 
 // Shades within the occupancy group: attract (lost contact) is the group colour, repel (newly in
@@ -60,6 +61,15 @@ Eigen::Vector3f contributionColor(augment::ContributionKind kind);
 std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::TransformedPoints& q,
                               const augment::ObjectiveWeights& weights,
                               const std::vector<ArrowGroup>& groups, int rigid_stride = 3);
+
+// The weighted 6-D gradient whose motion field a rigid group (target, valid, total) draws at a
+// step; zero for the per-point groups.
+augment::Vector6d rigidGradient(const augment::TraceStep& step, ArrowGroup group,
+                                const augment::ObjectiveWeights& weights);
+// The groups drawn as per-point arrows (occupancy, bbox, delta_min_distance, robot) and the one a
+// contribution kind belongs to.
+bool isPointGroup(ArrowGroup group);
+std::optional<ArrowGroup> groupOfContribution(augment::ContributionKind kind);
 
 // Metres of arrow per unit vector so that the longest arrow of that kind in `arrows` is max_length
 // long (1 if there are none or all are zero).

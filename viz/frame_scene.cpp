@@ -14,19 +14,6 @@ namespace {
 using render::Colors;
 using render::Points;
 
-// The robot's joint vector (RobotModel::jointNames order) for one state of an example.
-std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
-                                int state) {
-  std::vector<double> q = robot.homeJoints();
-  const std::vector<std::string> names = robot.jointNames();
-  const augment::State& s = example.states[state];
-  for (size_t i = 0; i < names.size(); ++i) {
-    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
-    if (it != example.joint_names.end()) q[i] = s.joints[it - example.joint_names.begin()];
-  }
-  return q;
-}
-
 std::vector<Points> ropes(const augment::Example& example, const augment::RigidTransform& X,
                           const Eigen::Vector3d& c) {
   std::vector<Points> out;
@@ -39,6 +26,18 @@ std::vector<Points> ropes(const augment::Example& example, const augment::RigidT
 }
 
 }  // namespace
+
+std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
+                                int state) {
+  std::vector<double> q = robot.homeJoints();
+  const std::vector<std::string> names = robot.jointNames();
+  const augment::State& s = example.states[state];
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
+    if (it != example.joint_names.end()) q[i] = s.joints[it - example.joint_names.begin()];
+  }
+  return q;
+}
 
 SdfSlice parseSdfSlice(const std::string& text) {
   SdfSlice s;

@@ -10,8 +10,9 @@
 // as a translucent ghost, the target X_target as a fainter one, the workspace box, the SDF slice
 // and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
 // Rope segments that the acceptance check would call newly penetrating (exact_check.h, on the
-// exact geometry) are drawn red over everything, for the final result and the steps from IK on. With `contacts`, the contact points of the shown
-// rope and of the original are marked with their support normals (contact_marks.h).
+// exact geometry) are drawn red over everything, for the final result and the steps from IK on.
+// With `contacts`, the contact points of the shown rope and of the original are marked with their
+// support normals (contact_marks.h).
 #pragma once
 
 #include <memory>
@@ -76,6 +77,11 @@ struct FrameContent {
   int step = -1;
   std::optional<augment::RigidTransform> X;  // overrides the step's transform (video in-betweens)
 };
+
+// The robot's joint vector (RobotModel::jointNames order) for one state of an example: its joints
+// where it names them, the robot's home joints elsewhere.
+std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
+                                int state);
 
 class FrameScene {
  public:

@@ -1,0 +1,118 @@
+// `augscope export-web RUN|BATCH_DIR --out DIR [--scene FILE] [--example FILE] [--cache DIR]`
+// writes a folder that shows the run (or every run of a batch folder) in a web browser, from
+// file:// and offline: DIR/index.html, app.js and style.css (the viewer, web/), three.min.js and
+// OrbitControls.js (copied from Debian's libjs-three), and data.js (the runs' data,
+// viz/web_export.h). The folder is written under a temporary name and renamed into place when it
+// is complete; an earlier export at DIR (a folder with data.js) is replaced.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+
+#include "augment/input_error.h"
+#include "cli/commands.h"
+#include "cli/web_assets.h"
+#include "pipeline/progress.h"
+#include "pipeline/run_data.h"
+#include "pipeline/staged_directory.h"
+#include "viz/web_export.h"
+
+namespace app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExportWebCommand {
+  RunSource source;
+  std::string out;
+};
+
+// Where three.js is: $AUGSCOPE_THREE_DIR, else Debian's libjs-three.
+fs::path threeDir() {
+  if (const char* env = std::getenv("AUGSCOPE_THREE_DIR")) return env;
+  return "/usr/share/javascript/three";
+}
+// The three.js files the page loads (classic scripts: a file:// page cannot load ES modules),
+// as (source under threeDir(), name in DIR).
+constexpr std::pair<const char*, const char*> kThreeFiles[] = {
+    {"three.min.js", "three.min.js"},
+    {"examples/js/controls/OrbitControls.js", "OrbitControls.js"},
+};
+
+void writeText(const fs::path& file, std::string_view text) {
+  std::ofstream out(file, std::ios::binary);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out.good()) throw augment::InputError(file.string() + ": cannot write");
+}
+
+int runExportWeb(const ExportWebCommand& c) {
+  const auto start = std::chrono::steady_clock::now();
+  // Validate: the three.js files exist, the runs load (bad input names its file), DIR may be
+  // replaced.
+  for (const auto& [source, name] : kThreeFiles) {
+    if (!fs::is_regular_file(threeDir() / source)) {
+      throw augment::InputError((threeDir() / source).string() +
+                                ": not found (three.js from Debian's libjs-three, which "
+                                "scripts/install_deps.sh installs; or set AUGSCOPE_THREE_DIR)");
+    }
+  }
+  StagedDirectory::checkReplaceable(c.out, "data.js");
+  std::vector<std::unique_ptr<RunData>> runs;
+  SceneCache scenes;
+  for (const fs::path& file : runFilesIn(c.source.run)) {
+    RunSource source = c.source;
+    source.run = file.string();
+    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
+  }
+
+  // Compute.
+  std::vector<const RunData*> run_list;
+  int augmentations = 0, steps = 0;
+  for (const auto& run : runs) {
+    run_list.push_back(run.get());
+    for (const auto& r : run->run.augmentations) {
+      ++augmentations;
+      steps += static_cast<int>(r.trace.steps.size());
+    }
+  }
+  const std::string data = webDataScript(webData(run_list));
+
+  // Write: everything into the stage, then one rename.
+  StagedDirectory dir(c.out, "data.js");
+  for (int i = 0; i < kWebAssetCount; ++i)
+    writeText(dir.path() / kWebAssets[i].name, kWebAssets[i].text);
+  for (const auto& [source, name] : kThreeFiles) {
+    std::error_code ec;
+    fs::copy_file(threeDir() / source, dir.path() / name, ec);  // follows Debian's symlinks
+    if (ec)
+      throw augment::InputError((threeDir() / source).string() + ": cannot copy: " + ec.message());
+  }
+  writeText(dir.path() / "data.js", data);
+  dir.commit();
+  std::uintmax_t bytes = 0;
+  for (const auto& e : fs::directory_iterator(dir.finalPath())) bytes += e.file_size();
+  std::printf(
+      "wrote %s: %zu run(s), %d augmentations, %d steps, %.2f MB (data.js %.2f MB) in %.2f s\n",
+      dir.finalPath().c_str(), runs.size(), augmentations, steps, bytes / 1e6, data.size() / 1e6,
+      secondsSince(start));
+  return 0;
+}
+
+}  // namespace
+
+Runner setupExportWeb(CLI::App& sub) {
+  auto c = std::make_shared<ExportWebCommand>();
+  sub.add_option("run", c->source.run,
+                 "augmentations.json, its folder, or a batch folder (one run per sub-folder)")
+      ->required();
+  sub.add_option("--out", c->out, "Output folder (open DIR/index.html in a browser)")->required();
+  sub.add_option("--scene", c->source.scene, "Scene file (default: the one the run names)");
+  sub.add_option("--example", c->source.example,
+                 "The original example (default: the run's source)");
+  sub.add_option("--cache", c->source.cache, "SDF cache folder (default ~/.cache/augscope)");
+  return [c] { return runExportWeb(*c); };
+}
+
+}  // namespace app
