@@ -218,6 +218,9 @@ TEST_F(ExportWeb, RopeLandsWhereRenderProjectsIt) {
   ASSERT_EQ(image.size(), cv::Size(kWidth, kHeight));
   const cv::Mat page_rope = ropeMask(image);
   const cv::Mat render_rope = render_mask == 100;  // FrameScene::kRopeId
+  // render draws the grippers (kGripperId) over the rope's ends, the page here does not: those
+  // pixels are left out of the comparison.
+  const cv::Mat compared = render_mask != 101;
 
   // Every rope point render sees is rope in the page at the same pixel.
   int seen = 0;
@@ -239,8 +242,8 @@ TEST_F(ExportWeb, RopeLandsWhereRenderProjectsIt) {
       const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
       cv::Mat moved;
       cv::warpAffine(page_rope, moved, shift, page_rope.size(), cv::INTER_NEAREST);
-      const double inter = cv::countNonZero(moved & render_rope);
-      const double uni = cv::countNonZero(moved | render_rope);
+      const double inter = cv::countNonZero(moved & render_rope & compared);
+      const double uni = cv::countNonZero((moved | render_rope) & compared);
       if (inter / uni > best) {
         best = inter / uni;
         best_dx = dx;
@@ -251,7 +254,7 @@ TEST_F(ExportWeb, RopeLandsWhereRenderProjectsIt) {
   std::printf("rope silhouettes: best shift (%d, %d) px, IoU %.3f\n", best_dx, best_dy, best);
   EXPECT_LE(std::abs(best_dx), 1);
   EXPECT_LE(std::abs(best_dy), 1);
-  EXPECT_GT(best, 0.8);
+  EXPECT_GT(best, 0.85);
 }
 
 // The rope points of `a` far (> 20 px) from every point of `b`, as pixels.
