@@ -1,5 +1,5 @@
-// `augscope export-web RUN|BATCH_DIR --out DIR [--scene FILE] [--example FILE] [--cache DIR]`
-// writes a folder that shows the run (or every run of a batch folder) in a web browser, from
+// `augscope export-web RUN|BATCH_DIR... --out DIR [--scene FILE] [--example FILE] [--cache DIR]`
+// writes a folder that shows the runs (every run of a batch folder) in a web browser, from
 // file:// and offline: DIR/index.html, app.js and style.css (the viewer, web/), three.min.js and
 // OrbitControls.js (copied from Debian's libjs-three), and data.js (the runs' data,
 // viz/web_export.h). The folder is written under a temporary name and renamed into place when it
@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ExportWebCommand {
+  std::vector<std::string> inputs;
   RunSource source;
   std::string out;
 };
@@ -61,10 +62,12 @@ int runExportWeb(const ExportWebCommand& c) {
   StagedDirectory::checkReplaceable(c.out, "data.js");
   std::vector<std::unique_ptr<RunData>> runs;
   SceneCache scenes;
-  for (const fs::path& file : runFilesIn(c.source.run)) {
-    RunSource source = c.source;
-    source.run = file.string();
-    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
+  for (const std::string& input : c.inputs) {
+    for (const fs::path& file : runFilesIn(input)) {
+      RunSource source = c.source;
+      source.run = file.string();
+      runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
+    }
   }
 
   // Compute.
@@ -77,7 +80,10 @@ int runExportWeb(const ExportWebCommand& c) {
       steps += static_cast<int>(r.trace.steps.size());
     }
   }
-  const std::string data = webDataScript(webData(run_list));
+  WebData web = webData(run_list);
+  // Two runs named by two arguments open side by side (the page's pair=1).
+  web.header["side_by_side"] = c.inputs.size() == 2 && runs.size() == 2;
+  const std::string data = webDataScript(web);
 
   // Write: everything into the stage, then one rename.
   StagedDirectory dir(c.out, "data.js");
@@ -104,8 +110,9 @@ int runExportWeb(const ExportWebCommand& c) {
 
 Runner setupExportWeb(CLI::App& sub) {
   auto c = std::make_shared<ExportWebCommand>();
-  sub.add_option("run", c->source.run,
-                 "augmentations.json, its folder, or a batch folder (one run per sub-folder)")
+  sub.add_option("runs", c->inputs,
+                 "augmentations.json, its folder, or a batch folder (one run per sub-folder); "
+                 "two runs (e.g. two solvers on one example) open side by side")
       ->required();
   sub.add_option("--out", c->out, "Output folder (open DIR/index.html in a browser)")->required();
   sub.add_option("--scene", c->source.scene, "Scene file (default: the one the run names)");

@@ -181,11 +181,13 @@ json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const RunData&
 
   std::vector<float> X, costs, rigid, contribution_vector;
   std::vector<std::uint8_t> phase, contribution_kind;
+  std::vector<std::uint16_t> outer;
   std::vector<std::uint32_t> contribution_offsets{0}, contribution_point;
   MarkLists marks;
   for (const augment::TraceStep& step : r.trace.steps) {
     pushPose(X, worldPose(step.X, c));
     phase.push_back(static_cast<std::uint8_t>(step.phase));
+    outer.push_back(static_cast<std::uint16_t>(step.outer));
     for (int g = 0; g < kArrowGroupCount; ++g) {
       costs.push_back(static_cast<float>(groupCost(step, static_cast<ArrowGroup>(g))));
     }
@@ -245,6 +247,7 @@ json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const RunData&
        {{"count", r.trace.steps.size()},
         {"X", bin.f32(X)},
         {"phase", bin.u8(phase)},
+        {"outer", bin.u16(outer)},
         {"cost", bin.f32(costs)},
         {"rigid_gradient", bin.f32(rigid)},
         {"contribution_offsets", bin.u32(contribution_offsets)},

@@ -4,7 +4,9 @@
 // kinematics, contact marks and penetration checks were done in C++.
 //
 // State in the URL hash: #run=0&aug=3&step=40&hide=bbox,contacts&camera=engine&robot=-1&ui=0
-// (step: a trace step, or "result"; hide: arrow groups and layers; ui=0 hides the panels, so the
+// (step: a trace step, or "result"; hide: arrow groups (target, bbox, valid, occupancy,
+// delta_min_distance, robot, total) and layers (rope, original, target_ghost, robot_model,
+// grippers, workspace, contacts, penetrations); ui=0 hides the panels, so the
 // canvas alone fills the window).
 "use strict";
 
@@ -44,8 +46,8 @@ function main() {
   const kinds = header.contribution_kinds;
   const kRigidGroups = ["target", "valid", "total"];  // rigid_gradient's order
   const kLayers = [
-    ["rope", "rope"], ["original", "original ghost"], ["target", "target ghost"],
-    ["robot", "robot"], ["grippers", "grippers"], ["workspace", "workspace"],
+    ["rope", "rope"], ["original", "original ghost"], ["target_ghost", "target ghost"],
+    ["robot_model", "robot"], ["grippers", "grippers"], ["workspace", "workspace"],
     ["contacts", "contacts"], ["penetrations", "penetrations"],
   ];
   const kArrowLength = 0.12;  // the longest arrow of each kind, metres (render's --arrow-length)
@@ -55,7 +57,7 @@ function main() {
   // ---- State.
   const state = {
     run: 0, aug: 0, step: 0, camera: "", robot: -1,
-    hidden: new Set(["contacts"]), ui: true, playing: false,
+    hidden: new Set(["contacts"]), ui: true, playing: false, pair: false,
   };
   const runs = header.runs;
   const currentRun = () => runs[state.run];
@@ -83,6 +85,7 @@ function main() {
         : names.includes("engine") ? "engine" : names[0];
     state.robot = int("robot", -1);
     state.ui = params.get("ui") !== "0";
+    state.pair = params.has("pair") ? params.get("pair") === "1" : !!header.side_by_side;
   }
   function writeHash() {
     const params = new URLSearchParams();
@@ -92,9 +95,11 @@ function main() {
     params.set("hide", [...state.hidden].join(","));
     params.set("camera", state.camera);
     params.set("robot", state.robot);
+    if (state.pair) params.set("pair", "1");
     if (!state.ui) params.set("ui", "0");
     const hash = "#" + params.toString().replace(/%2C/g, ",");
     if (location.hash !== hash) history.replaceState(null, "", hash);
+    document.body.dataset.hash = hash;  // for the tests: the link that restores this view
   }
 
   // ---- three.js scene.
@@ -103,17 +108,7 @@ function main() {
   renderer.setPixelRatio(1);
   view.appendChild(renderer.domElement);
   marks.context = performance.now();
-  const world = new THREE.Scene();
-  world.background = color3(scene.colors.background);
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 100);
-  world.add(camera);
-  world.add(new THREE.AmbientLight(0xffffff, 0.45));
-  const headlight = new THREE.DirectionalLight(0xffffff, 0.55);
-  headlight.position.set(0.3, 0.6, 1);  // camera frame: from above the lens
-  camera.add(headlight);
-  const key = new THREE.DirectionalLight(0xffffff, 0.25);
-  key.position.set(0.3, -0.5, 1);
-  world.add(key);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.enableKeys = false;  // the arrow keys step the timeline
   let ready = false;  // no frame before the first update()
@@ -126,32 +121,6 @@ function main() {
     const flat = g.toNonIndexed();  // flat faces, as render/ shades the low-poly meshes
     flat.computeVertexNormals();
     return flat;
-  }
-  for (const m of scene.meshes) {
-    const mesh = new THREE.Mesh(flatGeometry(m),
-        new THREE.MeshLambertMaterial({ color: color3(m.color), side: THREE.DoubleSide }));
-    world.add(mesh);
-  }
-  const workspace = (function () {
-    const lo = scene.workspace.min, hi = scene.workspace.max;
-    const box = new THREE.LineSegments(
-        new THREE.EdgesGeometry(new THREE.BoxBufferGeometry(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])),
-        new THREE.LineBasicMaterial({ color: color3([0.35, 0.35, 0.4]) }));
-    box.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
-    world.add(box);
-    return box;
-  })();
-
-  // Robot: one mesh per link visual, placed by the exported poses (3×4 row-major).
-  const robotMeshes = [];
-  if (header.robot) {
-    for (const v of header.robot.visuals) {
-      const material = new THREE.MeshLambertMaterial({ color: color3(scene.colors.robot) });
-      const mesh = new THREE.Mesh(flatGeometry(v), material);
-      mesh.matrixAutoUpdate = false;
-      world.add(mesh);
-      robotMeshes.push(mesh);
-    }
   }
   function setMatrix(object, a, offset) {
     object.matrix.set(a[offset], a[offset + 1], a[offset + 2], a[offset + 3],
@@ -205,7 +174,7 @@ function main() {
     return tmp.m.compose(position, tmp.q, tmp.s.set(sx, sy, sz));
   }
   class Tube {
-    constructor(materials, r, renderOrder) {
+    constructor(world, materials, r, renderOrder) {
       this.group = new THREE.Group();
       this.r = r;
       this.sets = materials.map((m) => [new Instances(sphere, m, renderOrder, this.group),
@@ -235,29 +204,39 @@ function main() {
 
   // Arrows: shaft + head, drawn over everything (render's default), one instanced pair per colour.
   const cone = new THREE.ConeBufferGeometry(1, 1, 12);
-  const arrowGroup = new THREE.Group();
-  world.add(arrowGroup);
-  const arrowSets = new Map();
-  function arrowSet(rgb) {
-    const key = rgb.join(",");
-    if (!arrowSets.has(key)) {
-      const material = new THREE.MeshBasicMaterial({ color: color3(rgb), depthTest: false, depthWrite: false });
-      arrowSets.set(key, [new Instances(cylinder, material, 10, arrowGroup),
-        new Instances(cone, material, 10, arrowGroup)]);
+  const arrowMaterials = new Map();
+  class Arrows {
+    constructor(world) {
+      this.group = new THREE.Group();
+      this.sets = new Map();
+      world.add(this.group);
     }
-    return arrowSets.get(key);
-  }
-  // origin, vector: THREE.Vector3 (vector already scaled), rgb: [r, g, b].
-  function addArrow(origin, vector, rgb, shaftRadius) {
-    const [shafts, heads] = arrowSet(rgb);
-    const length = vector.length();
-    const dir = vector.clone().divideScalar(length);
-    const head = Math.min(0.45 * length, 7 * shaftRadius);
-    const neck = origin.clone().addScaledVector(dir, length - head);
-    shafts.add(placed(origin.clone().add(neck).multiplyScalar(0.5), dir, shaftRadius,
-        Math.max(length - head, 1e-9), shaftRadius));
-    heads.add(placed(neck.clone().addScaledVector(dir, head / 2), dir, 2.5 * shaftRadius, head,
-        2.5 * shaftRadius));
+    set(rgb) {
+      const key = rgb.join(",");
+      if (!arrowMaterials.has(key)) {
+        arrowMaterials.set(key, new THREE.MeshBasicMaterial({ color: color3(rgb), depthTest: false, depthWrite: false }));
+      }
+      if (!this.sets.has(key)) {
+        const material = arrowMaterials.get(key);
+        this.sets.set(key, [new Instances(cylinder, material, 10, this.group),
+          new Instances(cone, material, 10, this.group)]);
+      }
+      return this.sets.get(key);
+    }
+    begin() { for (const [a, b] of this.sets.values()) { a.begin(); b.begin(); } }
+    end() { for (const [a, b] of this.sets.values()) { a.end(); b.end(); } }
+    // origin, vector: THREE.Vector3 (vector already scaled), rgb: [r, g, b].
+    add(origin, vector, rgb, shaftRadius) {
+      const [shafts, heads] = this.set(rgb);
+      const length = vector.length();
+      const dir = vector.clone().divideScalar(length);
+      const head = Math.min(0.45 * length, 7 * shaftRadius);
+      const neck = origin.clone().addScaledVector(dir, length - head);
+      shafts.add(placed(origin.clone().add(neck).multiplyScalar(0.5), dir, shaftRadius,
+          Math.max(length - head, 1e-9), shaftRadius));
+      heads.add(placed(neck.clone().addScaledVector(dir, head / 2), dir, 2.5 * shaftRadius, head,
+          2.5 * shaftRadius));
+    }
   }
 
   function stateColors(n) {
@@ -277,19 +256,21 @@ function main() {
   }
   const maxStates = Math.max(...runs.map((r) => r.layout.states));
   const colors = stateColors(maxStates);
-  const rope = new Tube(materials(colors, 1), radius);
-  const originalGhost = new Tube(materials(colors, 0.28), radius, 1);
-  const targetGhost = new Tube(materials(colors, 0.14), radius, 1);
-  const grippers = new Tube([new THREE.MeshLambertMaterial({ color: color3(scene.colors.gripper) })],
-      1.8 * radius);
+  const ropeMaterials = materials(colors, 1), originalMaterials = materials(colors, 0.28),
+      targetMaterials = materials(colors, 0.14);
+  const gripperMaterial = new THREE.MeshLambertMaterial({ color: color3(scene.colors.gripper) });
   const collisionMaterial = new THREE.MeshBasicMaterial({ color: color3(scene.colors.collision), depthTest: false });
-  const penetrations = new Tube([collisionMaterial], 1.15 * radius, 5);
   const markMaterials = header.supports.map((s) => new THREE.MeshBasicMaterial({ color: color3(s.color), depthTest: false }));
   markMaterials.push(new THREE.MeshBasicMaterial({ color: color3(scene.colors.original_contact), depthTest: false }));
-  const contactDots = new Tube(markMaterials, 0.5 * radius, 9);
-  const originalDots = new Tube(markMaterials, 0.35 * radius, 9);
+  const meshGeometries = scene.meshes.map((m) => flatGeometry(m));
+  const meshMaterials = scene.meshes.map((m) => new THREE.MeshLambertMaterial({ color: color3(m.color), side: THREE.DoubleSide }));
+  const robotGeometries = header.robot ? header.robot.visuals.map((v) => flatGeometry(v)) : [];
+  const workspaceGeometry = (function () {
+    const lo = scene.workspace.min, hi = scene.workspace.max;
+    return new THREE.EdgesGeometry(new THREE.BoxBufferGeometry(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]));
+  })();
+  const workspaceMaterial = new THREE.LineBasicMaterial({ color: color3([0.35, 0.35, 0.4]) });
 
-  // ---- What a step shows.
   // Points of a flat Float32Array (n × 3) moved by a 3×4 matrix M (or none), as Vector3s.
   function moved(points, M, first, count) {
     const out = [];
@@ -318,7 +299,7 @@ function main() {
         penetrationOffsets: arr(mk.penetration_offsets), penetrations: arr(mk.penetrations),
       });
       cache.set(key, {
-        X: arr(s.X), phase: arr(s.phase), cost: arr(s.cost), rigid: arr(s.rigid_gradient),
+        X: arr(s.X), phase: arr(s.phase), outer: arr(s.outer), cost: arr(s.cost), rigid: arr(s.rigid_gradient),
         offsets: arr(s.contribution_offsets), point: arr(s.contribution_point),
         kind: arr(s.contribution_kind), vector: arr(s.contribution_vector), marks: marks(m),
         resultRope: arr(a.result.rope), resultGrippers: arr(a.result.grippers),
@@ -333,117 +314,199 @@ function main() {
     robot: r.original.robot && { poses: arr(r.original.robot.poses), colliding: arr(r.original.robot.colliding) },
   }));
 
-  // The frame being shown, for hover and the status line.
-  let frame = null;
-
   function shown(name) { return !state.hidden.has(name); }
 
-  function update() {
-    const run = currentRun(), ra = runArrays[state.run];
-    const L = run.layout, P = L.rope_points, S = L.states;
-    const aug = currentAug();
-    if (!aug) return;
-    const a = arrays(state.run, state.aug);
-    const result = atResult();
-    const k = state.step;
-    const M = result ? null : a.X.subarray(12 * k, 12 * k + 12);
-    const phase = result ? "check" : header.phases[a.phase[k]];
-    const afterIk = result || phase === "ik" || phase === "check";
-    const ropes = result ? ropesOf(a.resultRope, null, S, P) : ropesOf(ra.rope, M, S, P);
-    rope.set(ropes);
-    rope.visible = shown("rope");
-    const grip = result ? ropesOf(a.resultGrippers, null, S, 2) : ropesOf(ra.grippers, M, S, 2);
-    grippers.set(grip.map((g) => [g[0]]).concat(grip.map((g) => [g[1]])), () => 0);
-    grippers.visible = shown("grippers");
-    originalGhost.set(ropesOf(ra.rope, null, S, P));
-    originalGhost.visible = shown("original");
-    targetGhost.set(ropesOf(ra.rope, aug.target, S, P));
-    targetGhost.visible = shown("target") && aug.method === "optimize";
-    workspace.visible = shown("workspace");
-
-    // Marks: contacts of the shown rope and the original; penetrating segments from IK on.
-    const mk = result ? a.resultMarks : a.marks;
-    const f = result ? 0 : k;
-    const dots = [];
-    for (let i = mk.contactOffsets[f]; i < mk.contactOffsets[f + 1]; ++i) {
-      dots.push({ p: moved(mk.contactSurface, null, i, 1), m: mk.contactSupport[i] });
-    }
-    contactDots.set(dots.map((d) => d.p), (i) => dots[i].m);
-    contactDots.visible = shown("contacts");
-    const orig = run.original.marks;
-    const oo = arr(orig.contact_offsets), os = arr(orig.contact_surface);
-    const od = [];
-    for (let i = oo[0]; i < oo[1]; ++i) od.push(moved(os, null, i, 1));
-    originalDots.set(od, () => markMaterials.length - 1);
-    originalDots.visible = shown("contacts") && shown("original");
-    const segs = [];
-    for (let i = mk.penetrationOffsets[f]; i < mk.penetrationOffsets[f + 1]; ++i) {
-      const s = mk.penetrations[2 * i], seg = mk.penetrations[2 * i + 1];
-      segs.push([ropes[s][seg], ropes[s][seg + 1]]);
-    }
-    penetrations.set(segs, () => 0);
-    penetrations.visible = shown("penetrations");
-
-    // Robot at one state: recorded joints (translucent) before IK, the IK solution after.
-    const robot = afterIk ? a.resultRobot : ra.robot;
-    const rs = state.robot < 0 ? S + state.robot : Math.min(state.robot, S - 1);
-    const drawRobot = shown("robot") && robot && rs >= 0 && rs < S;
-    robotMeshes.forEach((mesh, i) => {
-      mesh.visible = !!drawRobot;
-      if (!drawRobot) return;
-      const V = robotMeshes.length;
-      setMatrix(mesh, robot.poses, 12 * (rs * V + i));
-      const red = robot.colliding[rs * V + i];
-      mesh.material.color.copy(color3(red ? scene.colors.collision : scene.colors.robot));
-      mesh.material.transparent = !afterIk;
-      mesh.material.opacity = afterIk ? 1 : 0.4;
-      mesh.material.depthWrite = afterIk;
-    });
-
-    // Arrows: per-point contributions at the moved points, rigid groups as their motion field at
-    // every third recorded rope point; one length scale per kind (the longest is 0.12 m).
-    const arrows = [];
-    const q = (i) => moved(ra.moved, M, i, 1)[0];
-    if (!result) {
-      for (let i = a.offsets[k]; i < a.offsets[k + 1]; ++i) {
-        const kind = kinds[a.kind[i]];
-        const v = new THREE.Vector3(a.vector[3 * i], a.vector[3 * i + 1], a.vector[3 * i + 2]);
-        const at = q(a.point[i]);
-        const group = groups[kind.group].name;
-        arrows.push({ group, rigid: false, point: a.point[i], kind: kind.name,
-          origin: group === "robot" ? at.clone().sub(v) : at, vector: v, color: kind.color });
-      }
-      const c = moved(new Float32Array(run.centroid), M, 0, 1)[0];
-      kRigidGroups.forEach((name, g) => {
-        const G = a.rigid.subarray(18 * k + 6 * g, 18 * k + 6 * g + 6);
-        if (G.every((x) => x === 0)) return;
-        const color = groups.find((x) => x.name === name).color;
-        for (let s = 0; s < S; ++s) {
-          for (let i = 0; i < P; i += 3) {
-            const point = s * ((P - 1) * L.points_per_segment + 1) + i * L.points_per_segment;
-            const p = q(point);
-            const w = new THREE.Vector3(G[3], G[4], G[5]).cross(p.clone().sub(c));
-            const v = new THREE.Vector3(G[0], G[1], G[2]).add(w).negate();
-            arrows.push({ group: name, rigid: true, point, origin: p, vector: v, color });
-          }
-        }
+  // A pane: its own three.js scene of the environment, the robot and one augmentation's step.
+  class Pane {
+    constructor() {
+      const world = this.world = new THREE.Scene();
+      world.background = color3(scene.colors.background);
+      world.add(new THREE.AmbientLight(0xffffff, 0.45));
+      // A light from above the lens (placed from the camera each frame) and a fixed key light.
+      this.headlight = new THREE.DirectionalLight(0xffffff, 0.55);
+      world.add(this.headlight);
+      world.add(this.headlight.target);
+      const key = new THREE.DirectionalLight(0xffffff, 0.25);
+      key.position.set(0.3, -0.5, 1);
+      world.add(key);
+      meshGeometries.forEach((g, i) => world.add(new THREE.Mesh(g, meshMaterials[i])));
+      const lo = scene.workspace.min, hi = scene.workspace.max;
+      this.workspace = new THREE.LineSegments(workspaceGeometry, workspaceMaterial);
+      this.workspace.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+      world.add(this.workspace);
+      // Robot: one mesh per link visual (own material: colliding links turn red).
+      this.robotMeshes = robotGeometries.map((g) => {
+        const mesh = new THREE.Mesh(g, new THREE.MeshLambertMaterial({ color: color3(scene.colors.robot) }));
+        mesh.matrixAutoUpdate = false;
+        world.add(mesh);
+        return mesh;
       });
+      this.rope = new Tube(world, ropeMaterials, radius);
+      this.originalGhost = new Tube(world, originalMaterials, radius, 1);
+      this.targetGhost = new Tube(world, targetMaterials, radius, 1);
+      this.grippers = new Tube(world, [gripperMaterial], 1.8 * radius);
+      this.penetrations = new Tube(world, [collisionMaterial], 1.15 * radius, 5);
+      this.contactDots = new Tube(world, markMaterials, 0.5 * radius, 9);
+      this.originalDots = new Tube(world, markMaterials, 0.35 * radius, 9);
+      this.arrows = new Arrows(world);
+      this.frame = null;
     }
-    const visible = arrows.filter((x) => shown(x.group));
-    const longest = [0, 0];
-    for (const x of visible) longest[+x.rigid] = Math.max(longest[+x.rigid], x.vector.length());
-    for (const [a, b] of arrowSets.values()) { a.begin(); b.begin(); }
-    for (const x of visible) {
-      const scale = longest[+x.rigid] > 0 ? kArrowLength / longest[+x.rigid] : 1;
-      const v = x.vector.clone().multiplyScalar(scale);
-      const length = v.length();
-      if (length === 0) continue;
-      if (length < 1.5 * radius) v.multiplyScalar(1.5 * radius / length);
-      addArrow(x.origin, v, x.color, (x.rigid ? 0.15 : 0.25) * radius);
+    light() {
+      this.headlight.position.copy(camera.localToWorld(new THREE.Vector3(0.3, 0.6, 1)));
+      this.headlight.target.position.copy(controls.target);
     }
-    for (const [a, b] of arrowSets.values()) { a.end(); b.end(); }
+      // Shows step k of augmentation augIndex of run runIndex (k ≥ its step count: the result).
+      show(runIndex, augIndex, k) {
+      const { rope, originalGhost, targetGhost, grippers, penetrations, contactDots, originalDots,
+        robotMeshes, workspace } = this;
+      const run = runs[runIndex], ra = runArrays[runIndex];
+      const L = run.layout, P = L.rope_points, S = L.states;
+      const aug = run.augmentations[augIndex];
+      const a = arrays(runIndex, augIndex);
+      const result = k >= aug.steps.count;
+      const M = result ? null : a.X.subarray(12 * k, 12 * k + 12);
+      const phase = result ? "check" : header.phases[a.phase[k]];
+      const afterIk = result || phase === "ik" || phase === "check";
+      const ropes = result ? ropesOf(a.resultRope, null, S, P) : ropesOf(ra.rope, M, S, P);
+      rope.set(ropes);
+      rope.visible = shown("rope");
+      const grip = result ? ropesOf(a.resultGrippers, null, S, 2) : ropesOf(ra.grippers, M, S, 2);
+      grippers.set(grip.map((g) => [g[0]]).concat(grip.map((g) => [g[1]])), () => 0);
+      grippers.visible = shown("grippers");
+      originalGhost.set(ropesOf(ra.rope, null, S, P));
+      originalGhost.visible = shown("original");
+      targetGhost.set(ropesOf(ra.rope, aug.target, S, P));
+      targetGhost.visible = shown("target_ghost") && aug.method === "optimize";
+      workspace.visible = shown("workspace");
 
-    frame = { ropes, arrows, phase, k, result };
+      // Marks: contacts of the shown rope and the original; penetrating segments from IK on.
+      const mk = result ? a.resultMarks : a.marks;
+      const f = result ? 0 : k;
+      const dots = [];
+      for (let i = mk.contactOffsets[f]; i < mk.contactOffsets[f + 1]; ++i) {
+        dots.push({ p: moved(mk.contactSurface, null, i, 1), m: mk.contactSupport[i] });
+      }
+      contactDots.set(dots.map((d) => d.p), (i) => dots[i].m);
+      contactDots.visible = shown("contacts");
+      const orig = run.original.marks;
+      const oo = arr(orig.contact_offsets), os = arr(orig.contact_surface);
+      const od = [];
+      for (let i = oo[0]; i < oo[1]; ++i) od.push(moved(os, null, i, 1));
+      originalDots.set(od, () => markMaterials.length - 1);
+      originalDots.visible = shown("contacts") && shown("original");
+      const segs = [];
+      for (let i = mk.penetrationOffsets[f]; i < mk.penetrationOffsets[f + 1]; ++i) {
+        const s = mk.penetrations[2 * i], seg = mk.penetrations[2 * i + 1];
+        segs.push([ropes[s][seg], ropes[s][seg + 1]]);
+      }
+      penetrations.set(segs, () => 0);
+      penetrations.visible = shown("penetrations");
+
+      // Robot at one state: recorded joints (translucent) before IK, the IK solution after.
+      const robot = afterIk ? a.resultRobot : ra.robot;
+      const rs = state.robot < 0 ? S + state.robot : Math.min(state.robot, S - 1);
+      const drawRobot = shown("robot_model") && robot && rs >= 0 && rs < S;
+      robotMeshes.forEach((mesh, i) => {
+        mesh.visible = !!drawRobot;
+        if (!drawRobot) return;
+        const V = robotMeshes.length;
+        setMatrix(mesh, robot.poses, 12 * (rs * V + i));
+        const red = robot.colliding[rs * V + i];
+        mesh.material.color.copy(color3(red ? scene.colors.collision : scene.colors.robot));
+        mesh.material.transparent = !afterIk;
+        mesh.material.opacity = afterIk ? 1 : 0.4;
+        mesh.material.depthWrite = afterIk;
+      });
+
+      // Arrows: per-point contributions at the moved points, rigid groups as their motion field at
+      // every third recorded rope point; one length scale per kind (the longest is 0.12 m).
+      const arrows = [];
+      const q = (i) => moved(ra.moved, M, i, 1)[0];
+      if (!result) {
+        for (let i = a.offsets[k]; i < a.offsets[k + 1]; ++i) {
+          const kind = kinds[a.kind[i]];
+          const v = new THREE.Vector3(a.vector[3 * i], a.vector[3 * i + 1], a.vector[3 * i + 2]);
+          const at = q(a.point[i]);
+          const group = groups[kind.group].name;
+          arrows.push({ group, rigid: false, point: a.point[i], kind: kind.name,
+            origin: group === "robot" ? at.clone().sub(v) : at, vector: v, color: kind.color });
+        }
+        const c = moved(new Float32Array(run.centroid), M, 0, 1)[0];
+        kRigidGroups.forEach((name, g) => {
+          const G = a.rigid.subarray(18 * k + 6 * g, 18 * k + 6 * g + 6);
+          if (G.every((x) => x === 0)) return;
+          const color = groups.find((x) => x.name === name).color;
+          for (let s = 0; s < S; ++s) {
+            for (let i = 0; i < P; i += 3) {
+              const point = s * ((P - 1) * L.points_per_segment + 1) + i * L.points_per_segment;
+              const p = q(point);
+              const w = new THREE.Vector3(G[3], G[4], G[5]).cross(p.clone().sub(c));
+              const v = new THREE.Vector3(G[0], G[1], G[2]).add(w).negate();
+              arrows.push({ group: name, rigid: true, point, origin: p, vector: v, color });
+            }
+          }
+        });
+      }
+      const visible = arrows.filter((x) => shown(x.group));
+      const longest = [0, 0];
+      for (const x of visible) longest[+x.rigid] = Math.max(longest[+x.rigid], x.vector.length());
+      this.arrows.begin();
+      for (const x of visible) {
+        const scale = longest[+x.rigid] > 0 ? kArrowLength / longest[+x.rigid] : 1;
+        const v = x.vector.clone().multiplyScalar(scale);
+        const length = v.length();
+        if (length === 0) continue;
+        if (length < 1.5 * radius) v.multiplyScalar(1.5 * radius / length);
+        this.arrows.add(x.origin, v, x.color, (x.rigid ? 0.15 : 0.25) * radius);
+      }
+      this.arrows.end();
+
+      this.frame = { ropes, arrows, phase, k, result, run: runIndex, aug: augIndex };
+    }
+  }
+
+  // The panes: one, or two side by side (pair=1: runs 0 and 1, one camera, one timeline, the
+  // second run's step aligned by phase).
+  const panes = [new Pane()];
+  const paired = () => state.pair && runs.length >= 2;
+  // The step of (run, aug) that corresponds to step k of the first pane's augmentation: the same
+  // phase and outer iteration, at the same fraction of that block (the block's last step when
+  // the other run has fewer outer iterations).
+  function alignedStep(runIndex, augIndex) {
+    const other = runs[runIndex].augmentations[augIndex];
+    if (!other) return null;
+    if (atResult() || other.steps.count === 0) return other.steps.count;
+    const a = arrays(state.run, state.aug), b = arrays(runIndex, augIndex);
+    const block = (x, k) => {
+      let first = k, last = k;
+      const same = (i) => x.phase[i] === x.phase[k] && x.outer[i] === x.outer[k];
+      while (first > 0 && same(first - 1)) --first;
+      while (last + 1 < x.phase.length && same(last + 1)) ++last;
+      return [first, last];
+    };
+    const k = state.step;
+    const [first, last] = block(a, k);
+    const f = last > first ? (k - first) / (last - first) : 0;
+    let match = -1;
+    for (let i = 0; i < b.phase.length; ++i) {
+      if (b.phase[i] !== a.phase[k]) continue;
+      if (b.outer[i] <= a.outer[k]) match = i;  // the block of the same outer, else the last before
+      if (b.outer[i] === a.outer[k]) break;
+    }
+    if (match < 0) return Math.min(k, other.steps.count - 1);
+    const [bf, bl] = block(b, match);
+    return bf + Math.round(f * (bl - bf));
+  }
+
+  function update() {
+    if (!currentAug()) return;
+    panes[0].show(state.run, state.aug, state.step);
+    if (paired()) {
+      if (panes.length < 2) panes.push(new Pane());
+      const other = state.run === 0 ? 1 : 0;
+      const aug = Math.min(state.aug, runs[other].augmentations.length - 1);
+      if (aug >= 0) panes[1].show(other, aug, alignedStep(other, aug));
+    }
     updatePanel();
     writeHash();
     draw();
@@ -453,10 +516,9 @@ function main() {
   function applyCamera() {
     const p = scene.cameras.find((c) => c.name === state.camera) || scene.cameras[0];
     if (!p) return;
-    const width = window.innerWidth, height = window.innerHeight;
-    renderer.setSize(width, height);
+    renderer.setSize(window.innerWidth, window.innerHeight);
     camera.fov = p.fov_y_deg;
-    camera.aspect = width / height;
+    camera.aspect = paneWidth() / window.innerHeight;
     const d = Math.hypot(p.eye[0] - p.target[0], p.eye[1] - p.target[1], p.eye[2] - p.target[2]);
     camera.near = Math.min(0.01, 0.05 * d);  // render/camera.cpp's lookAt
     camera.far = 100 * d + 10;
@@ -467,16 +529,27 @@ function main() {
     camera.updateProjectionMatrix();
     controls.update();
   }
+  // Two panes split the window's width (the left one gets the odd pixel).
+  function paneWidth() { return paired() ? Math.floor(window.innerWidth / 2) : window.innerWidth; }
   function resize() {
     renderer.setSize(window.innerWidth, window.innerHeight);
-    camera.aspect = window.innerWidth / window.innerHeight;
+    camera.aspect = paneWidth() / window.innerHeight;
     camera.updateProjectionMatrix();
     draw();
   }
 
   let firstFrame = true;
   function draw() {
-    renderer.render(world, camera);
+    const n = paired() ? 2 : 1, w = paneWidth(), h = window.innerHeight;
+    renderer.setScissorTest(n > 1);
+    for (let i = 0; i < n; ++i) {
+      if (!panes[i]) continue;
+      panes[i].light();
+      renderer.setViewport(i * w, 0, w, h);
+      renderer.setScissor(i * w, 0, w, h);
+      renderer.render(panes[i].world, camera);
+    }
+    updateLabels();
     if (firstFrame) {
       firstFrame = false;
       // Load time to the first frame, for the browser tests and the README's figure.
@@ -487,6 +560,24 @@ function main() {
 
   // ---- Panel.
   const $ = (id) => document.getElementById(id);
+  // Side by side: a label over each pane naming its run, augmentation, status and step.
+  function updateLabels() {
+    const labels = [$("label-a"), $("label-b")];
+    labels.forEach((label, i) => {
+      const f = paired() && panes[i] && panes[i].frame;
+      label.style.display = f ? "block" : "none";
+      if (!f) return;
+      const run = runs[f.run], aug = run.augmentations[f.aug];
+      // The first pane's label starts right of the panel.
+      const left = i * paneWidth() + (i === 0 && state.ui ? 270 : 8);
+      label.style.left = left + "px";
+      label.style.maxWidth = ((i + 1) * paneWidth() - left - 24) + "px";
+      label.className = "ui pane-label " + (aug.accepted ? "accepted" : "rejected");
+      label.textContent = run.example + " (" + run.solver + " solver) aug " + aug.index + ": " +
+          aug.status + (aug.reasons.length && !aug.accepted ? " (" + aug.reasons.join("; ") + ")" : "") +
+          " · " + (f.result ? "result" : "step " + f.k + " " + f.phase);
+    });
+  }
   const augSelect = $("aug");
   runs.forEach((run, r) => {
     run.augmentations.forEach((a, i) => {
@@ -568,6 +659,8 @@ function main() {
     $("costs").textContent = "weighted cost" + (atResult() ? " (result)" : "") + "\n" + lines.join("\n");
     for (const box of document.querySelectorAll("fieldset input")) box.checked = shown(box.dataset.name);
     $("camera").value = state.camera;
+    $("pair").checked = state.pair;
+    $("pair-label").style.display = runs.length >= 2 ? "block" : "none";
     const rs = $("robot-state");
     if (rs.options.length !== run.layout.states) {
       rs.replaceChildren();
@@ -583,7 +676,7 @@ function main() {
     slider.max = stepCount();
     slider.value = state.step;
     $("step-label").textContent = atResult() ? "result (" + stepCount() + " steps)"
-        : "step " + state.step + "/" + (stepCount() - 1) + " " + frame.phase;
+        : "step " + state.step + "/" + (stepCount() - 1) + " " + panes[0].frame.phase;
     $("play").textContent = state.playing ? "pause" : "play";
     document.body.classList.toggle("bare", !state.ui);
   }
@@ -687,8 +780,8 @@ function main() {
       update();
     } else if (groupKeys.includes(k)) toggle(groups[groupKeys.indexOf(k)].name, !shown(groups[groupKeys.indexOf(k)].name));
     else if (k === "o") toggle("original", !shown("original"));
-    else if (k === "t") toggle("target", !shown("target"));
-    else if (k === "r") toggle("robot", !shown("robot"));
+    else if (k === "t") toggle("target_ghost", !shown("target_ghost"));
+    else if (k === "r") toggle("robot_model", !shown("robot_model"));
     else if (k === "c") {
       const names = scene.cameras.map((c) => c.name);
       state.camera = names[(names.indexOf(state.camera) + 1) % names.length];
@@ -701,8 +794,12 @@ function main() {
   // ---- Hover: the rope point under the mouse, its index and each objective's contribution.
   const hover = $("hover");
   renderer.domElement.addEventListener("mousemove", (e) => {
+    // The pane under the mouse.
+    const rect0 = renderer.domElement.getBoundingClientRect();
+    const i = paired() && e.clientX - rect0.left >= paneWidth() ? 1 : 0;
+    const frame = panes[i] && panes[i].frame;
     if (!frame) return;
-    const rect = renderer.domElement.getBoundingClientRect();
+    const rect = { left: rect0.left + i * paneWidth(), top: rect0.top, width: paneWidth(), height: rect0.height };
     const mx = e.clientX - rect.left, my = e.clientY - rect.top;
     let best = null, bestD = 12;
     frame.ropes.forEach((points, s) => points.forEach((p, i) => {
@@ -713,7 +810,7 @@ function main() {
       if (d < bestD) { bestD = d; best = { s, i, p }; }
     }));
     if (!best) { hover.style.display = "none"; return; }
-    const L = currentRun().layout;
+    const L = runs[frame.run].layout;
     const point = best.s * ((L.rope_points - 1) * L.points_per_segment + 1) + best.i * L.points_per_segment;
     const fmt = (v) => "[" + [v.x, v.y, v.z].map((x) => x.toExponential(2)).join(", ") + "]";
     const lines = ["state " + best.s + ", rope point " + best.i + " (moved point " + point + ")",
@@ -730,6 +827,7 @@ function main() {
   renderer.domElement.addEventListener("mouseleave", () => { hover.style.display = "none"; });
 
   window.addEventListener("hashchange", () => { readHash(); applyCamera(); update(); });
+  $("pair").addEventListener("change", () => { state.pair = $("pair").checked; resize(); update(); });
   window.addEventListener("resize", resize);
   marks.built = performance.now();
   readHash();

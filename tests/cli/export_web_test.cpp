@@ -93,8 +93,8 @@ PinholeCamera readCamera(const fs::path& file) {
 
 // Everything but the rope and the scene hidden, panels off (the canvas fills the window).
 const std::string kRopeOnly =
-    "&hide=target,bbox,valid,occupancy,delta_min_distance,robot,total,original,grippers,"
-    "workspace,contacts,penetrations&camera=engine&ui=0";
+    "&hide=target,bbox,valid,occupancy,delta_min_distance,robot,total,original,target_ghost,"
+    "robot_model,grippers,workspace,contacts,penetrations&camera=engine&ui=0";
 
 // One run of the bundled draped-over-engine recording (3 augmentations with traces, seed 0) and
 // its export, shared by the tests of this process.
@@ -305,6 +305,158 @@ TEST_F(ExportWeb, HashStepAndAugmentationMoveTheRope) {
       EXPECT_EQ(rope_here, 0) << views[i].first << "'s rope pixels are rope in " << views[j].first;
     }
   }
+}
+
+// Pixels within `tolerance` of an RGB colour (arrows are drawn unlit, in their group's colour).
+int countColor(const cv::Mat& bgr, const cv::Vec3i& rgb, int tolerance = 12) {
+  int n = 0;
+  for (int v = 0; v < bgr.rows; ++v) {
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
+           std::abs(p[0] - rgb[2]) <= tolerance;
+    }
+  }
+  return n;
+}
+
+TEST_F(ExportWeb, ArrowToggleShowsAndHidesItsGroup) {
+  // The step of aug 0 with the most occupancy attract contributions (lost contact: #d62728).
+  const augment::AugmentationRun r = run();
+  const auto& steps = r.augmentations.at(0).trace.steps;
+  int best = 0, most = -1;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    int n = 0;
+    for (const auto& c : steps[k].contributions) n += c.kind == augment::ContributionKind::kAttract;
+    if (n > most) {
+      most = n;
+      best = static_cast<int>(k);
+    }
+  }
+  ASSERT_GE(most, 3) << "no step with occupancy arrows";
+  const std::string at = "aug=0&step=" + std::to_string(best);
+  const std::string others =
+      "target,bbox,valid,delta_min_distance,robot,total,original,target_ghost,robot_model,"
+      "workspace,contacts,penetrations&camera=engine&ui=0";
+  const cv::Vec3i occupancy{0xd6, 0x27, 0x28}, total{0x11, 0x11, 0x11};
+  const cv::Mat on = screenshot(at + "&hide=" + others, "arrows_on");
+  const cv::Mat off = screenshot(at + "&hide=occupancy," + others, "arrows_off");
+  std::printf("occupancy-red pixels: %d shown, %d hidden\n", countColor(on, occupancy),
+              countColor(off, occupancy));
+  EXPECT_GT(countColor(on, occupancy), 300);
+  EXPECT_LT(countColor(off, occupancy), 20);
+  // The rope is drawn the same either way; the total's black arrows are hidden in both.
+  EXPECT_GT(cv::countNonZero(ropeMask(off)), 1000);
+  EXPECT_LT(countColor(on, total, 8), 20);
+}
+
+TEST_F(ExportWeb, HashRestoresTheSameView) {
+  // The page writes its whole state into the hash; loading that link draws the same pixels.
+  const CommandResult dom = chromium(page("aug=2&step=7&hide=bbox&camera=front"), {"--dump-dom"});
+  ASSERT_EQ(dom.exit_code, 0) << dom.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom.out, m, std::regex("data-hash=\"#([^\"]+)\"")));
+  const std::string link = std::regex_replace(m[1].str(), std::regex("&amp;"), "&");
+  EXPECT_EQ(link, "run=0&aug=2&step=7&hide=bbox&camera=front&robot=-1");
+  const cv::Mat a = screenshot("aug=2&step=7&hide=bbox&camera=front", "hash_a");
+  const cv::Mat b = screenshot(link, "hash_b");
+  ASSERT_EQ(a.size(), b.size());
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  double worst = 0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  // Headless Chromium's software renderer is deterministic: byte for byte.
+  EXPECT_EQ(worst, 0);
+}
+
+TEST(ExportWebSideBySide, BothPanesShowTheSameStepOfTheirRun) {
+  if (!fs::exists(chromiumBinary())) {
+    AUGSCOPE_SKIP_UNLESS_CI(chromiumBinary().string() + " not found");
+  }
+  // The two solvers on the same example and seed, side by side.
+  const fs::path root = testing_common::freshDir("export_web_pair");
+  const std::string example = (sourceDir() / "assets/examples/draped_engine.json").string();
+  for (const char* solver : {"contact", "paper"}) {
+    const auto r = runAugscope({"augment", example, "-n", "2", "--seed", "0", "--solver", solver,
+                                "--cache", testCacheDir(), "--out", (root / solver).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  auto r = runAugscope({"export-web", (root / "contact").string(), (root / "paper").string(),
+                        "--cache", testCacheDir(), "--out", (root / "web").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string url =
+      "file://" + (root / "web/index.html").string() + "#aug=1&step=30" + kRopeOnly;
+  const CommandResult dom = chromium(url, {"--dump-dom"});
+  ASSERT_EQ(dom.exit_code, 0) << dom.err;
+  EXPECT_NE(dom.out.find("<pre id=\"errors\"></pre>"), std::string::npos);
+  // Each pane's label names its solver, the step shown and its phase; the phases agree.
+  std::smatch a, b;
+  ASSERT_TRUE(std::regex_search(
+      dom.out, a,
+      std::regex("id=\"label-a\"[^>]*>[^<]*\\(contact solver\\)[^<]*step (\\d+) (\\w+)")))
+      << dom.out.substr(0, 4000);
+  ASSERT_TRUE(std::regex_search(
+      dom.out, b,
+      std::regex("id=\"label-b\"[^>]*>[^<]*\\(paper solver\\)[^<]*step (\\d+) (\\w+)")));
+  EXPECT_EQ(a[1].str(), "30");
+  EXPECT_EQ(a[2].str(), b[2].str()) << "the panes show different phases";
+  const int step_b = std::stoi(b[1].str());
+  std::printf("contact step 30 (%s) is paper step %d\n", a[2].str().c_str(), step_b);
+
+  const fs::path png = root / "pair.png";
+  chromium(url, {"--screenshot=" + png.string()});
+  const cv::Mat rope = ropeMask(cv::imread(png.string(), cv::IMREAD_COLOR));
+  ASSERT_EQ(rope.size(), cv::Size(kWidth, kHeight));
+  const augment::Example original = augment::loadExample(example);
+  int seen = 0, hits = 0;
+  for (int pane = 0; pane < 2; ++pane) {
+    // What render sees of this run's rope at this step, at one pane's size.
+    const std::string solver = pane == 0 ? "contact" : "paper";
+    const int step = pane == 0 ? 30 : step_b;
+    const fs::path mask_png = root / (solver + "_mask.png"), cam = root / (solver + ".json");
+    r = runAugscope({"render",
+                     (root / solver).string(),
+                     "--cache",
+                     testCacheDir(),
+                     "--aug",
+                     "1",
+                     "--step",
+                     std::to_string(step),
+                     "--camera",
+                     "engine",
+                     "--size",
+                     "640x720",
+                     "--no-robot",
+                     "--objectives",
+                     "none",
+                     "--out",
+                     (root / (solver + ".png")).string(),
+                     "--mask",
+                     mask_png.string(),
+                     "--camera-json",
+                     cam.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const cv::Mat mask = cv::imread(mask_png.string(), cv::IMREAD_UNCHANGED);
+    const PinholeCamera camera = readCamera(cam);
+    const augment::AugmentationRun run =
+        augment::loadAugmentations(root / solver / "augmentations.json");
+    const augment::RigidTransform& X = run.augmentations.at(1).trace.steps.at(step).X;
+    for (const augment::State& state : original.states) {
+      for (const Eigen::Vector3d& p : state.rope) {
+        const auto uv = camera.project(X.apply(p, run.centroid));
+        if (!uv || uv->x() > kWidth / 2 - 1) continue;
+        const cv::Point px(static_cast<int>(std::lround(uv->x())),
+                           static_cast<int>(std::lround(uv->y())));
+        if (mask.at<uint16_t>(px) != 100) continue;  // hidden, or under a gripper
+        ++seen;
+        hits += rope.at<uint8_t>(px.y, pane * kWidth / 2 + px.x) != 0;
+      }
+    }
+  }
+  // Every rope point render sees is rope in its pane.
+  EXPECT_GE(seen, 60);
+  EXPECT_EQ(hits, seen);
+  fs::remove_all(root);
 }
 
 TEST(ExportWebEscaping, MarkupInANameReachesThePageAsText) {
