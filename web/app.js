@@ -122,18 +122,39 @@ function main() {
     flat.computeVertexNormals();
     return flat;
   }
-  function setMatrix(object, a, offset) {
-    object.matrix.set(a[offset], a[offset + 1], a[offset + 2], a[offset + 3],
+  // Every mesh is an InstancedMesh with a double-sided Lambert material, or a basic (unlit) one
+  // for arrows, marks and the workspace, so the page compiles two shader programs: software WebGL
+  // (SwiftShader) takes a good part of a second per program.
+  function lambert(rgb, options) {
+    return new THREE.MeshLambertMaterial(Object.assign({ color: color3(rgb), side: THREE.DoubleSide }, options));
+  }
+  function unlit(rgb, onTop) {
+    return new THREE.MeshBasicMaterial({ color: color3(rgb), side: THREE.DoubleSide, depthTest: !onTop, depthWrite: !onTop });
+  }
+  // One placed copy of a geometry (a pose of the robot's links: setPose).
+  function single(geometry, material) {
+    const mesh = new THREE.InstancedMesh(geometry.clone(), material, 1);  // see Instances
+    mesh.setMatrixAt(0, new THREE.Matrix4());
+    mesh.frustumCulled = false;
+    return mesh;
+  }
+  const pose = new THREE.Matrix4();
+  function setPose(mesh, a, offset) {
+    pose.set(a[offset], a[offset + 1], a[offset + 2], a[offset + 3],
         a[offset + 4], a[offset + 5], a[offset + 6], a[offset + 7],
         a[offset + 8], a[offset + 9], a[offset + 10], a[offset + 11], 0, 0, 0, 1);
-    object.matrixWorldNeedsUpdate = true;
+    mesh.setMatrixAt(0, pose);
+    mesh.instanceMatrix.needsUpdate = true;
   }
 
   // Instanced meshes (one draw call per geometry and material; r111 has no per-instance colour),
   // refilled each frame: begin(), add(matrix)..., end(). They grow as needed.
   class Instances {
     constructor(geometry, material, renderOrder, parent) {
-      this.geometry = geometry;
+      // Its own copy: three.js r111 keeps the vertex attributes bound between two draws of one
+      // geometry with one program, instance matrices included, so two instanced meshes sharing a
+      // geometry would draw with the first one's matrices.
+      this.geometry = geometry.clone();
       this.material = material;
       this.renderOrder = renderOrder || 0;
       this.parent = parent;
@@ -214,7 +235,7 @@ function main() {
     set(rgb) {
       const key = rgb.join(",");
       if (!arrowMaterials.has(key)) {
-        arrowMaterials.set(key, new THREE.MeshBasicMaterial({ color: color3(rgb), depthTest: false, depthWrite: false }));
+        arrowMaterials.set(key, unlit(rgb, true));
       }
       if (!this.sets.has(key)) {
         const material = arrowMaterials.get(key);
@@ -249,27 +270,31 @@ function main() {
     return out;
   }
   function materials(colors, opacity) {
-    return colors.map((c) => new THREE.MeshLambertMaterial({
-      // Ghosts write depth too, so their spheres and cylinders blend as one tube.
-      color: color3(c), transparent: opacity < 1, opacity,
-    }));
+    // Ghosts write depth too, so their spheres and cylinders blend as one tube.
+    return colors.map((c) => lambert(c, { transparent: opacity < 1, opacity }));
   }
   const maxStates = Math.max(...runs.map((r) => r.layout.states));
   const colors = stateColors(maxStates);
   const ropeMaterials = materials(colors, 1), originalMaterials = materials(colors, 0.28),
       targetMaterials = materials(colors, 0.14);
-  const gripperMaterial = new THREE.MeshLambertMaterial({ color: color3(scene.colors.gripper) });
-  const collisionMaterial = new THREE.MeshBasicMaterial({ color: color3(scene.colors.collision), depthTest: false });
-  const markMaterials = header.supports.map((s) => new THREE.MeshBasicMaterial({ color: color3(s.color), depthTest: false }));
-  markMaterials.push(new THREE.MeshBasicMaterial({ color: color3(scene.colors.original_contact), depthTest: false }));
+  const gripperMaterial = lambert(scene.colors.gripper);
+  const collisionMaterial = unlit(scene.colors.collision, true);
+  const markMaterials = header.supports.map((s) => unlit(s.color, true));
+  markMaterials.push(unlit(scene.colors.original_contact, true));
   const meshGeometries = scene.meshes.map((m) => flatGeometry(m));
-  const meshMaterials = scene.meshes.map((m) => new THREE.MeshLambertMaterial({ color: color3(m.color), side: THREE.DoubleSide }));
+  const meshMaterials = scene.meshes.map((m) => lambert(m.color));
   const robotGeometries = header.robot ? header.robot.visuals.map((v) => flatGeometry(v)) : [];
-  const workspaceGeometry = (function () {
+  // The workspace box's edges, as thin tubes (about render's 1.5 px lines at the presets).
+  const workspaceMaterial = unlit([0.35, 0.35, 0.4], false);
+  const workspaceEdges = (function () {
     const lo = scene.workspace.min, hi = scene.workspace.max;
-    return new THREE.EdgesGeometry(new THREE.BoxBufferGeometry(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]));
+    const corner = (i) => new THREE.Vector3(i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]);
+    const edges = [];
+    for (let i = 0; i < 8; ++i) {
+      for (const bit of [1, 2, 4]) if (!(i & bit)) edges.push([corner(i), corner(i | bit)]);
+    }
+    return edges;
   })();
-  const workspaceMaterial = new THREE.LineBasicMaterial({ color: color3([0.35, 0.35, 0.4]) });
 
   // Points of a flat Float32Array (n × 3) moved by a 3×4 matrix M (or none), as Vector3s.
   function moved(points, M, first, count) {
@@ -329,15 +354,12 @@ function main() {
       const key = new THREE.DirectionalLight(0xffffff, 0.25);
       key.position.set(0.3, -0.5, 1);
       world.add(key);
-      meshGeometries.forEach((g, i) => world.add(new THREE.Mesh(g, meshMaterials[i])));
-      const lo = scene.workspace.min, hi = scene.workspace.max;
-      this.workspace = new THREE.LineSegments(workspaceGeometry, workspaceMaterial);
-      this.workspace.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
-      world.add(this.workspace);
+      meshGeometries.forEach((g, i) => world.add(single(g, meshMaterials[i])));
+      this.workspace = new Tube(world, [workspaceMaterial], 0.0012);
+      this.workspace.set(workspaceEdges, () => 0);
       // Robot: one mesh per link visual (own material: colliding links turn red).
       this.robotMeshes = robotGeometries.map((g) => {
-        const mesh = new THREE.Mesh(g, new THREE.MeshLambertMaterial({ color: color3(scene.colors.robot) }));
-        mesh.matrixAutoUpdate = false;
+        const mesh = single(g, lambert(scene.colors.robot));
         world.add(mesh);
         return mesh;
       });
@@ -410,7 +432,7 @@ function main() {
         mesh.visible = !!drawRobot;
         if (!drawRobot) return;
         const V = robotMeshes.length;
-        setMatrix(mesh, robot.poses, 12 * (rs * V + i));
+        setPose(mesh, robot.poses, 12 * (rs * V + i));
         const red = robot.colliding[rs * V + i];
         mesh.material.color.copy(color3(red ? scene.colors.collision : scene.colors.robot));
         mesh.material.transparent = !afterIk;
