@@ -284,7 +284,7 @@ function main() {
   const meshGeometries = scene.meshes.map((m) => flatGeometry(m));
   const meshMaterials = scene.meshes.map((m) => lambert(m.color));
   const robotGeometries = header.robot ? header.robot.visuals.map((v) => flatGeometry(v)) : [];
-  // The workspace box's edges, as thin tubes (about render's 1.5 px lines at the presets).
+  // The workspace box's edges, as thin tubes (about render's 1.5 px lines at the presets' distances).
   const workspaceMaterial = unlit([0.35, 0.35, 0.4], false);
   const workspaceEdges = (function () {
     const lo = scene.workspace.min, hi = scene.workspace.max;
@@ -355,7 +355,7 @@ function main() {
       key.position.set(0.3, -0.5, 1);
       world.add(key);
       meshGeometries.forEach((g, i) => world.add(single(g, meshMaterials[i])));
-      this.workspace = new Tube(world, [workspaceMaterial], 0.0012);
+      this.workspace = new Tube(world, [workspaceMaterial], 0.0007);
       this.workspace.set(workspaceEdges, () => 0);
       // Robot: one mesh per link visual (own material: colliding links turn red).
       this.robotMeshes = robotGeometries.map((g) => {
