@@ -27,3 +27,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp.new
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp.new ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
   COPYONLY)
 target_sources(augscope_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+# -Wpedantic warns about string literals longer than the 65,536 characters C++ promises; GCC and
+# clang take any length.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp PROPERTIES
+  COMPILE_OPTIONS -Wno-overlength-strings)
