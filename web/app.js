@@ -404,16 +404,23 @@ function main() {
       // Marks: contacts of the shown rope and the original; penetrating segments from IK on.
       const mk = result ? a.resultMarks : a.marks;
       const f = result ? 0 : k;
-      const dots = [];
+      const dots = [], normals = [];  // normals: 4 rope radii long, as render --contacts
       for (let i = mk.contactOffsets[f]; i < mk.contactOffsets[f + 1]; ++i) {
         dots.push({ p: moved(mk.contactSurface, null, i, 1), m: mk.contactSupport[i] });
+        normals.push({ p: dots[dots.length - 1].p[0], n: moved(mk.contactNormal, null, i, 1)[0],
+          color: header.supports[mk.contactSupport[i]].color });
       }
       contactDots.set(dots.map((d) => d.p), (i) => dots[i].m);
       contactDots.visible = shown("contacts");
       const orig = run.original.marks;
-      const oo = arr(orig.contact_offsets), os = arr(orig.contact_surface);
+      const oo = arr(orig.contact_offsets), os = arr(orig.contact_surface), on = arr(orig.contact_normal);
       const od = [];
-      for (let i = oo[0]; i < oo[1]; ++i) od.push(moved(os, null, i, 1));
+      for (let i = oo[0]; i < oo[1]; ++i) {
+        od.push(moved(os, null, i, 1));
+        if (shown("original")) {
+          normals.push({ p: od[od.length - 1][0], n: moved(on, null, i, 1)[0], color: scene.colors.original_contact });
+        }
+      }
       originalDots.set(od, () => markMaterials.length - 1);
       originalDots.visible = shown("contacts") && shown("original");
       const segs = [];
@@ -480,6 +487,9 @@ function main() {
         if (length === 0) continue;
         if (length < 1.5 * radius) v.multiplyScalar(1.5 * radius / length);
         this.arrows.add(x.origin, v, x.color, (x.rigid ? 0.15 : 0.25) * radius);
+      }
+      if (shown("contacts")) {
+        for (const x of normals) this.arrows.add(x.p, x.n.clone().multiplyScalar(4 * radius), x.color, 0.12 * radius);
       }
       this.arrows.end();
 
