@@ -63,8 +63,6 @@ struct ViewOptions {
   double arrow_length = 0.12;
 };
 
-// What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
-// result (its augmented example; works without a trace and for the Gaussian baseline).
 inline constexpr float kXrayAlpha = 0.3f;  // the hidden rope: see-through, its depth still read
 inline const Eigen::Vector3f kCollisionColor{0.85f, 0.1f, 0.1f};  // colliding links and segments
 inline const Eigen::Vector3f kOriginalContactColor{0.25f, 0.25f, 0.28f};
@@ -80,11 +78,18 @@ struct FrameMarks {
   std::vector<augment::TubePenetration> penetrations;  // of the shown rope, deepest first
 };
 
+// What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
+// result (its augmented example; works without a trace and for the Gaussian baseline).
 struct FrameContent {
   const augment::AugmentationResult* aug = nullptr;
   int step = -1;
   std::optional<augment::RigidTransform> X;  // overrides the step's transform (video in-betweens)
 };
+
+// The robot's joint vector (RobotModel::jointNames order) for one state of an example: its joints
+// where it names them, the robot's home joints elsewhere.
+std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
+                                int state);
 
 class FrameScene {
  public:
