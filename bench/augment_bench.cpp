@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "augment/contact_solver.h"
 #include "augment/environment_geometry.h"
+#include "augment/evaluation.h"
 #include "augment/example.h"
 #include "augment/gaussian.h"
 #include "augment/robot.h"
@@ -119,6 +121,102 @@ BENCHMARK(BM_AugmentBundledChecked)
     ->Args({1, 0})
     ->Args({1, 1})
     ->Unit(benchmark::kMicrosecond);
+
+// The parts of one checked augmentation, each timed alone on the same candidates: the contact
+// solver's result for the bundled recordings in turn (kCandidatesPerRecording seeds each, drawn
+// once). Items are augmentations, so each part's time per item adds up to about the whole:
+//   transform     part 1 (the contact solver)
+//   ik_plain      plain IK of every state (the floor's robot part)
+//   ik_checked    collision-free IK of every state: plain IK, the robot check, and clearance IK
+//                 from up to robot.ik_attempts starts where a link is too close
+//   robot_check   one robot check (RobotCollision::collisions) per state at the plain IK joints
+//   exact_check   the exact tube and occupancy check (exactCheck)
+//   resim         re-simulation of the candidate (resimulationError)
+constexpr int kCandidatesPerRecording = 8;
+
+struct Candidate {
+  const augment::AugmentationProblem* plain = nullptr;  // SDF-grid problem: plain IK
+  const augment::AugmentationProblem* exact = nullptr;  // exact checks, collision-free IK
+  augment::RigidTransform X;
+  augment::Example augmented;           // rope transformed, joints not solved yet
+  std::vector<std::vector<double>> ik;  // plain IK joints per state (robot order)
+};
+
+const std::vector<Candidate>& candidates() {
+  static const std::vector<Candidate> list = [] {
+    Bundled* b = bundled();
+    std::vector<Candidate> out;
+    std::uint64_t i = 0;
+    for (int k = 0; k < kCandidatesPerRecording; ++k) {
+      for (size_t e = 0; e < b->exact.size(); ++e, ++i) {
+        Candidate c;
+        c.plain = b->problems[e].get();
+        c.exact = b->exact[e].get();
+        const augment::RigidTransform target =
+            augment::drawTarget(b->scene.transform_bounds, augment::splitmix64(i));
+        c.X = augment::solveTransformKeepingContacts(*c.exact, target, nullptr);
+        c.augmented = augment::transformExample(c.exact->original, c.X, c.exact->moved.centroid);
+        augment::Example solved = c.augmented;
+        augment::solveRobot(*c.plain, solved);
+        for (const augment::State& s : solved.states) {
+          std::vector<double> q;
+          for (int j : c.plain->joint_from_example) q.push_back(s.joints.at(j));
+          c.ik.push_back(q);
+        }
+        out.push_back(std::move(c));
+      }
+    }
+    return out;
+  }();
+  return list;
+}
+
+void BM_AugmentPart(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->exact.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  const std::vector<Candidate>& list = candidates();
+  size_t i = 0;
+  for (auto _ : state) {
+    const Candidate& c = list[i++ % list.size()];
+    switch (state.range(0)) {
+      case 0:
+        benchmark::DoNotOptimize(augment::solveTransformKeepingContacts(*c.exact, c.X, nullptr).t);
+        break;
+      case 1:
+      case 2: {
+        augment::Example augmented = c.augmented;
+        const augment::RobotSolution r =
+            augment::solveRobot(state.range(0) == 1 ? *c.plain : *c.exact, augmented);
+        benchmark::DoNotOptimize(r.errors.data());
+        break;
+      }
+      case 3:
+        for (const std::vector<double>& q : c.ik) {
+          benchmark::DoNotOptimize(b->collision->collisions(q, b->scene.robot.collision_margin));
+        }
+        break;
+      case 4: {
+        const augment::TransformedPoints q(c.exact->moved, c.X);
+        benchmark::DoNotOptimize(augment::exactCheck(*b->geometry, b->sdf, c.exact->exact,
+                                                     c.augmented, q,
+                                                     augment::exactSettings(b->scene)));
+        break;
+      }
+      case 5:
+        benchmark::DoNotOptimize(augment::resimulationError(
+            b->sdf, augment::ropeSimSettings(b->scene), c.exact->held, c.augmented));
+        break;
+    }
+  }
+  static const char* const kNames[] = {"transform",   "ik_plain",    "ik_checked",
+                                       "robot_check", "exact_check", "resim"};
+  state.SetLabel(kNames[state.range(0)]);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_AugmentPart)->ArgName("part")->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 
 // Per recording, without trace.
 void BM_AugmentRecording(benchmark::State& state) {
