@@ -327,7 +327,12 @@ GeometryHit EnvironmentGeometry::meshDistance(const MeshModel& mesh, const Eigen
   X.translation() = X_WM.translation();
   fcl::CollisionObjectd o1(mesh.bvh, X), o2(m.all, fcl::Transform3d::Identity());
   fcl::DistanceRequestd request;
-  fcl::DistanceResultd result;
+  // FCL keeps the smallest triangle-pair distance found so far and prunes every pair of bounding
+  // volumes at least that far apart. Starting it at stop_beyond prunes everything farther than
+  // stop_beyond from the start: the result is min(the exact distance, stop_beyond), and below
+  // stop_beyond it is the same minimum over the same triangle pairs as an unseeded query. (At 0
+  // FCL would stop at once, taking the seed for a contact, so a zero stop_beyond is not seeded.)
+  fcl::DistanceResultd result(stop_beyond > 0 ? stop_beyond : std::numeric_limits<double>::max());
   fcl::distance(&o1, &o2, request, result);
   const int part = result.b2 >= 0 ? m.triangle_part[result.b2] : -1;
   if (result.min_distance > 0) return {result.min_distance, part};

@@ -73,6 +73,8 @@ class EnvironmentGeometry {
   // Distance between a closed mesh placed at X_WM and the environment: exact when positive
   // (the meshes are apart); when they touch or overlap it is minus the deepest penetration of
   // either mesh's vertices into the other (a lower bound of the overlap, 0 if no vertex is inside).
+  // When the distance is at least stop_beyond > 0, the result is some lower bound of it that is
+  // itself at least stop_beyond (part −1 when nothing was found within stop_beyond).
   struct MeshModel;  // a mesh prepared for queries (FCL BVH in its own frame)
   std::shared_ptr<const MeshModel> prepare(const TriangleMesh& mesh_M) const;
   GeometryHit meshDistance(const MeshModel& mesh, const Eigen::Isometry3d& X_WM,

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 
+#include "augment/exact_check.h"
 #include "augment/input_error.h"
 #include "augment/mesh_shapes.h"
 
@@ -40,13 +42,20 @@ TriangleMesh sphereMesh(double radius) {
 }
 
 // Vertices plus a barycentric grid on every triangle with at most `spacing` between samples.
-std::vector<Eigen::Vector3d> surfaceSamples(const TriangleMesh& mesh, double spacing) {
+// *reach receives a distance within which every point of the surface has a sample: the grid of
+// triangle t with longest edge L_t cuts it into n_t² copies of t scaled by 1/n_t (n_t =
+// ⌈L_t / spacing⌉), whose corners are all samples, so *reach = max_t (L_t / n_t) / √3 (the lemma
+// at gridCertifiesClear).
+std::vector<Eigen::Vector3d> surfaceSamples(const TriangleMesh& mesh, double spacing,
+                                            double* reach) {
   std::vector<Eigen::Vector3d> out = mesh.vertices;
+  *reach = 0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]],
                           &c = mesh.vertices[t[2]];
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     const int n = static_cast<int>(std::ceil(longest / spacing));
+    if (n > 0) *reach = std::max(*reach, longest / n / std::sqrt(3.0));
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; i + j <= n; ++j) {
         const int k = n - i - j;
@@ -78,13 +87,71 @@ struct RobotCollision::Impl {
   std::vector<VisualGeometry> geometry;  // RobotModel::collisionGeometry order
   std::vector<std::shared_ptr<const EnvironmentGeometry::MeshModel>> models;  // per geometry
   std::vector<std::vector<Eigen::Vector3d>> samples_L;  // per geometry, in the link frame
+  // The certified grid filter (gridCertifiesClear); grid null: none.
+  const SignedDistanceField* grid = nullptr;
+  std::vector<std::vector<Eigen::Vector3d>> samples_G;  // per geometry, in its own frame
+  std::vector<double> sample_reach;                     // per geometry (surfaceSamples)
+  std::vector<Eigen::Vector3d> centre_G;                // per geometry: its bounding box's centre
+  std::vector<double> radius;                           // per geometry: max |vertex − centre|
+
+  bool gridCertifiesClear(size_t i, const SdfSampler& sampler, const Eigen::Isometry3d& X_WG,
+                          double margin) const;
 };
 
-RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometry& env)
+// The certified grid filter: whether the SDF grid proves geometry i at X_WG farther than `margin`
+// from the environment, so that FCL would find it clear too (meshDistance ≥ margin) and need not
+// run.
+//
+// Let φ be the exact signed distance of the environment (environment_geometry.h; 1-Lipschitz) and
+// g the grid's interpolant. Inside the grid's centre box |g − φ| ≤ B = gridErrorBound (the bound
+// the exact tube check rests on, exact_check.h), so φ(x) ≥ g(x) − B at a point x there.
+// Lemma: every point y of a triangle whose edges are at most e lies within e/√3 of one of its
+// corners. (The angles the three edges subtend at y sum to 2π, so one edge, of length l ≤ e with
+// ends at distances a and b from y, subtends at least 2π/3, and the law of cosines gives
+// l² ≥ a² + b² + ab ≥ 3 min(a, b)².) By the lemma every point y of the link's surface lies within
+// ρ = sample_reach of a sample x (surfaceSamples), hence φ(y) ≥ φ(x) − ρ ≥ g(x) − B − ρ.
+// So if g(x) > margin + B + ρ at every sample, and every sample lies in the centre box, then
+// φ(y) > margin on the whole surface: every point of every link triangle is outside the
+// environment and more than margin from each of its triangles. FCL's triangle–triangle distance
+// (meshDistance) then exceeds margin, and collisions() would skip the link: skipping it unchecked
+// gives the same result. The same holds with one point and ρ = radius: the bounding sphere of the
+// vertices holds the whole mesh (a convex hull of them), which is the one-query test tried first.
+// kFilterSlack keeps the margin off by more than the rounding of the sample positions (X_WG · p_G,
+// as FCL places the mesh) and of FCL's distances.
+namespace {
+
+constexpr double kFilterSlack = 1e-9;
+
+bool insideCentreBox(const SdfSampler& s, const Eigen::Vector3d& p_W) {
+  for (int a = 0; a < 3; ++a) {
+    const double u = (p_W[a] - s.origin[a]) * s.inv;
+    if (!(u > 0 && u < s.hi[a])) return false;  // NaN too
+  }
+  return true;
+}
+
+}  // namespace
+
+bool RobotCollision::Impl::gridCertifiesClear(size_t i, const SdfSampler& sampler,
+                                              const Eigen::Isometry3d& X_WG, double margin) const {
+  const double clear = margin + gridErrorBound(*grid) + kFilterSlack;
+  const Eigen::Vector3d c_W = X_WG * centre_G[i];
+  if (insideCentreBox(sampler, c_W) && sampler.value(c_W) > clear + radius[i]) return true;
+  const double needed = clear + sample_reach[i];
+  for (const Eigen::Vector3d& p_G : samples_G[i]) {
+    const Eigen::Vector3d p_W = X_WG * p_G;
+    if (!insideCentreBox(sampler, p_W) || !(sampler.value(p_W) > needed)) return false;
+  }
+  return true;
+}
+
+RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometry& env,
+                               const SignedDistanceField* grid)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.robot = &robot;
   m.env = &env;
+  m.grid = grid;
   m.geometry = robot.collisionGeometry();
   for (const VisualGeometry& g : m.geometry) {
     TriangleMesh mesh_G;
@@ -115,7 +182,16 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
         break;
     }
     m.models.push_back(env.prepare(mesh_G));
-    std::vector<Eigen::Vector3d> samples = surfaceSamples(mesh_G, kClearanceSpacing);
+    double reach = 0;
+    std::vector<Eigen::Vector3d> samples = surfaceSamples(mesh_G, kClearanceSpacing, &reach);
+    const Aabb box = bounds(mesh_G);
+    const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+    double radius = 0;
+    for (const Eigen::Vector3d& v : mesh_G.vertices) radius = std::max(radius, (v - centre).norm());
+    m.samples_G.push_back(samples);
+    m.sample_reach.push_back(reach);
+    m.centre_G.push_back(centre);
+    m.radius.push_back(radius);
     for (Eigen::Vector3d& p : samples) p = g.X_LG * p;
     m.samples_L.push_back(std::move(samples));
   }
@@ -134,7 +210,10 @@ std::vector<LinkCollision> RobotCollision::collisions(const std::vector<double>&
   const Impl& m = *impl_;
   const std::vector<Eigen::Isometry3d> X_WG = m.robot->collisionPoses(joints);
   std::vector<LinkCollision> out;
+  const std::optional<SdfSampler> sampler =
+      m.grid ? std::optional<SdfSampler>(*m.grid) : std::nullopt;
   for (size_t i = 0; i < m.geometry.size(); ++i) {
+    if (sampler && m.gridCertifiesClear(i, *sampler, X_WG[i], margin)) continue;
     const GeometryHit hit = m.env->meshDistance(*m.models[i], X_WG[i], margin);
     if (hit.distance >= margin) continue;
     // One entry per link: the closest of its geometries.
@@ -153,6 +232,19 @@ std::vector<LinkCollision> RobotCollision::collisions(const std::vector<double>&
   return out;
 }
 
+std::vector<bool> RobotCollision::certifiedClear(const std::vector<double>& joints,
+                                                 double margin) const {
+  const Impl& m = *impl_;
+  std::vector<bool> out(m.geometry.size(), false);
+  if (!m.grid) return out;
+  const std::vector<Eigen::Isometry3d> X_WG = m.robot->collisionPoses(joints);
+  const SdfSampler sampler(*m.grid);
+  for (size_t i = 0; i < m.geometry.size(); ++i) {
+    out[i] = m.gridCertifiesClear(i, sampler, X_WG[i], margin);
+  }
+  return out;
+}
+
 IkClearance RobotCollision::clearance(const SignedDistanceField& sdf, double margin) const {
   const Impl& m = *impl_;
   IkClearance c;
@@ -161,9 +253,10 @@ IkClearance RobotCollision::clearance(const SignedDistanceField& sdf, double mar
     if (m.robot->armOfLink(m.geometry[i].link) < 0) continue;  // the arms' joints cannot move it
     c.links.push_back({m.geometry[i].link, m.samples_L[i]});
   }
-  const SignedDistanceField* field = &sdf;
-  c.distance = [field](const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient_W) {
-    return field->value(p_W, gradient_W);
+  // SdfSampler: the same values as sdf.value, without reloading the field's constants per query.
+  c.distance = [sampler = SdfSampler(sdf)](const Eigen::Vector3d& p_W,
+                                           Eigen::Vector3d* gradient_W) {
+    return sampler.value(p_W, gradient_W);
   };
   return c;
 }

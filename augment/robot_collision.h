@@ -15,6 +15,9 @@
 //   rope is not tested against the links that hold it (see solver.h for rope–robot pairs).
 // - Clearance points: every vertex of the collision meshes plus samples on their faces at most
 //   kClearanceSpacing apart, in the link frame.
+// - With the environment's SDF grid, a link whose clearance points all read farther than
+//   margin + gridErrorBound + their sampling reach is certified clear without FCL (the proof is at
+//   RobotCollision::Impl::gridCertifiesClear); FCL decides every other link.
 #pragma once
 
 #include <array>
@@ -42,13 +45,22 @@ struct LinkCollision {
 class RobotCollision {
  public:
   // Throws InputError for a link mesh that is missing, empty or not watertight.
-  RobotCollision(const RobotModel& robot, const EnvironmentGeometry& env);
+  // `grid`, when given, must be the SDF grid of this same environment (sceneSdf of the scene `env`
+  // was built from, within gridErrorBound of its exact distance) and outlive this object. Then
+  // collisions() runs FCL only on the links the grid cannot certify clear (robot_collision.cpp):
+  // the same result, cheaper.
+  RobotCollision(const RobotModel& robot, const EnvironmentGeometry& env,
+                 const SignedDistanceField* grid = nullptr);
   RobotCollision(RobotCollision&&) noexcept;
   RobotCollision& operator=(RobotCollision&&) noexcept;
   ~RobotCollision();
 
   // Every link closer than `margin` at these joints, closest (deepest) first.
   std::vector<LinkCollision> collisions(const std::vector<double>& joints, double margin) const;
+  // Per collision geometry (RobotModel::collisionGeometry order): whether the grid certifies it
+  // farther than `margin` from the environment, so that collisions() skips its FCL query. All
+  // false without a grid.
+  std::vector<bool> certifiedClear(const std::vector<double>& joints, double margin) const;
   // The clearance task for IK: the arms' link points against the SDF grid (which must outlive it).
   IkClearance clearance(const SignedDistanceField& sdf, double margin) const;
   const EnvironmentGeometry& environment() const;

@@ -56,7 +56,8 @@ Bundled* bundled() {
     }
     std::sort(files.begin(), files.end());
     out->geometry = std::make_unique<augment::EnvironmentGeometry>(out->scene);
-    out->collision = std::make_unique<augment::RobotCollision>(*out->robot, *out->geometry);
+    out->collision =
+        std::make_unique<augment::RobotCollision>(*out->robot, *out->geometry, &out->sdf);
     for (const fs::path& f : files) {
       const augment::Example example = augment::loadExample(f, out->scene.rope.points);
       out->problems.push_back(std::make_unique<augment::AugmentationProblem>(

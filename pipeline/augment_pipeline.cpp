@@ -62,7 +62,8 @@ std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::
   r->geometry = std::make_unique<augment::EnvironmentGeometry>(r->scene);
   if (!r->scene.robot.urdf.empty()) {
     r->robot.emplace(augment::RobotModel::load(r->scene.robot));
-    r->robot_collision = std::make_unique<augment::RobotCollision>(*r->robot, *r->geometry);
+    r->robot_collision =
+        std::make_unique<augment::RobotCollision>(*r->robot, *r->geometry, &r->sdf);
   }
   return r;
 }

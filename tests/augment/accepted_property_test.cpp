@@ -68,7 +68,7 @@ TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
   const SignedDistanceField sdf = sceneSdf(scene, defaultSdfCacheDir());
   const RobotModel robot = RobotModel::load(scene.robot);
   const EnvironmentGeometry geometry(scene);
-  const RobotCollision collision(robot, geometry);
+  const RobotCollision collision(robot, geometry, &sdf);  // as the pipeline builds it
   const ExactEnvironment env = ExactEnvironment::fromScene(scene);
   const RobotSurfaceSampler sampler(robot, 0.01);
   const double radius = scene.rope.radius;

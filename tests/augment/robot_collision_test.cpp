@@ -1,16 +1,22 @@
 // RobotCollision on the bundled robot: link–environment distances against boxes placed around the
-// robot, collision-free IK that bends an arm around an obstacle its plain IK passes through, and a
-// link mesh that is not watertight as bad input.
+// robot, collision-free IK that bends an arm around an obstacle its plain IK passes through, a
+// link mesh that is not watertight as bad input, and the certified grid filter against FCL alone
+// in the bundled engine bay.
 #include "augment/robot_collision.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
 
+#include "augment/example.h"
 #include "augment/input_error.h"
 #include "augment/mesh_shapes.h"
 #include "common/analytic_sdf.h"
+#include "common/bundled_bay.h"
 
 namespace augment {
 namespace {
@@ -130,6 +136,87 @@ TEST(RobotCollision, ALinkMeshWithAHoleIsBadInput) {
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
   fs::remove_all(dir);
+}
+
+// The grid filter may skip FCL only for links FCL finds clear. Oracle: the same RobotCollision
+// without the grid, i.e. FCL on every link. Configurations: the bundled recordings' joints, each
+// state jittered many times (uniform ±0.3 rad per joint, clamped into the limits), so that arms
+// reach into, along and away from the engine bay. For every configuration and two margins:
+// no geometry the filter certifies belongs to a link FCL finds within the margin, and the
+// collisions are the same with and without the filter. The set must hold enough hard cases:
+// colliding links, and certified links that FCL puts within 5 cm of the margin.
+TEST(RobotCollision, TheGridFilterSkipsOnlyLinksFclFindsClear) {
+  const testing_common::BundledBay& bay = testing_common::bundledBay();
+  const RobotModel& robot = *bay.robot;
+  const RobotCollision fcl_only(robot, *bay.geometry);
+  const std::vector<VisualGeometry> geometry = robot.collisionGeometry();
+  std::map<std::string, int> geometries_of;
+  for (const VisualGeometry& g : geometry) ++geometries_of[g.link];
+
+  std::vector<std::vector<double>> recorded;
+  for (const auto& entry :
+       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
+    if (entry.path().extension() != ".json") continue;
+    const Example example = loadExample(entry.path(), bay.scene.rope.points);
+    for (const State& state : example.states) {
+      std::vector<double> q;
+      for (const std::string& name : robot.jointNames()) {
+        const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
+        ASSERT_NE(it, example.joint_names.end()) << entry.path() << " " << name;
+        q.push_back(state.joints.at(static_cast<size_t>(it - example.joint_names.begin())));
+      }
+      recorded.push_back(q);
+    }
+  }
+  ASSERT_GE(recorded.size(), 20u);
+
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  int configurations = 0, colliding = 0, certified = 0, certified_near = 0;
+  for (int round = 0; round < 30; ++round) {
+    for (const std::vector<double>& base : recorded) {
+      std::vector<double> q = base;
+      for (size_t j = 0; j < q.size(); ++j) {
+        q[j] = std::clamp(q[j] + jitter(rng), robot.joints()[j].lower, robot.joints()[j].upper);
+      }
+      ++configurations;
+      for (const double margin : {0.005, 0.02}) {
+        const std::string where =
+            "configuration " + std::to_string(configurations) + " margin " + std::to_string(margin);
+        // FCL's distance of every link within margin + 5 cm.
+        std::map<std::string, double> distance;
+        for (const LinkCollision& c : fcl_only.collisions(q, margin + 0.05))
+          distance[c.link] = c.distance;
+        const std::vector<bool> clear = bay.collision->certifiedClear(q, margin);
+        ASSERT_EQ(clear.size(), geometry.size());
+        for (size_t i = 0; i < geometry.size(); ++i) {
+          const auto it = distance.find(geometry[i].link);
+          if (it != distance.end() && it->second < margin) ++colliding;
+          if (!clear[i]) continue;
+          ++certified;
+          if (it == distance.end()) continue;
+          // The link's distance is its closest geometry's; with one geometry it is this one's.
+          if (geometries_of[geometry[i].link] == 1) {
+            EXPECT_GE(it->second, margin) << where << ": " << geometry[i].link;
+          }
+          ++certified_near;
+        }
+        const std::vector<LinkCollision> with = bay.collision->collisions(q, margin);
+        const std::vector<LinkCollision> without = fcl_only.collisions(q, margin);
+        ASSERT_EQ(with.size(), without.size()) << where;
+        for (size_t k = 0; k < with.size(); ++k) {
+          EXPECT_EQ(with[k].link, without[k].link) << where;
+          EXPECT_EQ(with[k].part, without[k].part) << where;
+          EXPECT_EQ(with[k].distance, without[k].distance) << where;
+        }
+      }
+    }
+  }
+  std::printf("%d configurations: %d colliding links, %d certified clear (%d within 5 cm)\n",
+              configurations, colliding, certified, certified_near);
+  EXPECT_GE(colliding, 200);
+  EXPECT_GE(certified, 1000);
+  EXPECT_GE(certified_near, 200);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ inline const BundledBay& bundledBay() {
     b->sdf = augment::sceneSdf(b->scene, augment::defaultSdfCacheDir());
     b->robot = std::make_unique<augment::RobotModel>(augment::RobotModel::load(b->scene.robot));
     b->geometry = std::make_unique<augment::EnvironmentGeometry>(b->scene);
-    b->collision = std::make_unique<augment::RobotCollision>(*b->robot, *b->geometry);
+    b->collision = std::make_unique<augment::RobotCollision>(*b->robot, *b->geometry, &b->sdf);
     return b;
   }();
   return *bay;
