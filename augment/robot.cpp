@@ -549,7 +549,16 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
   const IkClearance* c = clearance.settings;
   ClearanceRows rows;
   std::vector<ClearancePoint> near;
-  KDL::Jacobian Js(n);
+  // Per clearance segment, its frame and (once a point of it enters the task) its Jacobian at the
+  // current q. The frames are the running product of the segment poses, the same products in the
+  // same order as KDL's JntToCart up to each segment, so the same values.
+  const size_t segment_count = clearance.segments.size();
+  int deepest_segment = 0;
+  for (const auto& segment : clearance.segments)
+    deepest_segment = std::max(deepest_segment, segment.first);
+  std::vector<KDL::Frame> chain_frames(static_cast<size_t>(deepest_segment));
+  std::vector<KDL::Jacobian> segment_jacobians(c ? segment_count : 0, KDL::Jacobian(n));
+  std::vector<char> jacobian_ready(segment_count, 0);
   for (int it = 0; it < opt.max_iterations; ++it) {
     fk.JntToCart(q, F);
     const Eigen::Vector3d p(F.p.x(), F.p.y(), F.p.z());
@@ -561,9 +570,15 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
     if (c) {
       near.clear();
       rows.min_distance = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < clearance.segments.size(); ++k) {
-        KDL::Frame Fs;
-        fk.JntToCart(q, Fs, clearance.segments[k].first);
+      KDL::Frame running = KDL::Frame::Identity();
+      for (int s = 0, j = 0; s < deepest_segment; ++s) {
+        const KDL::Segment& segment = chain.getSegment(s);
+        running = running *
+                  segment.pose(segment.getJoint().getType() != KDL::Joint::Fixed ? q(j++) : 0.0);
+        chain_frames[s] = running;
+      }
+      for (size_t k = 0; k < segment_count; ++k) {
+        const KDL::Frame& Fs = chain_frames[clearance.segments[k].first - 1];
         Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
         for (int r = 0; r < 3; ++r) {
           for (int col = 0; col < 3; ++col) X_BS.linear()(r, col) = Fs.M(r, col);
@@ -624,12 +639,13 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
           std::min<int>({static_cast<int>(near.size()), c->max_points, ClearanceRows::kMaxRows});
       rows.J.resize(m_rows, n);
       rows.rate.resize(m_rows);
-      int last_segment = -1;
+      std::fill(jacobian_ready.begin(), jacobian_ready.end(), 0);
       for (int r = 0; r < m_rows; ++r) {
         const ClearancePoint& pt = near[r];
-        if (pt.segment != last_segment) {
+        KDL::Jacobian& Js = segment_jacobians[pt.segment];
+        if (!jacobian_ready[pt.segment]) {
           jac_solver.JntToJac(q, Js, clearance.segments[pt.segment].first);
-          last_segment = pt.segment;
+          jacobian_ready[pt.segment] = 1;
         }
         const auto Jv = Js.data.topRows<3>();
         const auto Jomega = Js.data.bottomRows<3>();
