@@ -18,6 +18,11 @@ namespace augment {
 
 namespace {
 
+// Every query passes geometries and poses to FCL directly, not CollisionObjects: an FCL
+// CollisionObject's constructor recomputes its geometry's local bounding box, which for the
+// environment's BVH is a pass over all its vertices per query (and a write into the shared BVH
+// from every thread). The queries themselves are the same: FCL's CollisionObject overloads forward
+// to these.
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
 std::shared_ptr<Bvh> makeBvh(const std::vector<Eigen::Vector3d>& vertices,
@@ -136,10 +141,9 @@ struct EnvironmentGeometry::Impl {
     auto point = std::make_shared<fcl::Sphered>(0.0);
     fcl::Transform3d X = fcl::Transform3d::Identity();
     X.translation() = p;
-    fcl::CollisionObjectd a(point, X), b(bvh, fcl::Transform3d::Identity());
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
-    fcl::distance(&a, &b, request, result);
+    fcl::distance(point.get(), X, bvh.get(), fcl::Transform3d::Identity(), request, result);
     return {std::max(0.0, result.min_distance), triangleOf(result)};
   }
 
@@ -151,10 +155,10 @@ struct EnvironmentGeometry::Impl {
       return hit;
     }
     auto capsule = std::make_shared<fcl::Capsuled>(radius, (b - a).norm());
-    fcl::CollisionObjectd o1(capsule, capsulePose(a, b)), o2(all, fcl::Transform3d::Identity());
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
-    fcl::distance(&o1, &o2, request, result);
+    fcl::distance(capsule.get(), capsulePose(a, b), all.get(), fcl::Transform3d::Identity(),
+                  request, result);
     return {result.min_distance, triangleOf(result)};
   }
 
@@ -166,10 +170,10 @@ struct EnvironmentGeometry::Impl {
     } else {
       shape = std::make_shared<fcl::Capsuled>(radius, (b - a).norm());
     }
-    fcl::CollisionObjectd o1(shape, X), o2(all, fcl::Transform3d::Identity());
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
-    return fcl::collide(&o1, &o2, request, result) > 0;
+    return fcl::collide(shape.get(), X, all.get(), fcl::Transform3d::Identity(), request, result) >
+           0;
   }
 };
 
@@ -325,7 +329,6 @@ GeometryHit EnvironmentGeometry::meshDistance(const MeshModel& mesh, const Eigen
   fcl::Transform3d X = fcl::Transform3d::Identity();
   X.linear() = X_WM.linear();
   X.translation() = X_WM.translation();
-  fcl::CollisionObjectd o1(mesh.bvh, X), o2(m.all, fcl::Transform3d::Identity());
   fcl::DistanceRequestd request;
   // FCL keeps the smallest triangle-pair distance found so far and prunes every pair of bounding
   // volumes at least that far apart. Starting it at stop_beyond prunes everything farther than
@@ -333,7 +336,7 @@ GeometryHit EnvironmentGeometry::meshDistance(const MeshModel& mesh, const Eigen
   // stop_beyond it is the same minimum over the same triangle pairs as an unseeded query. (At 0
   // FCL would stop at once, taking the seed for a contact, so a zero stop_beyond is not seeded.)
   fcl::DistanceResultd result(stop_beyond > 0 ? stop_beyond : std::numeric_limits<double>::max());
-  fcl::distance(&o1, &o2, request, result);
+  fcl::distance(mesh.bvh.get(), X, m.all.get(), fcl::Transform3d::Identity(), request, result);
   const int part = result.b2 >= 0 ? m.triangle_part[result.b2] : -1;
   if (result.min_distance > 0) return {result.min_distance, part};
 
