@@ -200,7 +200,19 @@ struct RobotModel::Impl {
   // The clearance task of one arm: its link points grouped by chain segment.
   struct ArmClearance {
     const IkClearance* settings = nullptr;
-    std::vector<std::pair<int, std::vector<Eigen::Vector3d>>> segments;  // (seg_nr, p_L)
+    // One link's points (the IkClearance's, which outlives the call), in groups
+    // (IkClearance::lipschitz_radius; one group without it): group g is (*p_L)[begin[g],
+    // begin[g + 1]), all within radius[g] of centre_L[g]. Point i's place in the IkClearance's
+    // order, first_order + i, breaks ties in the closest-points sort.
+    struct Segment {
+      int seg_nr = 0;
+      const std::vector<Eigen::Vector3d>* p_L = nullptr;
+      int first_order = 0;
+      std::vector<int> begin;
+      std::vector<Eigen::Vector3d> centre_L;
+      std::vector<double> radius;
+    };
+    std::vector<Segment> segments;
   };
   ArmClearance armClearance(int arm, const IkClearance* clearance) const;
 
@@ -494,10 +506,40 @@ RobotModel::Impl::ArmClearance RobotModel::Impl::armClearance(int arm,
   ArmClearance out;
   if (!clearance || !clearance->distance) return out;
   out.settings = clearance;
+  const bool grouped = static_cast<bool>(clearance->lipschitz_radius);
+  int order = 0;
   for (const IkClearance::LinkPoints& link : clearance->links) {
     const auto it = arms[arm].segments_to_link.find(link.link);
-    if (it == arms[arm].segments_to_link.end() || link.p_L.empty()) continue;
-    out.segments.emplace_back(it->second, link.p_L);
+    if (it == arms[arm].segments_to_link.end() || link.p_L.empty()) {
+      order += static_cast<int>(link.p_L.size());
+      continue;
+    }
+    ArmClearance::Segment segment;
+    segment.seg_nr = it->second;
+    segment.p_L = &link.p_L;
+    segment.first_order = order;
+    // Groups: runs of consecutive points in one cell (RobotCollision orders its points by cell,
+    // so there each cell is one run). Any partition would do: the skip test holds per group.
+    Eigen::Vector3i last_cell = Eigen::Vector3i::Zero();
+    for (size_t i = 0; i < link.p_L.size(); ++i) {
+      Eigen::Vector3i cell = Eigen::Vector3i::Zero();
+      if (grouped) cell = (link.p_L[i] / kClearanceGroupCell).array().floor().cast<int>().matrix();
+      if (i == 0 || cell != last_cell) segment.begin.push_back(static_cast<int>(i));
+      last_cell = cell;
+    }
+    segment.begin.push_back(static_cast<int>(link.p_L.size()));
+    for (size_t g = 0; g + 1 < segment.begin.size(); ++g) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int i = segment.begin[g]; i < segment.begin[g + 1]; ++i) centre += link.p_L[i];
+      centre /= segment.begin[g + 1] - segment.begin[g];
+      double radius = 0;
+      for (int i = segment.begin[g]; i < segment.begin[g + 1]; ++i)
+        radius = std::max(radius, (link.p_L[i] - centre).norm());
+      segment.centre_L.push_back(centre);
+      segment.radius.push_back(radius);
+    }
+    order += static_cast<int>(link.p_L.size());
+    out.segments.push_back(std::move(segment));
   }
   if (out.segments.empty()) out.settings = nullptr;
   return out;
@@ -520,7 +562,12 @@ struct ClearancePoint {
   double d;
   Eigen::Vector3d n_B, p_B, o_B;
   int segment;
+  int order;  // the point's place in the IkClearance (ties in d)
 };
+
+// Slack of the group skip: rounding of the transformed points and of the Lipschitz radius (the
+// one OccupancyObjective keeps, sdf.h).
+constexpr double kGroupSkipSlack = 1e-9;
 
 }  // namespace
 
@@ -555,7 +602,7 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
   const size_t segment_count = clearance.segments.size();
   int deepest_segment = 0;
   for (const auto& segment : clearance.segments)
-    deepest_segment = std::max(deepest_segment, segment.first);
+    deepest_segment = std::max(deepest_segment, segment.seg_nr);
   std::vector<KDL::Frame> chain_frames(static_cast<size_t>(deepest_segment));
   std::vector<KDL::Jacobian> segment_jacobians(c ? segment_count : 0, KDL::Jacobian(n));
   std::vector<char> jacobian_ready(segment_count, 0);
@@ -577,21 +624,36 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
                   segment.pose(segment.getJoint().getType() != KDL::Joint::Fixed ? q(j++) : 0.0);
         chain_frames[s] = running;
       }
+      const double reach_limit = c->margin + c->influence;
       for (size_t k = 0; k < segment_count; ++k) {
-        const KDL::Frame& Fs = chain_frames[clearance.segments[k].first - 1];
+        const ArmClearance::Segment& segment = clearance.segments[k];
+        const KDL::Frame& Fs = chain_frames[segment.seg_nr - 1];
         Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
         for (int r = 0; r < 3; ++r) {
           for (int col = 0; col < 3; ++col) X_BS.linear()(r, col) = Fs.M(r, col);
           X_BS.translation()[r] = Fs.p[r];
         }
-        for (const Eigen::Vector3d& p_L : clearance.segments[k].second) {
-          const Eigen::Vector3d p_B = X_BS * p_L;
-          Eigen::Vector3d g_W;
-          const double d = c->distance(X_WB * p_B, &g_W);
-          rows.min_distance = std::min(rows.min_distance, d);
-          if (d < c->margin + c->influence && g_W.norm() > 1e-9) {
-            near.push_back({d, X_BW.linear() * g_W.normalized(), p_B, X_BS.translation(),
-                            static_cast<int>(k)});
+        for (size_t g = 0; g + 1 < segment.begin.size(); ++g) {
+          if (c->lipschitz_radius) {
+            // Every point of the group is within radius[g] of its centre; where the distance
+            // cannot fall below margin + influence within that ball, no point enters the task.
+            const Eigen::Vector3d centre_W = X_WB * (X_BS * segment.centre_L[g]);
+            const double reach = c->distance(centre_W, nullptr) - reach_limit - kGroupSkipSlack;
+            if (reach > 0 &&
+                c->lipschitz_radius(centre_W, reach) > segment.radius[g] + kGroupSkipSlack) {
+              rows.min_distance = std::min(rows.min_distance, reach_limit);
+              continue;
+            }
+          }
+          for (int i = segment.begin[g]; i < segment.begin[g + 1]; ++i) {
+            const Eigen::Vector3d p_B = X_BS * (*segment.p_L)[i];
+            Eigen::Vector3d g_W;
+            const double d = c->distance(X_WB * p_B, &g_W);
+            rows.min_distance = std::min(rows.min_distance, d);
+            if (d < reach_limit && g_W.norm() > 1e-9) {
+              near.push_back({d, X_BW.linear() * g_W.normalized(), p_B, X_BS.translation(),
+                              static_cast<int>(k), segment.first_order + i});
+            }
           }
         }
       }
@@ -633,8 +695,9 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
     }
     if (c && !near.empty()) {
       // The clearance task in the tool task's null space P = I − Jwᵀ A⁻¹ Jp (on free joints).
-      std::sort(near.begin(), near.end(),
-                [](const ClearancePoint& a, const ClearancePoint& b) { return a.d < b.d; });
+      std::sort(near.begin(), near.end(), [](const ClearancePoint& a, const ClearancePoint& b) {
+        return a.d < b.d || (a.d == b.d && a.order < b.order);
+      });
       const int m_rows =
           std::min<int>({static_cast<int>(near.size()), c->max_points, ClearanceRows::kMaxRows});
       rows.J.resize(m_rows, n);
@@ -644,7 +707,7 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
         const ClearancePoint& pt = near[r];
         KDL::Jacobian& Js = segment_jacobians[pt.segment];
         if (!jacobian_ready[pt.segment]) {
-          jac_solver.JntToJac(q, Js, clearance.segments[pt.segment].first);
+          jac_solver.JntToJac(q, Js, clearance.segments[pt.segment].seg_nr);
           jacobian_ready[pt.segment] = 1;
         }
         const auto Jv = Js.data.topRows<3>();

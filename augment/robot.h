@@ -74,13 +74,22 @@ struct IkClearance {
   double influence = 0.02;  // metres beyond the margin where the push starts
   double gain = 0.5;        // fraction of the missing clearance asked for per iteration
   int max_points = 12;      // closest points per arm and iteration that enter the task
+  // Optional: a radius around p_W within which `distance` stays within `reach` of its value at
+  // p_W (a Lipschitz bound, e.g. lipschitzRadius of an SDF grid). With it, IK groups each link's
+  // points into runs of consecutive points in one cell of kClearanceGroupCell (list the points
+  // cell by cell to make each cell one run) and skips a group whose ball around its centre is
+  // certainly farther than margin + influence: none of its points could enter the task.
+  std::function<double(const Eigen::Vector3d& p_W, double reach)> lipschitz_radius;
 };
+inline constexpr double kClearanceGroupCell = 0.04;  // metres: cell edge of the skip groups
 
 struct IkResult {
   std::vector<double> joints;         // all joints, in RobotModel::jointNames() order
   std::array<double, 2> error{0, 0};  // metres from each tool to its target
   // With an IkClearance: each arm's smallest distance of a link point to the obstacle (the
-  // clearance model's, not an exact check); infinite without one.
+  // clearance model's, not an exact check), exact when below margin + influence; beyond that it
+  // may be margin + influence itself (a lower bound: certainly farther points are not evaluated,
+  // see IkClearance::lipschitz_radius). Infinite without a clearance task.
   std::array<double, 2> clearance{std::numeric_limits<double>::infinity(),
                                   std::numeric_limits<double>::infinity()};
   int iterations = 0;    // total over both arms and all attempts

@@ -193,6 +193,16 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
     m.centre_G.push_back(centre);
     m.radius.push_back(radius);
     for (Eigen::Vector3d& p : samples) p = g.X_LG * p;
+    // Cell by cell (then in sampling order), so that clearance IK's skip groups are whole cells
+    // (IkClearance::lipschitz_radius).
+    const auto cell = [](const Eigen::Vector3d& p) {
+      return (p / kClearanceGroupCell).array().floor().cast<int>().eval();
+    };
+    std::stable_sort(
+        samples.begin(), samples.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+          const auto ca = cell(a), cb = cell(b);
+          return std::lexicographical_compare(ca.data(), ca.data() + 3, cb.data(), cb.data() + 3);
+        });
     m.samples_L.push_back(std::move(samples));
   }
 }
@@ -254,10 +264,16 @@ IkClearance RobotCollision::clearance(const SignedDistanceField& sdf, double mar
     c.links.push_back({m.geometry[i].link, m.samples_L[i]});
   }
   // SdfSampler: the same values as sdf.value, without reloading the field's constants per query.
-  c.distance = [sampler = SdfSampler(sdf)](const Eigen::Vector3d& p_W,
-                                           Eigen::Vector3d* gradient_W) {
+  const SdfSampler sampler(sdf);
+  c.distance = [sampler](const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient_W) {
     return sampler.value(p_W, gradient_W);
   };
+  if (sdf.lipschitz.global > 0) {
+    const SdfLipschitz* bounds = &sdf.lipschitz;
+    c.lipschitz_radius = [sampler, bounds](const Eigen::Vector3d& p_W, double reach) {
+      return lipschitzRadius(sampler, *bounds, p_W, reach);
+    };
+  }
   return c;
 }
 

@@ -219,5 +219,69 @@ TEST(RobotCollision, TheGridFilterSkipsOnlyLinksFclFindsClear) {
   EXPECT_GE(certified_near, 200);
 }
 
+// Clearance IK skips groups of link points the grid's Lipschitz bound puts beyond
+// margin + influence. Oracle: the same task without lipschitz_radius, which evaluates every point.
+// Targets: the bundled recordings' tool positions moved up to 5 cm, seeded from the recorded
+// joints, 3 jittered draws per state. The solutions must be the same to the bit, and the reported
+// clearance the same wherever it is below margin + influence (elsewhere a lower bound of it, at
+// least margin + influence). The set must hold cases where the clearance task was active (a point
+// within margin + influence) and cases where a skipped group decided the reported clearance.
+TEST(RobotCollision, ClearanceIkSkipsOnlyPointsThatCannotEnterTheTask) {
+  const testing_common::BundledBay& bay = testing_common::bundledBay();
+  const RobotModel& robot = *bay.robot;
+  const double margin = bay.scene.robot.collision_margin;
+  const IkClearance skipping = bay.collision->clearance(bay.sdf, margin);
+  ASSERT_TRUE(static_cast<bool>(skipping.lipschitz_radius));
+  IkClearance every_point = skipping;
+  every_point.lipschitz_radius = nullptr;
+  const double limit = skipping.margin + skipping.influence;
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> offset(-0.05, 0.05);
+  IkOptions options;
+  options.max_iterations = 120;
+  int cases = 0, active = 0, decided_by_skip = 0;
+  for (const auto& entry :
+       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
+    if (entry.path().extension() != ".json") continue;
+    const Example example = loadExample(entry.path(), bay.scene.rope.points);
+    for (const State& state : example.states) {
+      std::vector<double> seed;
+      for (const std::string& name : robot.jointNames()) {
+        const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
+        ASSERT_NE(it, example.joint_names.end());
+        seed.push_back(state.joints.at(static_cast<size_t>(it - example.joint_names.begin())));
+      }
+      for (int draw = 0; draw < 3; ++draw) {
+        std::array<Eigen::Vector3d, 2> targets = robot.toolPositions(seed);
+        for (Eigen::Vector3d& t : targets)
+          t += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+        const IkResult a = robot.solveIk(targets, seed, 1e-4, options, &skipping);
+        const IkResult b = robot.solveIk(targets, seed, 1e-4, options, &every_point);
+        const std::string who = entry.path().filename().string() + " draw " + std::to_string(draw);
+        ++cases;
+        ASSERT_EQ(a.joints, b.joints) << who;
+        EXPECT_EQ(a.error, b.error) << who;
+        EXPECT_EQ(a.iterations, b.iterations) << who;
+        EXPECT_EQ(a.success, b.success) << who;
+        for (int arm = 0; arm < 2; ++arm) {
+          if (b.clearance[arm] < limit) {
+            ++active;
+            EXPECT_EQ(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
+          } else {
+            EXPECT_GE(a.clearance[arm], limit) << who << " arm " << arm;
+            EXPECT_LE(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
+            decided_by_skip += a.clearance[arm] == limit && b.clearance[arm] > limit;
+          }
+        }
+      }
+    }
+  }
+  std::printf("%d IK cases: %d arms with an active clearance task, %d decided by a skipped group\n",
+              cases, active, decided_by_skip);
+  EXPECT_GE(active, 20);
+  EXPECT_GE(decided_by_skip, 20);
+}
+
 }  // namespace
 }  // namespace augment
