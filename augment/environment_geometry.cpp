@@ -343,7 +343,11 @@ GeometryHit EnvironmentGeometry::meshDistance(const MeshModel& mesh, const Eigen
   // Touching or overlapping: the deepest vertex of either mesh inside the other.
   GeometryHit deepest{0, part};
   for (const Eigen::Vector3d& v_M : mesh.mesh.vertices) {
-    const GeometryHit hit = signedDistance(X_WM * v_M);
+    // Only a vertex inside a shell can be deeper than 0: signedDistance of any other is ≥ 0, and
+    // its FCL point distance would be spent for nothing.
+    const Eigen::Vector3d p_W = X_WM * v_M;
+    if (!inside(p_W)) continue;
+    const GeometryHit hit = signedDistance(p_W);
     if (hit.distance < deepest.distance) deepest = hit;
   }
   const Eigen::Isometry3d X_MW = X_WM.inverse();
