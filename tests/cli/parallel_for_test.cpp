@@ -54,7 +54,16 @@ TEST(ParallelFor, RethrowsTheFirstErrorOnTheCallingThreadAndStopsHandingOutWork)
     EXPECT_EQ(std::this_thread::get_id(), caller);
   }
   EXPECT_GE(started.load(), 18);
-  EXPECT_LT(started.load(), 10000) << "work went on after the failure";
+  // No more work is handed out after a failure: exact with one thread (with two, the other may
+  // finish every trivial item before the failure is recorded).
+  started = 0;
+  EXPECT_THROW(app::parallelFor(10000, 1,
+                                [&](int i) {
+                                  ++started;
+                                  if (i == 17) throw std::invalid_argument("bad item 17");
+                                }),
+               std::invalid_argument);
+  EXPECT_EQ(started.load(), 18) << "work went on after the failure";
 }
 
 TEST(ParallelFor, ProgressNeverGoesBackAndEndsAtTheCount) {
