@@ -7,6 +7,7 @@
 #include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "render/layers.h"
+#include "viz/robot_visual_mesh.h"
 
 namespace app {
 namespace {
@@ -87,16 +88,9 @@ FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_uni
   if (data.resources->robot) {
     const augment::RobotModel& robot = *data.resources->robot;
     for (const auto& [visual, X_WG] : robot.visuals(robot.homeJoints())) {
-      // Only mesh visuals are drawn (the bundled robot has no primitives); an empty placeholder
-      // keeps the indices of visuals() and layers aligned.
-      Points vertices;
-      std::vector<Eigen::Vector3i> triangles;
-      if (visual.kind == augment::VisualGeometry::Kind::kMesh) {
-        const augment::TriangleMesh mesh = augment::loadMesh(visual.mesh);
-        for (const Eigen::Vector3d& p : mesh.vertices)
-          vertices.push_back(p.cwiseProduct(visual.size));
-        triangles = mesh.triangles;
-      }
+      const augment::TriangleMesh mesh = robotVisualMesh(visual);
+      const Points& vertices = mesh.vertices;
+      const std::vector<Eigen::Vector3i>& triangles = mesh.triangles;
       auto layer = std::make_unique<render::MeshLayer>("robot/" + visual.link, vertices, triangles,
                                                        scene.colors.robot);
       layer->id = kRobotId;

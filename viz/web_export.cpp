@@ -11,6 +11,7 @@
 #include "viz/contact_marks.h"
 #include "viz/contribution_arrows.h"
 #include "viz/frame_scene.h"
+#include "viz/robot_visual_mesh.h"
 
 namespace app {
 namespace {
@@ -331,16 +332,8 @@ WebData webData(const std::vector<const RunData*>& runs) {
     json visuals = json::array();
     for (const auto& [visual, X_WG] :
          ctx.resources->robot->visuals(ctx.resources->robot->homeJoints())) {
-      // Only mesh visuals are drawn (as FrameScene does); the scale is applied to the vertices.
-      std::vector<Eigen::Vector3d> vertices;
-      std::vector<Eigen::Vector3i> triangles;
-      if (visual.kind == augment::VisualGeometry::Kind::kMesh) {
-        const augment::TriangleMesh mesh = augment::loadMesh(visual.mesh);
-        for (const Eigen::Vector3d& p : mesh.vertices)
-          vertices.push_back(p.cwiseProduct(visual.size));
-        triangles = mesh.triangles;
-      }
-      json v = meshJson(bin, vertices, triangles);
+      const augment::TriangleMesh mesh = robotVisualMesh(visual);  // as FrameScene draws it
+      json v = meshJson(bin, mesh.vertices, mesh.triangles);
       v["link"] = visual.link;
       visuals.push_back(v);
     }

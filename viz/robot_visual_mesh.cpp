@@ -1,0 +1,13 @@
+#include "viz/robot_visual_mesh.h"
+
+namespace app {
+
+augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual) {
+  augment::TriangleMesh mesh;
+  if (visual.kind != augment::VisualGeometry::Kind::kMesh) return mesh;
+  mesh = augment::loadMesh(visual.mesh);
+  for (Eigen::Vector3d& p : mesh.vertices) p = p.cwiseProduct(visual.size);
+  return mesh;
+}
+
+}  // namespace app
