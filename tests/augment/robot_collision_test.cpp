@@ -145,6 +145,30 @@ TEST(RobotCollision, ALinkMeshWithAHoleIsBadInput) {
 // no geometry the filter certifies belongs to a link FCL finds within the margin, and the
 // collisions are the same with and without the filter. The set must hold enough hard cases:
 // colliding links, and certified links that FCL puts within 5 cm of the margin.
+// Every state of the bundled recordings, in directory order: its recording's file name and its
+// joints in the robot's order.
+struct RecordedState {
+  std::string file;
+  std::vector<double> joints;
+};
+void bundledRecordedStates(const testing_common::BundledBay& bay, std::vector<RecordedState>* out) {
+  const RobotModel& robot = *bay.robot;
+  for (const auto& entry :
+       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
+    if (entry.path().extension() != ".json") continue;
+    const Example example = loadExample(entry.path(), bay.scene.rope.points);
+    for (const State& state : example.states) {
+      RecordedState r{entry.path().filename().string(), {}};
+      for (const std::string& name : robot.jointNames()) {
+        const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
+        ASSERT_NE(it, example.joint_names.end()) << entry.path() << " " << name;
+        r.joints.push_back(state.joints.at(static_cast<size_t>(it - example.joint_names.begin())));
+      }
+      out->push_back(std::move(r));
+    }
+  }
+}
+
 TEST(RobotCollision, TheGridFilterSkipsOnlyLinksFclFindsClear) {
   const testing_common::BundledBay& bay = testing_common::bundledBay();
   const RobotModel& robot = *bay.robot;
@@ -153,29 +177,16 @@ TEST(RobotCollision, TheGridFilterSkipsOnlyLinksFclFindsClear) {
   std::map<std::string, int> geometries_of;
   for (const VisualGeometry& g : geometry) ++geometries_of[g.link];
 
-  std::vector<std::vector<double>> recorded;
-  for (const auto& entry :
-       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
-    if (entry.path().extension() != ".json") continue;
-    const Example example = loadExample(entry.path(), bay.scene.rope.points);
-    for (const State& state : example.states) {
-      std::vector<double> q;
-      for (const std::string& name : robot.jointNames()) {
-        const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
-        ASSERT_NE(it, example.joint_names.end()) << entry.path() << " " << name;
-        q.push_back(state.joints.at(static_cast<size_t>(it - example.joint_names.begin())));
-      }
-      recorded.push_back(q);
-    }
-  }
+  std::vector<RecordedState> recorded;
+  ASSERT_NO_FATAL_FAILURE(bundledRecordedStates(bay, &recorded));
   ASSERT_GE(recorded.size(), 20u);
 
   std::mt19937_64 rng(16);
   std::uniform_real_distribution<double> jitter(-0.3, 0.3);
   int configurations = 0, colliding = 0, certified = 0, certified_near = 0;
   for (int round = 0; round < 30; ++round) {
-    for (const std::vector<double>& base : recorded) {
-      std::vector<double> q = base;
+    for (const RecordedState& base : recorded) {
+      std::vector<double> q = base.joints;
       for (size_t j = 0; j < q.size(); ++j) {
         q[j] = std::clamp(q[j] + jitter(rng), robot.joints()[j].lower, robot.joints()[j].upper);
       }
@@ -240,39 +251,31 @@ TEST(RobotCollision, ClearanceIkSkipsOnlyPointsThatCannotEnterTheTask) {
   std::uniform_real_distribution<double> offset(-0.05, 0.05);
   IkOptions options;
   options.max_iterations = 120;
+  std::vector<RecordedState> recorded;
+  ASSERT_NO_FATAL_FAILURE(bundledRecordedStates(bay, &recorded));
   int cases = 0, active = 0, decided_by_skip = 0;
-  for (const auto& entry :
-       fs::directory_iterator(testing_common::sourceDir() / "assets/examples")) {
-    if (entry.path().extension() != ".json") continue;
-    const Example example = loadExample(entry.path(), bay.scene.rope.points);
-    for (const State& state : example.states) {
-      std::vector<double> seed;
-      for (const std::string& name : robot.jointNames()) {
-        const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
-        ASSERT_NE(it, example.joint_names.end());
-        seed.push_back(state.joints.at(static_cast<size_t>(it - example.joint_names.begin())));
-      }
-      for (int draw = 0; draw < 3; ++draw) {
-        std::array<Eigen::Vector3d, 2> targets = robot.toolPositions(seed);
-        for (Eigen::Vector3d& t : targets)
-          t += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
-        const IkResult a = robot.solveIk(targets, seed, 1e-4, options, &skipping);
-        const IkResult b = robot.solveIk(targets, seed, 1e-4, options, &every_point);
-        const std::string who = entry.path().filename().string() + " draw " + std::to_string(draw);
-        ++cases;
-        ASSERT_EQ(a.joints, b.joints) << who;
-        EXPECT_EQ(a.error, b.error) << who;
-        EXPECT_EQ(a.iterations, b.iterations) << who;
-        EXPECT_EQ(a.success, b.success) << who;
-        for (int arm = 0; arm < 2; ++arm) {
-          if (b.clearance[arm] < limit) {
-            ++active;
-            EXPECT_EQ(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
-          } else {
-            EXPECT_GE(a.clearance[arm], limit) << who << " arm " << arm;
-            EXPECT_LE(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
-            decided_by_skip += a.clearance[arm] == limit && b.clearance[arm] > limit;
-          }
+  for (const RecordedState& state : recorded) {
+    const std::vector<double>& seed = state.joints;
+    for (int draw = 0; draw < 3; ++draw) {
+      std::array<Eigen::Vector3d, 2> targets = robot.toolPositions(seed);
+      for (Eigen::Vector3d& t : targets)
+        t += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+      const IkResult a = robot.solveIk(targets, seed, 1e-4, options, &skipping);
+      const IkResult b = robot.solveIk(targets, seed, 1e-4, options, &every_point);
+      const std::string who = state.file + " draw " + std::to_string(draw);
+      ++cases;
+      ASSERT_EQ(a.joints, b.joints) << who;
+      EXPECT_EQ(a.error, b.error) << who;
+      EXPECT_EQ(a.iterations, b.iterations) << who;
+      EXPECT_EQ(a.success, b.success) << who;
+      for (int arm = 0; arm < 2; ++arm) {
+        if (b.clearance[arm] < limit) {
+          ++active;
+          EXPECT_EQ(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
+        } else {
+          EXPECT_GE(a.clearance[arm], limit) << who << " arm " << arm;
+          EXPECT_LE(a.clearance[arm], b.clearance[arm]) << who << " arm " << arm;
+          decided_by_skip += a.clearance[arm] == limit && b.clearance[arm] > limit;
         }
       }
     }
