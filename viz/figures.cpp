@@ -338,8 +338,9 @@ Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& re
     std::string counts;
     for (int k = 0; k < runs_n; ++k) {
       const RunData& run = *runs[k];
-      FrameScene own(run);
-      FrameScene& frame_scene = k == 0 ? scene : own;
+      std::optional<FrameScene> own;  // the caller's scene is the first run's
+      if (k > 0) own.emplace(run);
+      FrameScene& frame_scene = k == 0 ? scene : *own;
       const std::string label = runMethodLabel(run);
       int accepted = 0;
       for (int i = 0; i < count; ++i) accepted += run.run.augmentations[i].accepted();
