@@ -8,10 +8,9 @@ target_include_directories(augment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(augment
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE augscope_warnings fcl assimp::assimp orocos-kdl urdfdom::urdfdom_model ${PCL_LIBRARIES})
-# The solver's hot path at -O3 (about 8% fewer CPU seconds per augmentation than -O2 on the
-# bundled recordings; bench/augment_bench.cpp). -O3 changes no floating-point result: no
-# -ffast-math, and without -mfma nothing is contracted. Not in sanitizer builds, which keep their
-# own -O1.
+# The solver's hot path at -O3, which is faster here (docs/benchmarks.md). -O3 changes no
+# floating-point result: no -ffast-math, and without -mfma nothing is contracted. Not in sanitizer
+# builds, which keep their own -O1.
 if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
   set_source_files_properties(
     objectives/occupancy.cpp objectives/bbox.cpp objectives/delta_min_distance.cpp

@@ -8,7 +8,8 @@ find_package(pybind11 CONFIG REQUIRED)
 # The module is a shared object: the static libraries it links must be position independent.
 set_target_properties(augment render augscope_pipeline augscope_viz PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -fPIC alone lets every exported function be interposed, so GCC stops inlining and cloning calls
-# inside a library (the SDF hot loop ran ~1.5x slower); nothing here is meant to be interposed.
+# inside a library, which slows the hot loops (docs/benchmarks.md); nothing here is meant to be
+# interposed.
 foreach(target augment render augscope_pipeline augscope_viz)
   target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 endforeach()

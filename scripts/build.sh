@@ -6,8 +6,8 @@ dir=${1:-build}
 shift || true
 werror=OFF
 ci_flags=()
-# In CI: warnings are errors, and no debug info: the same -O2 code (GCC's -g never changes it) at
-# about 20% less compile time (tests/cli/compare_cli_test.cpp: 11.0 CPU-s with -g, 8.8 without).
+# In CI: warnings are errors, and no debug info: the same -O2 code (GCC's -g never changes it) in
+# less compile time (docs/benchmarks.md).
 if [ "${CI:-}" = "true" ]; then
   werror=ON
   ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")

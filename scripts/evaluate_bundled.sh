@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Reproduces the README's evaluation table: 25 augmentations of every bundled recording with each
+# The evaluation of docs/evaluation.md: 25 augmentations of every bundled recording with each
 # method (the Gaussian baseline, optimize with the tilt rule, optimize with the learned validity
-# model scenes/engine_bay_valid_model.json), seed 0, then `augscope evaluate` over accepted
-# augmentations and over all of them. Usage: scripts/evaluate_bundled.sh [BUILD_DIR] [OUT_DIR]
+# model scenes/engine_bay_valid_model.json; optimize is the default solver), seed 0, then
+# `augscope evaluate` over accepted augmentations and over all of them.
+# Usage: scripts/evaluate_bundled.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}

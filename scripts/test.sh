@@ -12,9 +12,9 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # Then one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; skip it with
 # AUGSCOPE_SANITIZE_TESTS=0). It carries libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so the
 # libraries compile once for both the sanitized test suite and the fuzz targets. clang at -O1 with
-# line tables only (ASan's reports keep file:line) compiles a file in about a third of the CPU time
-# of GCC's -O2 -g ASan build (augment/sdf.cpp: 12 CPU-s against 42). The build leaves out what this
-# stage does not run (the Python module, bench/, tools/, tests/golden/).
+# line tables only (ASan's reports keep file:line) compiles much faster than GCC's -O2 -g ASan
+# build (docs/benchmarks.md). The build leaves out what this stage does not run (the Python
+# module, bench/, tools/, tests/golden/).
 # Tests that render with OSMesa are left out of this stage: Debian's libOSMesa.so.8 carries its own
 # allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
 # alloc-dealloc-mismatch and double frees inside OSMesaDestroyContext on a trivial quad render; the
