@@ -203,6 +203,13 @@ GLuint renderbuffer(GLsizei samples, GLenum format, int w, int h) {
   return rb;
 }
 
+// The enabled layers by how they are drawn. Opaque layers front to back (by their box centres'
+// camera depth; ties keep the given order): hidden fragments then fail the early depth test
+// instead of being shaded and overwritten. Translucent and on-top layers keep the caller's order.
+struct SortedLayers {
+  std::vector<Layer*> opaque, translucent, on_top;
+};
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -224,6 +231,15 @@ struct Renderer::Impl {
     bool operator==(const BackgroundKey&) const = default;
   };
   std::optional<BackgroundKey> bg_key;
+
+  void drawBackground(const std::vector<Layer*>& cached, const Camera& camera,
+                      const DrawTarget& target, const Eigen::Vector3f& clear_colour,
+                      bool transparent);
+  void copyBackground(bool to_background);
+  cv::Mat colorPass(const SortedLayers& sorted, const Camera& camera, DrawTarget& target,
+                    const RenderSettings& settings);
+  void idsPass(const std::vector<Layer*>& opaque, const Camera& camera, DrawTarget& target,
+               unsigned parts, Frame& frame);
 
   void releaseTargets() {
     const GLuint fbos[] = {msaa_fbo, resolve_fbo, ids_fbo, bg_fbo};
@@ -357,6 +373,172 @@ Frame Renderer::clearOnly(const Camera& camera) {
   return frame;
 }
 
+namespace {
+
+SortedLayers sortLayers(const Camera& camera, const std::vector<Layer*>& layers) {
+  SortedLayers sorted;
+  for (Layer* layer : layers) {
+    if (!layer || !layer->enabled) continue;
+    layer->upload();
+    (layer->on_top         ? sorted.on_top
+     : layer->alpha < 1.0f ? sorted.translucent
+                           : sorted.opaque)
+        .push_back(layer);
+  }
+  std::vector<std::pair<double, Layer*>> by_depth;
+  for (Layer* layer : sorted.opaque) {
+    by_depth.emplace_back((camera.X_CW() * layer->centre_W()).z(), layer);
+  }
+  std::stable_sort(by_depth.begin(), by_depth.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < sorted.opaque.size(); ++i) sorted.opaque[i] = by_depth[i].second;
+  return sorted;
+}
+
+// Depth pre-pass, then colour where the layer is front-most: one clean translucent surface.
+void drawTranslucent(const std::vector<Layer*>& layers, const Camera& camera,
+                     const DrawTarget& target) {
+  for (Layer* layer : layers) {
+    if (layer->depth_prepass) {
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      layer->draw(camera, target);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    }
+    layer->draw(camera, target);
+  }
+}
+
+// X-ray: the hidden parts of opaque layers (back faces culled), where their depth is behind what
+// was drawn, at the layer's x-ray alpha.
+void drawXray(const std::vector<Layer*>& opaque, const Camera& camera, const DrawTarget& target) {
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_GREATER);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  for (Layer* layer : opaque) {
+    if (layer->xray_alpha <= 0) continue;
+    const float alpha = layer->alpha;
+    layer->alpha = layer->xray_alpha;
+    layer->draw(camera, target);
+    layer->alpha = alpha;
+  }
+  glDisable(GL_CULL_FACE);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+}
+
+// On-top layers over everything: drawn after clearing the depth.
+void drawOnTop(const std::vector<Layer*>& on_top, const Camera& camera, const DrawTarget& target) {
+  if (on_top.empty()) return;
+  glClear(GL_DEPTH_BUFFER_BIT);
+  for (Layer* layer : on_top) layer->draw(camera, target);
+}
+
+}  // namespace
+
+// The cacheable opaque layers, from the cached background when it was drawn from the same camera,
+// clear colour, layers, generations, poses and alphas (the depth test makes the result
+// independent of the order opaque layers are drawn in, up to exact ties); else cleared and drawn,
+// and cached.
+void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached, const Camera& camera,
+                                    const DrawTarget& target, const Eigen::Vector3f& clear_colour,
+                                    bool transparent) {
+  if (cached.empty()) {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    return;
+  }
+  BackgroundKey key;
+  const Eigen::Matrix4d X_CW = camera.X_CW().matrix();
+  key.numbers.assign(camera.K().data(), camera.K().data() + 9);
+  key.numbers.insert(key.numbers.end(), X_CW.data(), X_CW.data() + 16);
+  key.numbers.insert(key.numbers.end(),
+                     {double(width), double(height), double(samples), clear_colour.x(),
+                      clear_colour.y(), clear_colour.z(), double(transparent)});
+  for (const Layer* layer : cached) {
+    key.layers.push_back(layer);
+    key.generations.push_back(layer->generation());
+    const Eigen::Matrix4d X = layer->X_WL.matrix();
+    key.numbers.insert(key.numbers.end(), X.data(), X.data() + 16);
+    key.numbers.push_back(layer->alpha);
+  }
+  if (bg_key && *bg_key == key) {
+    copyBackground(/*to_background=*/false);
+    return;
+  }
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  for (Layer* layer : cached) layer->draw(camera, target);
+  copyBackground(/*to_background=*/true);
+  bg_key = std::move(key);
+}
+
+// A raw copy of the multisample renderbuffers to or from the cached background (GL 4.3
+// glCopyImageSubData: a memcpy on llvmpipe, where a multisample depth blit costs more than
+// redrawing the layers).
+void Renderer::Impl::copyBackground(bool to_background) {
+  const GLuint color[2] = {msaa_color, bg_color}, depth[2] = {msaa_depth, bg_depth};
+  const int from = to_background ? 0 : 1, to = 1 - from;
+  glCopyImageSubData(color[from], GL_RENDERBUFFER, 0, 0, 0, 0, color[to], GL_RENDERBUFFER, 0, 0, 0,
+                     0, width, height, 1);
+  glCopyImageSubData(depth[from], GL_RENDERBUFFER, 0, 0, 0, 0, depth[to], GL_RENDERBUFFER, 0, 0, 0,
+                     0, width, height, 1);
+}
+
+// The colour pass: multisampled, blended; background, the other opaque layers, the translucent
+// ones, x-ray, on-top; then resolved and read back.
+cv::Mat Renderer::Impl::colorPass(const SortedLayers& sorted, const Camera& camera,
+                                  DrawTarget& target, const RenderSettings& settings) {
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+  if (samples > 1) glEnable(GL_MULTISAMPLE);
+  const Eigen::Vector3f bg =
+      settings.transparent_background ? Eigen::Vector3f::Zero() : settings.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), settings.transparent_background ? 0.0f : 1.0f);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  target.pass = Pass::kColor;
+  std::vector<Layer*> cached, rest;
+  for (Layer* layer : sorted.opaque) (layer->cacheable ? cached : rest).push_back(layer);
+  drawBackground(cached, camera, target, bg, settings.transparent_background);
+  for (Layer* layer : rest) layer->draw(camera, target);
+  drawTranslucent(sorted.translucent, camera, target);
+  drawXray(sorted.opaque, camera, target);
+  drawOnTop(sorted.on_top, camera, target);
+  glDisable(GL_BLEND);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+  return readColor(width, height, settings.transparent_background);
+}
+
+// The id pass: single-sample, opaque layers only, writing layer ids and camera-frame depth.
+void Renderer::Impl::idsPass(const std::vector<Layer*>& opaque, const Camera& camera,
+                             DrawTarget& target, unsigned parts, Frame& frame) {
+  glBindFramebuffer(GL_FRAMEBUFFER, ids_fbo);
+  const GLuint zero_id[4] = {0, 0, 0, 0};
+  const GLfloat zero_z[4] = {0, 0, 0, 0};
+  const GLfloat one = 1.0f;
+  glDepthMask(GL_TRUE);
+  glClearBufferuiv(GL_COLOR, 0, zero_id);
+  glClearBufferfv(GL_COLOR, 1, zero_z);
+  glClearBufferfv(GL_DEPTH, 0, &one);
+  target.pass = Pass::kIds;
+  for (Layer* layer : opaque) layer->draw(camera, target);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, ids_fbo);
+  if (parts & kMask) {
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    cv::Mat ids = readPixels(width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, CV_32SC1);
+    ids.convertTo(frame.mask, CV_16U);
+  }
+  if (parts & kDepth) {
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    frame.depth = readPixels(width, height, GL_RED, GL_FLOAT, CV_32FC1);
+  }
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+}
+
 Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, unsigned parts) {
   context_.makeCurrent();
   Impl& m = *impl_;
@@ -366,142 +548,15 @@ Frame Renderer::render(const Camera& camera, const std::vector<Layer*>& layers, 
   target.height = m.height;
   target.lighting = settings_.lighting;
   target.programs = &m.programs;
-
-  std::vector<Layer*> opaque, translucent, on_top;
-  for (Layer* layer : layers) {
-    if (!layer || !layer->enabled) continue;
-    layer->upload();
-    (layer->on_top ? on_top : layer->alpha < 1.0f ? translucent : opaque).push_back(layer);
-  }
-  // Opaque layers front to back (by their box centres' camera depth; ties keep the given order):
-  // hidden fragments then fail the early depth test instead of being shaded and overwritten.
-  // Translucent layers keep the caller's order.
-  std::vector<std::pair<double, Layer*>> by_depth;
-  for (Layer* layer : opaque) by_depth.emplace_back((camera.X_CW() * layer->centre_W()).z(), layer);
-  std::stable_sort(by_depth.begin(), by_depth.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (std::size_t i = 0; i < opaque.size(); ++i) opaque[i] = by_depth[i].second;
+  const SortedLayers sorted = sortLayers(camera, layers);
 
   glViewport(0, 0, m.width, m.height);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDisable(GL_CULL_FACE);
   Frame frame;
-
-  if (parts & kColor) {
-    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-    if (m.samples > 1) glEnable(GL_MULTISAMPLE);
-    const Eigen::Vector3f bg =
-        settings_.transparent_background ? Eigen::Vector3f::Zero() : settings_.background;
-    glClearColor(bg.x(), bg.y(), bg.z(), settings_.transparent_background ? 0.0f : 1.0f);
-    glClearDepth(1.0);
-    glDepthMask(GL_TRUE);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    target.pass = Pass::kColor;
-    // Cacheable opaque layers come from the cached background when it is still valid (depth test
-    // makes the result independent of the order opaque layers are drawn in, up to exact ties).
-    std::vector<Layer*> cached, rest;
-    for (Layer* layer : opaque) (layer->cacheable ? cached : rest).push_back(layer);
-    // A raw copy of the renderbuffers (GL 4.3 glCopyImageSubData; on llvmpipe a memcpy, where a
-    // multisample depth blit is slower than redrawing the layers).
-    const auto copy = [&](bool to_background) {
-      const GLuint color[2] = {m.msaa_color, m.bg_color}, depth[2] = {m.msaa_depth, m.bg_depth};
-      const int from = to_background ? 0 : 1, to = 1 - from;
-      glCopyImageSubData(color[from], GL_RENDERBUFFER, 0, 0, 0, 0, color[to], GL_RENDERBUFFER, 0, 0,
-                         0, 0, m.width, m.height, 1);
-      glCopyImageSubData(depth[from], GL_RENDERBUFFER, 0, 0, 0, 0, depth[to], GL_RENDERBUFFER, 0, 0,
-                         0, 0, m.width, m.height, 1);
-    };
-    if (cached.empty()) {
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    } else {
-      Impl::BackgroundKey key;
-      const Eigen::Matrix4d X_CW = camera.X_CW().matrix();
-      key.numbers.assign(camera.K().data(), camera.K().data() + 9);
-      key.numbers.insert(key.numbers.end(), X_CW.data(), X_CW.data() + 16);
-      key.numbers.insert(key.numbers.end(),
-                         {double(m.width), double(m.height), double(m.samples), bg.x(), bg.y(),
-                          bg.z(), double(settings_.transparent_background)});
-      for (const Layer* layer : cached) {
-        key.layers.push_back(layer);
-        key.generations.push_back(layer->generation());
-        const Eigen::Matrix4d X = layer->X_WL.matrix();
-        key.numbers.insert(key.numbers.end(), X.data(), X.data() + 16);
-        key.numbers.push_back(layer->alpha);
-      }
-      if (m.bg_key && *m.bg_key == key) {
-        copy(false);
-      } else {
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        for (Layer* layer : cached) layer->draw(camera, target);
-        copy(true);
-        m.bg_key = std::move(key);
-      }
-    }
-    for (Layer* layer : rest) layer->draw(camera, target);
-    for (Layer* layer : translucent) {
-      // Depth pre-pass, then colour where this layer is front-most: one clean translucent surface.
-      if (layer->depth_prepass) {
-        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        layer->draw(camera, target);
-        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      }
-      layer->draw(camera, target);
-    }
-    // X-ray: the hidden parts of opaque layers, where their depth is behind what was drawn.
-    glDepthMask(GL_FALSE);
-    glDepthFunc(GL_GREATER);
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_BACK);
-    for (Layer* layer : opaque) {
-      if (layer->xray_alpha <= 0) continue;
-      const float alpha = layer->alpha;
-      layer->alpha = layer->xray_alpha;
-      layer->draw(camera, target);
-      layer->alpha = alpha;
-    }
-    glDisable(GL_CULL_FACE);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_TRUE);
-    if (!on_top.empty()) {
-      glClear(GL_DEPTH_BUFFER_BIT);
-      for (Layer* layer : on_top) layer->draw(camera, target);
-    }
-    glDisable(GL_BLEND);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
-    glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
-    frame.color = readColor(m.width, m.height, settings_.transparent_background);
-  }
-
-  if (parts & (kDepth | kMask)) {
-    glBindFramebuffer(GL_FRAMEBUFFER, m.ids_fbo);
-    const GLuint zero_id[4] = {0, 0, 0, 0};
-    const GLfloat zero_z[4] = {0, 0, 0, 0};
-    const GLfloat one = 1.0f;
-    glDepthMask(GL_TRUE);
-    glClearBufferuiv(GL_COLOR, 0, zero_id);
-    glClearBufferfv(GL_COLOR, 1, zero_z);
-    glClearBufferfv(GL_DEPTH, 0, &one);
-    target.pass = Pass::kIds;
-    for (Layer* layer : opaque) layer->draw(camera, target);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ids_fbo);
-    if (parts & kMask) {
-      glReadBuffer(GL_COLOR_ATTACHMENT0);
-      cv::Mat ids = readPixels(m.width, m.height, GL_RED_INTEGER, GL_UNSIGNED_INT, CV_32SC1);
-      ids.convertTo(frame.mask, CV_16U);
-    }
-    if (parts & kDepth) {
-      glReadBuffer(GL_COLOR_ATTACHMENT1);
-      frame.depth = readPixels(m.width, m.height, GL_RED, GL_FLOAT, CV_32FC1);
-    }
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-  }
-
+  if (parts & kColor) frame.color = m.colorPass(sorted, camera, target, settings_);
+  if (parts & (kDepth | kMask)) m.idsPass(sorted.opaque, camera, target, parts, frame);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDisable(GL_DEPTH_TEST);
   return frame;
