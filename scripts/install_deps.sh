@@ -25,6 +25,7 @@ packages=(
   python3-distributed    # Dask: dataset-scale runs across worker processes or machines
   python3-h5py           # h5py: the Python dataset reader (augscope.dataset)
   clang libclang-rt-14-dev  # libFuzzer targets (clang with -fsanitize=fuzzer)
+  clang-format           # the formatting check (scripts/check_format.sh) that test.sh runs first
   libjs-three            # three.js r111: the web viewer that `export-web` writes copies it
   chromium               # headless browser: the web viewer's tests (tests/cli/export_web_test.cpp)
 )

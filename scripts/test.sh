@@ -5,6 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
+bash scripts/check_format.sh
 start=$(date +%s)
 bash scripts/build.sh build
 ctest --test-dir build --output-on-failure --no-tests=error -j2 --timeout 600
