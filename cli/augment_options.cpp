@@ -4,9 +4,9 @@
 
 #include "cli/seed_option.h"
 
-namespace app {
+namespace cli {
 
-void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
+void addAugmentOptions(CLI::App& sub, pipeline::AugmentOptions& o) {
   sub.add_option("--scene", o.scene, "Scene file (default: the scene the example names)");
   sub.add_option("-n,--count", o.count, "Augmentations per example (default 25)");
   addSeedOption(sub, o.seed, "Run seed; every augmentation's seed derives from it (default 0)");
@@ -28,4 +28,4 @@ void addAugmentOptions(CLI::App& sub, AugmentOptions& o) {
                  "valid settings; its cost is max(valid.threshold, f(T))");
 }
 
-}  // namespace app
+}  // namespace cli

@@ -8,8 +8,8 @@ namespace CLI {
 class App;
 }
 
-namespace app {
+namespace cli {
 
-void addAugmentOptions(CLI::App& sub, AugmentOptions& o);
+void addAugmentOptions(CLI::App& sub, pipeline::AugmentOptions& o);
 
-}  // namespace app
+}  // namespace cli

@@ -11,33 +11,33 @@
 #include "cli/augment_options.h"
 #include "cli/commands.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct AugmentCommand {
   std::string example;
-  AugmentOptions options;
+  pipeline::AugmentOptions options;
 };
 
 int runAugment(const AugmentCommand& c) {
   // Parse and validate.
-  const augment::AugmentSettings settings = augmentSettings(c.options);
+  const augment::AugmentSettings settings = pipeline::augmentSettings(c.options);
   const std::filesystem::path example_file = c.example;
-  const std::filesystem::path scene_file = sceneFileFor(example_file, c.options.scene);
-  const std::shared_ptr<const SceneResources> resources =
-      loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
-  const augment::AugmentationProblem problem =
-      makeProblem(*resources, loadExampleFor(example_file, *resources), settings);
+  const std::filesystem::path scene_file = pipeline::sceneFileFor(example_file, c.options.scene);
+  const std::shared_ptr<const pipeline::SceneResources> resources =
+      pipeline::loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
+  const augment::AugmentationProblem problem = pipeline::makeProblem(
+      *resources, pipeline::loadExampleFor(example_file, *resources), settings);
 
   // Compute.
-  augment::AugmentationRun run = runHeader(example_file, *resources, problem, settings);
+  augment::AugmentationRun run = pipeline::runHeader(example_file, *resources, problem, settings);
   const auto start = std::chrono::steady_clock::now();
   run.augmentations = augment::augmentExample(problem, settings);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Write.
   augment::writeAugmentationOutputs(run, c.options.out);
-  std::fputs(summaryTable(run).c_str(), stdout);
+  std::fputs(pipeline::summaryTable(run).c_str(), stdout);
   std::printf("wrote %s/augmentations.json, %d recordings, trace.csv\n", c.options.out.c_str(),
               run.accepted());
   return 0;
@@ -53,4 +53,4 @@ Runner setupAugment(CLI::App& sub) {
   return [c] { return runAugment(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

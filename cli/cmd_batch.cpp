@@ -21,7 +21,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/shard.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct BatchCommand {
@@ -30,12 +30,12 @@ struct BatchCommand {
   std::string shard;  // "I/N": only this shard of the recordings (shard.h)
   // --resume: skip examples already finished with the same settings (batch_resume.h).
   bool resume = false;
-  AugmentOptions options;
+  pipeline::AugmentOptions options;
 };
 
 struct Job {
   std::filesystem::path file;
-  std::shared_ptr<const SceneResources> resources;
+  std::shared_ptr<const pipeline::SceneResources> resources;
   std::unique_ptr<augment::AugmentationProblem> problem;
   augment::AugmentationRun run;
   int accepted = 0;
@@ -44,28 +44,29 @@ struct Job {
 
 int runBatch(const BatchCommand& c) {
   // Parse and validate everything first.
-  const augment::AugmentSettings settings = augmentSettings(c.options);
+  const augment::AugmentSettings settings = pipeline::augmentSettings(c.options);
   if (c.threads < 0)
     throw augment::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
   const std::filesystem::path folder = c.folder;
-  std::vector<std::filesystem::path> files = recordingFiles(folder);
-  const Shard shard = parseShard(c.shard);
+  std::vector<std::filesystem::path> files = pipeline::recordingFiles(folder);
+  const pipeline::Shard shard = pipeline::parseShard(c.shard);
   const std::vector<std::filesystem::path> all_files = files;
-  if (shard.enabled) files = shardFiles(all_files, shard);
+  if (shard.enabled) files = pipeline::shardFiles(all_files, shard);
 
-  std::map<std::filesystem::path, std::shared_ptr<const SceneResources>> scenes;
+  std::map<std::filesystem::path, std::shared_ptr<const pipeline::SceneResources>> scenes;
   std::vector<Job> jobs(files.size());
   std::set<std::string> names;
   for (size_t i = 0; i < files.size(); ++i) {
     Job& job = jobs[i];
     job.file = files[i];
     const std::filesystem::path scene_file =
-        std::filesystem::absolute(sceneFileFor(job.file, c.options.scene)).lexically_normal();
+        std::filesystem::absolute(pipeline::sceneFileFor(job.file, c.options.scene))
+            .lexically_normal();
     auto& resources = scenes[scene_file];
     if (!resources)
-      resources = loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
+      resources = pipeline::loadSceneResources(scene_file, c.options.cache, c.options.valid_model);
     job.resources = resources;
-    augment::Example example = loadExampleFor(job.file, *resources);
+    augment::Example example = pipeline::loadExampleFor(job.file, *resources);
     if (example.name.find('/') != std::string::npos || example.name == "." ||
         example.name == "..") {
       throw augment::InputError(job.file, "name '" + example.name + "' cannot be a folder name");
@@ -75,16 +76,16 @@ int runBatch(const BatchCommand& c) {
                                 "name '" + example.name + "' is used by another recording");
     }
     job.problem = std::make_unique<augment::AugmentationProblem>(
-        makeProblem(*resources, std::move(example), settings));
-    job.run = runHeader(job.file, *resources, *job.problem, settings);
+        pipeline::makeProblem(*resources, std::move(example), settings));
+    job.run = pipeline::runHeader(job.file, *resources, *job.problem, settings);
     job.run.augmentations.resize(settings.count);
     if (c.resume) {
       const std::filesystem::path dir = std::filesystem::path(c.options.out) / job.run.example_name;
-      if (const auto finished = finishedExample(job.run, settings.count, dir)) {
+      if (const auto finished = pipeline::finishedExample(job.run, settings.count, dir)) {
         job.accepted = finished->accepted;
         job.finished_before = true;
       } else {
-        removeTemporaries(dir);
+        pipeline::removeTemporaries(dir);
       }
     }
   }
@@ -101,12 +102,12 @@ int runBatch(const BatchCommand& c) {
   // Each example is written as soon as its last augmentation is done, so a killed batch keeps
   // every finished example (and --resume skips them).
   const int total = static_cast<int>(todo.size()) * settings.count;
-  const int threads = total > 0 ? threadCount(c.threads, total) : 0;
+  const int threads = total > 0 ? pipeline::threadCount(c.threads, total) : 0;
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return secondsSince(start); };
+  auto elapsed = [&] { return pipeline::secondsSince(start); };
   std::mutex jobs_mutex;  // guards done_per_job
   std::vector<int> done_per_job(jobs.size(), 0);
-  parallelFor(
+  pipeline::parallelFor(
       total, threads,
       [&](int item) {
         Job& job = jobs[todo[item / settings.count]];
@@ -126,7 +127,7 @@ int runBatch(const BatchCommand& c) {
           job.accepted = job.run.accepted();
         }
       },
-      progressBar("augmentations"));
+      pipeline::progressBar("augmentations"));
   const double seconds = elapsed();
 
   // Write.
@@ -142,8 +143,8 @@ int runBatch(const BatchCommand& c) {
     for (const Job& job : jobs) names_written.push_back(job.run.example_name);
     std::vector<std::filesystem::path> scene_files;
     for (const auto& [file, resources] : scenes) scene_files.push_back(file);
-    writeShardManifest(
-        out, shardManifest(shard, folder, all_files, c.options, names_written, scene_files));
+    pipeline::writeShardManifest(out, pipeline::shardManifest(shard, folder, all_files, c.options,
+                                                              names_written, scene_files));
     std::printf("shard %d/%d: %zu of %zu recordings\n", shard.index, shard.count, jobs.size(),
                 all_files.size());
   }
@@ -175,4 +176,4 @@ Runner setupBatch(CLI::App& sub) {
   return [c] { return runBatch(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -17,7 +17,7 @@
 #include "render/image_compare.h"
 #include "render/image_io.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -130,4 +130,4 @@ Runner setupCompare(CLI::App& sub) {
   return [o] { return runCompare(*o); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -30,18 +30,18 @@
 #include "cli/seed_option.h"
 #include "viz/evaluate_runs.h"
 
-namespace app {
+namespace cli {
 namespace {
 
-int runEvaluate(const EvaluateOptions& c) {
-  std::fputs(evaluateRuns(c).c_str(), stdout);
+int runEvaluate(const viz::EvaluateOptions& c) {
+  std::fputs(viz::evaluateRuns(c).c_str(), stdout);
   return 0;
 }
 
 }  // namespace
 
 Runner setupEvaluate(CLI::App& sub) {
-  auto c = std::make_shared<EvaluateOptions>();
+  auto c = std::make_shared<viz::EvaluateOptions>();
   sub.add_option("runs", c->runs,
                  "Runs: augmentations.json files, run folders, or batch folders (all of one scene)")
       ->required();
@@ -60,4 +60,4 @@ Runner setupEvaluate(CLI::App& sub) {
   return [c] { return runEvaluate(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

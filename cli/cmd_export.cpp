@@ -18,7 +18,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/run_data.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,11 +27,11 @@ struct ExportCommand {
   std::vector<std::string> inputs;
   std::string format = "hdf5";
   std::string out;
-  DatasetOptions options;
+  pipeline::DatasetOptions options;
   bool force = false;
 };
 
-std::string counts(const Dataset& d) {
+std::string counts(const pipeline::Dataset& d) {
   auto n = [&](const char* key) {
     const auto it = d.masks.find(key);
     return it == d.masks.end() ? 0 : static_cast<int>(it->second.size());
@@ -54,24 +54,24 @@ int runExport(const ExportCommand& c) {
   const auto start = std::chrono::steady_clock::now();
 
   // Read, then write.
-  Dataset dataset;
+  pipeline::Dataset dataset;
   if (c.format == "hdf5") {
     std::vector<fs::path> runs;
     for (const std::string& input : c.inputs) {
-      for (const fs::path& run : runFilesIn(input)) runs.push_back(run);
+      for (const fs::path& run : pipeline::runFilesIn(input)) runs.push_back(run);
     }
-    dataset = datasetFromRuns(runs, c.options);
-    Hdf5DatasetWriter().write(dataset, out);
+    dataset = pipeline::datasetFromRuns(runs, c.options);
+    pipeline::Hdf5DatasetWriter().write(dataset, out);
   } else {
     if (c.inputs.size() != 1) {
       throw augment::InputError("--format recordings reads one HDF5 file, got " +
                                 std::to_string(c.inputs.size()) + " inputs");
     }
-    dataset = readHdf5Dataset(c.inputs.front());
-    RecordingsWriter().write(dataset, out);
+    dataset = pipeline::readHdf5Dataset(c.inputs.front());
+    pipeline::RecordingsWriter().write(dataset, out);
   }
   std::printf("wrote %s: %s in %.2f s\n", out.c_str(), counts(dataset).c_str(),
-              secondsSince(start));
+              pipeline::secondsSince(start));
   return 0;
 }
 
@@ -96,4 +96,4 @@ Runner setupExport(CLI::App& sub) {
   return [c] { return runExport(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -19,14 +19,14 @@
 #include "pipeline/staged_directory.h"
 #include "viz/web_export.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
 
 struct ExportWebCommand {
   std::vector<std::string> inputs;
-  RunSource source;
+  pipeline::RunSource source;
   std::string out;
 };
 
@@ -59,19 +59,19 @@ int runExportWeb(const ExportWebCommand& c) {
                                 "scripts/install_deps.sh installs; or set AUGSCOPE_THREE_DIR)");
     }
   }
-  StagedDirectory::checkReplaceable(c.out, "data.js");
-  std::vector<std::unique_ptr<RunData>> runs;
-  SceneCache scenes;
+  pipeline::StagedDirectory::checkReplaceable(c.out, "data.js");
+  std::vector<std::unique_ptr<pipeline::RunData>> runs;
+  pipeline::SceneCache scenes;
   for (const std::string& input : c.inputs) {
-    for (const fs::path& file : runFilesIn(input)) {
-      RunSource source = c.source;
+    for (const fs::path& file : pipeline::runFilesIn(input)) {
+      pipeline::RunSource source = c.source;
       source.run = file.string();
-      runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
+      runs.push_back(std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes)));
     }
   }
 
   // Compute.
-  std::vector<const RunData*> run_list;
+  std::vector<const pipeline::RunData*> run_list;
   int augmentations = 0, steps = 0;
   for (const auto& run : runs) {
     run_list.push_back(run.get());
@@ -80,13 +80,13 @@ int runExportWeb(const ExportWebCommand& c) {
       steps += static_cast<int>(r.trace.steps.size());
     }
   }
-  WebData web = webData(run_list);
+  viz::WebData web = viz::webData(run_list);
   // Two runs named by two arguments open side by side (the page's pair=1).
   web.header["side_by_side"] = c.inputs.size() == 2 && runs.size() == 2;
-  const std::string data = webDataScript(web);
+  const std::string data = viz::webDataScript(web);
 
   // Write: everything into the stage, then one rename.
-  StagedDirectory dir(c.out, "data.js");
+  pipeline::StagedDirectory dir(c.out, "data.js");
   for (int i = 0; i < kWebAssetCount; ++i)
     writeText(dir.path() / kWebAssets[i].name, kWebAssets[i].text);
   for (const auto& [source, name] : kThreeFiles) {
@@ -102,7 +102,7 @@ int runExportWeb(const ExportWebCommand& c) {
   std::printf(
       "wrote %s: %zu run(s), %d augmentations, %d steps, %.2f MB (data.js %.2f MB) in %.2f s\n",
       dir.finalPath().c_str(), runs.size(), augmentations, steps, bytes / 1e6, data.size() / 1e6,
-      secondsSince(start));
+      pipeline::secondsSince(start));
   return 0;
 }
 
@@ -122,4 +122,4 @@ Runner setupExportWeb(CLI::App& sub) {
   return [c] { return runExportWeb(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

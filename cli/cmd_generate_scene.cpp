@@ -30,7 +30,7 @@
 #include "pipeline/recording_simulation.h"
 #include "pipeline/staged_directory.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -113,8 +113,8 @@ struct Recorded {
 // generator or the simulator rejects it, a redraw with a derived seed, kDraws draws in all. Prints
 // one line per recording and per rejected draw; empty, with the last reason, when all fail.
 std::optional<Recorded> recordScript(const augment::GeneratedScene& g,
-                                     const SimulationContext& context, const std::string& name,
-                                     std::string* reason) {
+                                     const pipeline::SimulationContext& context,
+                                     const std::string& name, std::string* reason) {
   for (int draw = 0; draw < kDraws; ++draw) {
     std::string problem;
     const std::optional<augment::RecordingScript> script =
@@ -125,7 +125,7 @@ std::optional<Recorded> recordScript(const augment::GeneratedScene& g,
       try {
         const std::string note = draw > 0 ? "  (draw " + std::to_string(draw) + ")" : "";
         augment::Example example =
-            simulateScript(context, *script, kSceneRef, /*print_states=*/false, note);
+            pipeline::simulateScript(context, *script, kSceneRef, /*print_states=*/false, note);
         return Recorded{*script, std::move(example)};
       } catch (const augment::InputError& e) {
         *reason = e.what();  // rejected by the simulator
@@ -141,10 +141,11 @@ std::optional<Recorded> recordScript(const augment::GeneratedScene& g,
 bool generateOne(std::uint64_t seed, const fs::path& final_dir, const RobotFiles& robot,
                  const fs::path& cache) {
   const auto start = std::chrono::steady_clock::now();
-  StagedDirectory stage(final_dir, "scene.json");
+  pipeline::StagedDirectory stage(final_dir, "scene.json");
   const augment::GeneratedScene g = augment::generateScene(seed);
   writeSceneFiles(g, robot, stage.path());
-  const SimulationContext context = loadSimulationContext(stage.path() / "scene.json", cache);
+  const pipeline::SimulationContext context =
+      pipeline::loadSimulationContext(stage.path() / "scene.json", cache);
   makeFolder(stage.path() / "scripts");
   makeFolder(stage.path() / "examples");
 
@@ -194,7 +195,7 @@ int runGenerateScene(const GenerateSceneOptions& o) {
     const std::uint64_t seed = static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(i);
     const fs::path dir =
         o.count ? fs::path(o.out) / ("scene_" + std::to_string(seed)) : fs::path(o.out);
-    StagedDirectory::checkReplaceable(dir, "scene.json");
+    pipeline::StagedDirectory::checkReplaceable(dir, "scene.json");
     scenes.emplace_back(seed, dir);
   }
   const RobotFiles robot = readRobotFiles(o.robot);
@@ -219,4 +220,4 @@ Runner setupGenerateScene(CLI::App& sub) {
   return [o]() { return runGenerateScene(*o); };
 }
 
-}  // namespace app
+}  // namespace cli

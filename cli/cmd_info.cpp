@@ -16,7 +16,7 @@
 #include "cli/commands.h"
 #include "pipeline/progress.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct InfoOptions {
@@ -54,7 +54,7 @@ int runInfo(const InfoOptions& o) {
 
   auto start = std::chrono::steady_clock::now();
   const augment::Scene scene = augment::loadScene(o.scene);
-  const double scene_seconds = secondsSince(start);
+  const double scene_seconds = pipeline::secondsSince(start);
   line("scene " + scene.name + " (" + scene.file.string() + ")");
   std::snprintf(buf, sizeof buf, "  loaded in %.1f ms", scene_seconds * 1e3);
   line(buf);
@@ -90,7 +90,7 @@ int runInfo(const InfoOptions& o) {
 
   start = std::chrono::steady_clock::now();
   const augment::RobotModel robot = augment::RobotModel::load(scene.robot);
-  const double robot_seconds = secondsSince(start);
+  const double robot_seconds = pipeline::secondsSince(start);
   std::snprintf(buf, sizeof buf,
                 "robot %s: %zu joints, tools %s (rope point %d), %s (rope point %d), %.1f ms",
                 scene.robot.urdf.filename().c_str(), robot.joints().size(),
@@ -135,7 +135,7 @@ int runInfo(const InfoOptions& o) {
       const augment::Example ex = augment::loadExample(f, scene.rope.points);
       augment::checkJointNames(ex, names, f);
       std::snprintf(buf, sizeof buf, "  %-28s %zu states  %.1f ms", f.filename().c_str(),
-                    ex.states.size(), secondsSince(start) * 1e3);
+                    ex.states.size(), pipeline::secondsSince(start) * 1e3);
       std::string label;
       if (ex.label.is_object() && ex.label.contains("category")) {
         label = "  category " + ex.label["category"].dump();
@@ -167,4 +167,4 @@ Runner setupInfo(CLI::App& sub) {
   return [o] { return runInfo(*o); };
 }
 
-}  // namespace app
+}  // namespace cli

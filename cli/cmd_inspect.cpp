@@ -12,26 +12,27 @@
 #include <cstdio>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
+#include "viz/offscreen_session.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
 using augment::AugmentationResult;
 
 struct InspectCommand {
-  ViewSettings view;
+  viz::ViewSettings view;
   std::string only = "all";
   std::string reason;
   std::string sort = "index";
@@ -59,7 +60,7 @@ double finalCost(const AugmentationResult& r, const std::string& key) {
 }
 
 struct Row {
-  const RunData* run;
+  const pipeline::RunData* run;
   const AugmentationResult* aug;
 };
 
@@ -156,13 +157,13 @@ int runInspect(const InspectCommand& c) {
                               "delta_min_distance, robot or total");
   }
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
-  const ViewOptions view = viewOptions(c.view, "auto");
-  std::vector<std::unique_ptr<RunData>> runs;
-  SceneCache scenes;  // a batch folder's runs share their scene: loaded once
-  for (const fs::path& file : runFilesIn(c.view.source.run)) {
-    RunSource source = c.view.source;
+  const viz::ViewOptions view = viz::viewOptions(c.view, "auto");
+  std::vector<std::unique_ptr<pipeline::RunData>> runs;
+  pipeline::SceneCache scenes;  // a batch folder's runs share their scene: loaded once
+  for (const fs::path& file : pipeline::runFilesIn(c.view.source.run)) {
+    pipeline::RunSource source = c.view.source;
     source.run = file.string();
-    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
+    runs.push_back(std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes)));
   }
 
   // Select and sort.
@@ -200,10 +201,7 @@ int runInspect(const InspectCommand& c) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw augment::InputError(dir, "cannot create the report folder: " + ec.message());
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.samples = c.view.samples;
-  render::Renderer renderer(*context, settings);
+  std::optional<viz::OffscreenSession> session;
   std::ostringstream html;
   html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>augscope inspect</title>\n"
           "<style>body{font-family:sans-serif}td,th{padding:4px 8px;border-bottom:1px solid #ddd;"
@@ -212,7 +210,7 @@ int runInspect(const InspectCommand& c) {
        << "<table><tr><th>example</th><th>aug</th><th>status, reasons</th><th>final weighted "
           "costs</th><th>final step</th><th>worst objective at its peak</th></tr>\n";
   for (size_t i = 0; i < rows.size(); ++i) {
-    const RunData& data = *rows[i].run;
+    const pipeline::RunData& data = *rows[i].run;
     const AugmentationResult& r = *rows[i].aug;
     const std::string stem = figureStem(data.run.example_name, r.index, i);
     html << "<tr><td>" << htmlEscape(data.run.example_name) << "</td><td>" << r.index
@@ -228,21 +226,27 @@ int runInspect(const InspectCommand& c) {
       html << "<td colspan=2>no trace (run without --no-trace, method optimize)</td></tr>\n";
       continue;
     }
-    FrameScene scene(data);
+    viz::FrameScene scene(data);
+    if (session) {
+      session->useScene(data.resources->scene);
+    } else {
+      session.emplace(data.resources->scene, c.view);  // only when a figure is drawn
+    }
     const auto [worst, peak] = worstPeak(r);
     const int last = static_cast<int>(r.trace.steps.size()) - 1;
     for (const auto& [tag, step] : {std::pair<std::string, int>{"final", last}, {"peak", peak}}) {
-      FigureRequest request;
-      request.layout = Layout::kObjectives;
+      viz::FigureRequest request;
+      request.layout = viz::Layout::kObjectives;
       request.augmentation = r.index;
       request.steps = {step};
       request.view = view;
       request.scale = c.view.scale;
-      request.camera = viewCamera(c.view, data.resources->scene, 2);
-      const Figure figure = renderFigure(data, scene, renderer, request);
+      request.camera = viz::viewCamera(c.view, data.resources->scene, 2);
+      const viz::Figure figure = viz::renderFigure(data, scene, session->renderer(), request);
       const std::string name = stem + "_" + tag + ".png";
-      render::writePng(dir / name, figure.image,
-                       figureProvenance(data, request, cameraName(c.view, data.resources->scene)));
+      render::writePng(
+          dir / name, figure.image,
+          viz::figureProvenance(data, request, viz::cameraName(c.view, data.resources->scene)));
       cv::Mat thumb;
       const double s = 720.0 / figure.image.cols;
       cv::resize(figure.image, thumb, cv::Size(), s, s, cv::INTER_AREA);
@@ -282,4 +286,4 @@ Runner setupInspect(CLI::App& sub) {
   return [c] { return runInspect(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

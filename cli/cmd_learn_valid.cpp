@@ -19,7 +19,7 @@
 #include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct LearnValidCommand {
@@ -34,7 +34,7 @@ struct LearnValidCommand {
 };
 
 std::vector<augment::Example> loadRecordings(const std::filesystem::path& folder, int rope_points) {
-  const std::vector<std::filesystem::path> files = recordingFiles(folder);
+  const std::vector<std::filesystem::path> files = pipeline::recordingFiles(folder);
   std::vector<augment::Example> examples;
   for (const auto& file : files) examples.push_back(augment::loadExample(file, rope_points));
   return examples;
@@ -75,14 +75,14 @@ int runLearnValid(const LearnValidCommand& c) {
   const int k_states = static_cast<int>(states.size());
   const int total = c.samples * k_states;
   std::vector<double> per_item(total, 0.0);
-  const int threads = threadCount(c.threads, total);
-  parallelFor(
+  const int threads = pipeline::threadCount(c.threads, total);
+  pipeline::parallelFor(
       total, threads,
       [&](int item) {
         per_item[item] = augment::validLabel(free, sim, held, states[item % k_states],
                                              transforms[item / k_states]);
       },
-      progressBar("simulations"));
+      pipeline::progressBar("simulations"));
   const double sampling_seconds = elapsed();
 
   std::vector<augment::Vector6d> inputs;
@@ -149,4 +149,4 @@ Runner setupLearnValid(CLI::App& sub) {
   return [c] { return runLearnValid(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -24,7 +24,7 @@
 #include "pipeline/shard.h"
 #include "viz/evaluate_runs.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -47,22 +47,22 @@ struct ShardOutput {
 // What one item of a shard is on disk, for the messages and the presence check.
 fs::path itemPath(const ShardOutput& s, const std::string& item) {
   if (s.kind == "render") return s.dir / (item + ".png");
-  if (s.kind == "evaluate") return s.dir / kScoresFileName;
+  if (s.kind == "evaluate") return s.dir / pipeline::kScoresFileName;
   return s.dir / item / "augmentations.json";
 }
 
 ShardOutput readShard(const fs::path& dir) {
   ShardOutput s;
   s.dir = dir;
-  s.manifest_file = dir / kShardManifestName;
+  s.manifest_file = dir / pipeline::kShardManifestName;
   if (!fs::is_regular_file(s.manifest_file)) {
-    throw augment::InputError(dir.string() + ": has no " + kShardManifestName +
+    throw augment::InputError(dir.string() + ": has no " + pipeline::kShardManifestName +
                               " (not an output of augscope batch, render or evaluate --shard)");
   }
   const nlohmann::json doc = augment::readJsonFile(s.manifest_file);
   const augment::JsonReader root(doc, s.manifest_file);
-  if (root.at("format").string() != kShardFormat) {
-    root.at("format").fail(std::string("is not ") + kShardFormat);
+  if (root.at("format").string() != pipeline::kShardFormat) {
+    root.at("format").fail(std::string("is not ") + pipeline::kShardFormat);
   }
   if (root.at("version").integer() != 1) root.at("version").fail("is not 1");
   s.kind = root.has("kind") ? root.at("kind").string() : "batch";  // older batch shards
@@ -75,7 +75,7 @@ ShardOutput readShard(const fs::path& dir) {
   s.run = root.at("run").raw();
   if (!s.run.is_object()) root.at("run").fail("is not an object");
   s.run.erase("folder");
-  const augment::JsonReader items = root.at(shardItemsKey(s.kind));
+  const augment::JsonReader items = root.at(pipeline::shardItemsKey(s.kind));
   for (size_t i = 0; i < items.size(); ++i) s.items.push_back(items[i].string());
   for (const auto& [file, fingerprint] : root.at("scenes").raw().items()) {
     s.scenes[file] = fingerprint.is_string() ? fingerprint.get<std::string>() : "";
@@ -177,12 +177,14 @@ int runMerge(const MergeCommand& c) {
                                 " scenes; evaluate compares runs of one scene");
     }
     const auto& [scene_file, seen] = *scenes.begin();
-    if (fileFingerprint(scene_file) != seen.first) {
+    if (pipeline::fileFingerprint(scene_file) != seen.first) {
       throw augment::InputError(scene_file, "changed since the shards were scored");
     }
     std::vector<fs::path> score_files;
-    for (const auto& [index, s] : by_index) score_files.push_back(s->dir / kScoresFileName);
-    std::fputs(mergeEvaluation(score_files, first.run, scene_file, out.string()).c_str(), stdout);
+    for (const auto& [index, s] : by_index)
+      score_files.push_back(s->dir / pipeline::kScoresFileName);
+    std::fputs(viz::mergeEvaluation(score_files, first.run, scene_file, out.string()).c_str(),
+               stdout);
     std::printf("merge: %d evaluate shards, %zu runs -> %s\n", first.count, items.size(),
                 out.string().c_str());
     return 0;
@@ -223,4 +225,4 @@ Runner setupMerge(CLI::App& sub) {
   return [c] { return runMerge(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

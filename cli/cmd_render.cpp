@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -31,16 +32,16 @@
 #include "cli/view_cli.h"
 #include "pipeline/progress.h"
 #include "pipeline/shard.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
+#include "viz/offscreen_session.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct RenderCommand {
-  ViewSettings view;
+  viz::ViewSettings view;
   std::string layout = "step";
   std::string augmentation = "0";
   std::string step = "last";
@@ -61,41 +62,42 @@ std::vector<int> resolveSteps(const augment::AugmentationResult& r, const std::s
   std::vector<int> steps;
   std::stringstream in(list);
   std::string s;
-  while (std::getline(in, s, ',')) steps.push_back(resolveStep(r, s));
+  while (std::getline(in, s, ',')) steps.push_back(pipeline::resolveStep(r, s));
   if (steps.empty()) throw augment::InputError("--steps is empty");
   return steps;
 }
 
 // One run's figure, validated: the run, what to draw and the camera's name.
 struct RunFigure {
-  std::unique_ptr<RunData> data;
-  FigureRequest request;
+  std::unique_ptr<pipeline::RunData> data;
+  viz::FigureRequest request;
   std::string camera_name;
 };
 
-RunFigure prepareFigure(const RenderCommand& c, Layout layout, const ViewOptions& view,
-                        const RunSource& source, SceneCache& scenes) {
+RunFigure prepareFigure(const RenderCommand& c, viz::Layout layout, const viz::ViewOptions& view,
+                        const pipeline::RunSource& source, pipeline::SceneCache& scenes) {
   RunFigure f;
-  f.data = std::make_unique<RunData>(loadRunData(source, scenes));
+  f.data = std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes));
   const augment::Scene& scene = f.data->resources->scene;
-  FigureRequest& request = f.request;
+  viz::FigureRequest& request = f.request;
   request.layout = layout;
   request.view = view;
   request.scale = c.view.scale;
   request.sheet_max = c.max;
-  request.camera = viewCamera(c.view, scene, layout == Layout::kStep ? 1 : 2);
-  if (layout != Layout::kSheet && layout != Layout::kCompare) {
-    const augment::AugmentationResult& r = augmentationNamed(*f.data, c.augmentation);
+  request.camera = viz::viewCamera(c.view, scene, layout == viz::Layout::kStep ? 1 : 2);
+  if (layout != viz::Layout::kSheet && layout != viz::Layout::kCompare) {
+    const augment::AugmentationResult& r = pipeline::augmentationNamed(*f.data, c.augmentation);
     request.augmentation = r.index;
-    request.steps = layout == Layout::kProgress ? resolveSteps(r, c.steps)
-                                                : std::vector<int>{resolveStep(r, c.step)};
+    request.steps = layout == viz::Layout::kProgress
+                        ? resolveSteps(r, c.steps)
+                        : std::vector<int>{pipeline::resolveStep(r, c.step)};
   }
-  f.camera_name = cameraName(c.view, scene);
+  f.camera_name = viz::cameraName(c.view, scene);
   return f;
 }
 
 // Runs side by side must show the same draws: one example, one scene, one run seed.
-void checkComparable(const RunData& a, const RunData& b) {
+void checkComparable(const pipeline::RunData& a, const pipeline::RunData& b) {
   const auto fail = [&](const std::string& what) {
     throw augment::InputError(b.file, what +
                                           " (--with needs a run of the same example, scene and "
@@ -112,24 +114,17 @@ void checkComparable(const RunData& a, const RunData& b) {
   }
 }
 
-render::RenderSettings renderSettings(const RenderCommand& c) {
-  render::RenderSettings settings;
-  settings.samples = c.view.samples;
-  settings.transparent_background = c.view.transparent;
-  return settings;
-}
-
-Figure drawFigure(const RunFigure& f, render::Renderer& renderer, unsigned parts) {
-  renderer.settings().background = f.data->resources->scene.colors.background;
-  FrameScene frame_scene(*f.data);
-  return renderFigure(*f.data, frame_scene, renderer, f.request, parts);
+viz::Figure drawFigure(const RunFigure& f, viz::OffscreenSession& session, unsigned parts) {
+  session.useScene(f.data->resources->scene);
+  viz::FrameScene frame_scene(*f.data);
+  return viz::renderFigure(*f.data, frame_scene, session.renderer(), f.request, parts);
 }
 
 // The options that change a gallery's pixels (a shard manifest's "run"; merge requires them equal).
 nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::path>& runs) {
   nlohmann::json files = nlohmann::json::array();
   for (const fs::path& f : runs) files.push_back(f.filename().string());
-  const ViewSettings& v = c.view;
+  const viz::ViewSettings& v = c.view;
   return {{"folder", v.source.run},
           {"files", files},
           {"scene_override", v.source.scene},
@@ -142,8 +137,8 @@ nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::pat
           {"view", viewSettingsJson(v)}};
 }
 
-int renderGallery(const RenderCommand& c, Layout layout, const ViewOptions& view,
-                  const Shard& shard) {
+int renderGallery(const RenderCommand& c, viz::Layout layout, const viz::ViewOptions& view,
+                  const pipeline::Shard& shard) {
   // Validate: every run of the shard loaded and its figure resolved before anything is drawn.
   if (!c.depth.empty() || !c.mask.empty() || !c.camera_json.empty()) {
     throw augment::InputError(
@@ -153,12 +148,12 @@ int renderGallery(const RenderCommand& c, Layout layout, const ViewOptions& view
   if (fs::exists(dir) && !fs::is_directory(dir)) {
     throw augment::InputError(dir, "--out of a gallery must be a folder");
   }
-  const std::vector<fs::path> all = runFilesIn(c.view.source.run);
+  const std::vector<fs::path> all = pipeline::runFilesIn(c.view.source.run);
   std::vector<RunFigure> figures;
   std::map<std::string, fs::path> names;  // example name -> its run: one PNG per name
-  SceneCache scenes;
-  for (const fs::path& file : shardFiles(all, shard)) {
-    RunSource source = c.view.source;
+  pipeline::SceneCache scenes;
+  for (const fs::path& file : pipeline::shardFiles(all, shard)) {
+    pipeline::RunSource source = c.view.source;
     source.run = file.string();
     try {
       figures.push_back(prepareFigure(c, layout, view, source, scenes));
@@ -178,47 +173,45 @@ int renderGallery(const RenderCommand& c, Layout layout, const ViewOptions& view
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw augment::InputError(dir, "cannot create the gallery folder: " + ec.message());
-  std::unique_ptr<render::GlContext> context;
-  std::unique_ptr<render::Renderer> renderer;
-  if (!figures.empty()) {
-    context = render::createOsmesaContext();
-    renderer = std::make_unique<render::Renderer>(*context, renderSettings(c));
-  }
+  std::optional<viz::OffscreenSession> session;
+  if (!figures.empty()) session.emplace(figures.front().data->resources->scene, c.view);
   std::vector<std::string> written;
   std::set<fs::path> scene_files;
   for (const RunFigure& f : figures) {
     const auto run_start = std::chrono::steady_clock::now();
-    const Figure figure = drawFigure(f, *renderer, render::kColor);
+    const viz::Figure figure = drawFigure(f, *session, render::kColor);
     const fs::path png = dir / (f.data->run.example_name + ".png");
-    render::writePng(png, figure.image, figureProvenance(*f.data, f.request, f.camera_name));
+    render::writePng(png, figure.image, viz::figureProvenance(*f.data, f.request, f.camera_name));
     written.push_back(f.data->run.example_name);
     scene_files.insert(fs::absolute(f.data->resources->scene.file).lexically_normal());
     std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", png.string().c_str(), figure.image.cols,
-                figure.image.rows, c.layout.c_str(), secondsSince(run_start) * 1e3);
+                figure.image.rows, c.layout.c_str(), pipeline::secondsSince(run_start) * 1e3);
   }
   if (shard.enabled) {  // last: a complete shard.json means a complete shard
-    writeShardManifest(dir, shardManifest("render", shard, gallerySettings(c, all), written,
-                                          {scene_files.begin(), scene_files.end()}));
+    pipeline::writeShardManifest(
+        dir, pipeline::shardManifest("render", shard, gallerySettings(c, all), written,
+                                     {scene_files.begin(), scene_files.end()}));
   }
   std::printf("render: %zu figures of %zu runs%s -> %s (%zu scene(s) loaded, %.1f s)\n",
               figures.size(), all.size(), shard.enabled ? (" (shard " + c.shard + ")").c_str() : "",
-              dir.string().c_str(), scenes.size(), secondsSince(start));
+              dir.string().c_str(), scenes.size(), pipeline::secondsSince(start));
   return 0;
 }
 
 int runRender(const RenderCommand& c) {
   // Parse and validate.
-  const Layout layout = layoutFromName(c.layout);
-  const Shard shard = parseShard(c.shard);
+  const viz::Layout layout = viz::layoutFromName(c.layout);
+  const pipeline::Shard shard = pipeline::parseShard(c.shard);
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
-  const ViewOptions view = viewOptions(c.view, layout == Layout::kObjectives ? "auto" : "off");
+  const viz::ViewOptions view =
+      viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
   for (const char* image : {".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".exr"}) {
     if (hasExtension(c.out, image)) {  // surely meant as an image, not a gallery folder
       throw augment::InputError(c.out, "--out must be a .png file or a gallery folder");
     }
   }
   if (!hasExtension(c.out, ".png")) {
-    if (layout == Layout::kCompare || !c.with.empty()) {
+    if (layout == viz::Layout::kCompare || !c.with.empty()) {
       throw augment::InputError(c.out, "--layout compare draws one figure: --out must be a .png");
     }
     return renderGallery(c, layout, view, shard);
@@ -226,17 +219,17 @@ int runRender(const RenderCommand& c) {
   if (shard.enabled) {
     throw augment::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
   }
-  RunSource source = c.view.source;
+  pipeline::RunSource source = c.view.source;
   if (!fs::is_regular_file(source.run) &&
       !fs::exists(fs::path(source.run) / "augmentations.json")) {
-    const std::vector<fs::path> runs = runFilesIn(source.run);  // a batch folder
+    const std::vector<fs::path> runs = pipeline::runFilesIn(source.run);  // a batch folder
     if (runs.size() > 1) {
       throw augment::InputError(source.run + " holds " + std::to_string(runs.size()) +
                                 " runs; --out FILE.png draws one (give a folder for a gallery)");
     }
     source.run = runs.front().string();
   }
-  if (layout != Layout::kStep && (!c.depth.empty() || !c.mask.empty())) {
+  if (layout != viz::Layout::kStep && (!c.depth.empty() || !c.mask.empty())) {
     throw augment::InputError("--depth and --mask need --layout step (one view)");
   }
   if (!c.depth.empty() && !hasExtension(c.depth, ".tiff") && !hasExtension(c.depth, ".tif") &&
@@ -246,34 +239,33 @@ int runRender(const RenderCommand& c) {
   if (!c.mask.empty() && !hasExtension(c.mask, ".png")) {
     throw augment::InputError(c.mask, "--mask must be a .png file");
   }
-  if ((layout == Layout::kCompare) != !c.with.empty()) {
-    throw augment::InputError(layout == Layout::kCompare
+  if ((layout == viz::Layout::kCompare) != !c.with.empty()) {
+    throw augment::InputError(layout == viz::Layout::kCompare
                                   ? "--layout compare needs the runs to compare: --with RUN"
                                   : "--with is for --layout compare");
   }
-  SceneCache scenes;
+  pipeline::SceneCache scenes;
   RunFigure f = prepareFigure(c, layout, view, source, scenes);
-  std::vector<std::unique_ptr<RunData>> others;
+  std::vector<std::unique_ptr<pipeline::RunData>> others;
   for (const std::string& with : c.with) {
-    RunSource other = c.view.source;
+    pipeline::RunSource other = c.view.source;
     other.run = with;
-    others.push_back(std::make_unique<RunData>(loadRunData(other, scenes)));
+    others.push_back(std::make_unique<pipeline::RunData>(pipeline::loadRunData(other, scenes)));
     checkComparable(*f.data, *others.back());
     f.request.compare.push_back(others.back().get());
   }
 
   // Compute.
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::Renderer renderer(*context, renderSettings(c));
+  viz::OffscreenSession session(f.data->resources->scene, c.view);
   unsigned parts = render::kColor;
   if (!c.depth.empty()) parts |= render::kDepth;
   if (!c.mask.empty()) parts |= render::kMask;
-  const Figure figure = drawFigure(f, renderer, parts);
-  const double seconds = secondsSince(start);
+  const viz::Figure figure = drawFigure(f, session, parts);
+  const double seconds = pipeline::secondsSince(start);
 
   // Write.
-  const render::Provenance provenance = figureProvenance(*f.data, f.request, f.camera_name);
+  const render::Provenance provenance = viz::figureProvenance(*f.data, f.request, f.camera_name);
   render::writePng(c.out, figure.image, provenance);
   if (!c.depth.empty()) {
     if (hasExtension(c.depth, ".png")) {
@@ -321,4 +313,4 @@ Runner setupRender(CLI::App& sub) {
   return [c] { return runRender(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

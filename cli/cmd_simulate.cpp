@@ -20,7 +20,7 @@
 #include "cli/commands.h"
 #include "pipeline/recording_simulation.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct SimulateOptions {
@@ -57,16 +57,17 @@ int runSimulate(const SimulateOptions& o) {
   // Simulate all of them (scenes, SDFs and robots loaded once each).
   const fs::path out_dir = fs::absolute(o.out).lexically_normal();
   const fs::path cache = o.cache.empty() ? augment::defaultSdfCacheDir() : fs::path(o.cache);
-  std::map<fs::path, SimulationContext> contexts;
+  std::map<fs::path, pipeline::SimulationContext> contexts;
   std::vector<augment::Example> examples;
   for (const augment::RecordingScript& script : scripts) {
     const fs::path scene_file = fs::absolute(script.scene).lexically_normal();
     auto it = contexts.find(scene_file);
     if (it == contexts.end()) {
-      it = contexts.emplace(scene_file, loadSimulationContext(scene_file, cache)).first;
+      it = contexts.emplace(scene_file, pipeline::loadSimulationContext(scene_file, cache)).first;
     }
     const std::string scene_ref = scene_file.lexically_relative(out_dir).generic_string();
-    examples.push_back(simulateScript(it->second, script, scene_ref, /*print_states=*/true));
+    examples.push_back(
+        pipeline::simulateScript(it->second, script, scene_ref, /*print_states=*/true));
   }
 
   // Write.
@@ -93,4 +94,4 @@ Runner setupSimulate(CLI::App& sub) {
   return [o]() { return runSimulate(*o); };
 }
 
-}  // namespace app
+}  // namespace cli

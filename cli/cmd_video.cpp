@@ -12,20 +12,21 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
 
 #include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
+#include "viz/offscreen_session.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 struct VideoCommand {
-  ViewSettings view;
+  viz::ViewSettings view;
   std::string augmentation = "0";
   bool all = false;
   double fps = 30;
@@ -71,19 +72,19 @@ int runVideo(const VideoCommand& c) {
     throw augment::InputError("--length must be in [0, 3600] s");
   }
   if (!std::isfinite(c.orbit_deg)) throw augment::InputError("--orbit must be a number");
-  const ViewOptions base_view = viewOptions(c.view);
-  ViewOptions view = base_view;  // per augmentation: base_view with its arrow scales
-  const RunData data = loadRunData(c.view.source);
+  const viz::ViewOptions base_view = viz::viewOptions(c.view);
+  viz::ViewOptions view = base_view;  // per augmentation: base_view with its arrow scales
+  const pipeline::RunData data = pipeline::loadRunData(c.view.source);
   const augment::Scene& scene = data.resources->scene;
   std::vector<const augment::AugmentationResult*> augs;
   if (c.all) {
     for (const augment::AugmentationResult& r : data.run.augmentations) augs.push_back(&r);
   } else {
-    augs.push_back(&augmentationNamed(data, c.augmentation));
+    augs.push_back(&pipeline::augmentationNamed(data, c.augmentation));
   }
   int steps = 0;
   for (const augment::AugmentationResult* r : augs) {
-    resolveStep(*r, "last");  // throws for a missing trace
+    pipeline::resolveStep(*r, "last");  // throws for a missing trace
     steps += static_cast<int>(r->trace.steps.size());
   }
   const int hold_frames = static_cast<int>(std::lround(c.hold * c.fps));
@@ -99,16 +100,13 @@ int runVideo(const VideoCommand& c) {
     per_step = budget / steps;
   }
   const int total = steps * per_step + hold_frames * static_cast<int>(augs.size());
-  const render::Camera first_camera = viewCamera(c.view, scene);
+  const render::Camera first_camera = viz::viewCamera(c.view, scene);
 
   // Compute and write, frame by frame.
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.background = scene.colors.background;
-  settings.samples = c.view.samples;
-  render::Renderer renderer(*context, settings);
-  FrameScene frame_scene(data);
+  viz::OffscreenSession session(scene, c.view);
+  render::Renderer& renderer = session.renderer();
+  viz::FrameScene frame_scene(data);
   render::VideoWriter writer(c.out, c.fps, cv::Size(first_camera.width(), first_camera.height()));
   ProgressBar bar(total);
   int frame = 0;
@@ -116,18 +114,18 @@ int runVideo(const VideoCommand& c) {
   int rendered = 0;
   auto emit = [&](const augment::AugmentationResult& r, int step,
                   std::optional<augment::RigidTransform> X, const std::string& note) {
-    FigureRequest request;
-    request.layout = Layout::kStep;
+    viz::FigureRequest request;
+    request.layout = viz::Layout::kStep;
     request.augmentation = r.index;
     request.steps = {step};
     request.X = X;
     request.view = view;
     request.scale = c.view.scale;
     const double azimuth = total > 1 ? c.orbit_deg * M_PI / 180 * frame / (total - 1) : 0;
-    request.camera = viewCamera(c.view, scene, 1, azimuth);
+    request.camera = viz::viewCamera(c.view, scene, 1, azimuth);
     request.subtitle = note;
     const auto t0 = std::chrono::steady_clock::now();
-    const Figure figure = renderFigure(data, frame_scene, renderer, request);
+    const viz::Figure figure = viz::renderFigure(data, frame_scene, renderer, request);
     const auto t1 = std::chrono::steady_clock::now();
     render_seconds += std::chrono::duration<double>(t1 - t0).count();
     ++rendered;
@@ -139,16 +137,10 @@ int runVideo(const VideoCommand& c) {
   for (const augment::AugmentationResult* r : augs) {
     // One arrow scale per augmentation (its longest arrow over all steps), so arrow lengths
     // compare across frames instead of every frame being normalized to its own longest arrow.
-    std::vector<Arrow> all;
-    for (int s = 0; s < static_cast<int>(r->trace.steps.size()); ++s) {
-      const std::vector<Arrow> a = frame_scene.arrowsFor({r, s, std::nullopt}, base_view);
-      all.insert(all.end(), a.begin(), a.end());
-    }
-    view = base_view;
-    const ArrowScales scales = arrowScales(all, base_view.arrow_length);
-    for (int k = 0; k < 2; ++k) {
-      if (view.arrow_scales[k] <= 0) view.arrow_scales[k] = scales[k];
-    }
+    std::vector<int> steps(r->trace.steps.size());
+    std::iota(steps.begin(), steps.end(), 0);
+    view = viz::withArrowScales(base_view,
+                                viz::sharedArrowScales(frame_scene, *r, steps, {base_view}));
     augment::RigidTransform previous;
     const int n = static_cast<int>(r->trace.steps.size());
     for (int s = 0; s < n; ++s) {
@@ -205,4 +197,4 @@ Runner setupVideo(CLI::App& sub) {
   return [c] { return runVideo(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -24,20 +24,20 @@
 #include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
+#include "viz/offscreen_session.h"
 #include "viz/viewer_state.h"
 
-namespace app {
+namespace cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 struct ViewCommand {
-  ViewSettings view;
+  viz::ViewSettings view;
   std::string augmentation = "0";
   std::string step = "last";
   std::string shots = ".";
@@ -68,7 +68,7 @@ std::string noDisplayReason() {
 
 // The mouse: left drag orbits, right or shift drag pans, the wheel zooms.
 struct Mouse {
-  ViewerState* state = nullptr;
+  viz::ViewerState* state = nullptr;
   int x = 0, y = 0;
   bool dragging = false;
   bool moved = false;  // the camera changed since the last frame
@@ -76,7 +76,7 @@ struct Mouse {
 
 void onMouse(int event, int x, int y, int flags, void* user) {
   Mouse& m = *static_cast<Mouse*>(user);
-  OrbitCamera& camera = m.state->camera;
+  viz::OrbitCamera& camera = m.state->camera;
   if (event == cv::EVENT_LBUTTONDOWN || event == cv::EVENT_RBUTTONDOWN ||
       event == cv::EVENT_MBUTTONDOWN) {
     m.dragging = true;
@@ -110,7 +110,7 @@ std::string numberText(double v) {
 // The status bar, as groups of items (each group starts a line; items wrap): the augmentation
 // with its status and reasons; step, phase and what is shown; the weighted cost of every group
 // at this step (groups whose arrows are hidden in parentheses); the last action's note.
-std::vector<std::vector<std::string>> statusItems(const ViewerState& s, bool recording,
+std::vector<std::vector<std::string>> statusItems(const viz::ViewerState& s, bool recording,
                                                   double recorded_s) {
   const augment::AugmentationResult& r = s.aug();
   const augment::TraceStep& step = r.trace.steps[s.step];
@@ -127,14 +127,14 @@ std::vector<std::vector<std::string>> statusItems(const ViewerState& s, bool rec
     }
   }
   std::vector<std::string> shown{"step " + std::to_string(s.step) + "/" +
-                                     std::to_string(s.lastStep()) + "  " + phaseText(step),
+                                     std::to_string(s.lastStep()) + "  " + viz::phaseText(step),
                                  "robot: state " + std::to_string(s.robot_state) + "/" +
                                      std::to_string(s.states() - 1) +
                                      (s.view.robot ? "" : " (hidden)"),
                                  std::string(s.playing ? "playing " : "paused ") +
                                      render::formatNumber(s.stepsPerSecond()) + " steps/s"};
-  if (s.sdf_mode == SdfSlice::Mode::kAuto) shown.push_back("sdf auto");
-  if (s.sdf_mode == SdfSlice::Mode::kFixed) {
+  if (s.sdf_mode == viz::SdfSlice::Mode::kAuto) shown.push_back("sdf auto");
+  if (s.sdf_mode == viz::SdfSlice::Mode::kFixed) {
     shown.push_back("sdf " + std::string(1, char('x' + s.sdf_axis)) + "=" +
                     render::formatNumber(s.sdf_offset));
   }
@@ -145,12 +145,12 @@ std::vector<std::vector<std::string>> statusItems(const ViewerState& s, bool rec
                   (s.camera_moved ? " (moved)" : ""));
   if (recording) shown.push_back("REC " + std::to_string(static_cast<int>(recorded_s)) + " s");
   std::vector<std::string> costs;
-  for (int g = 0; g < kArrowGroupCount; ++g) {
+  for (int g = 0; g < viz::kArrowGroupCount; ++g) {
     const std::string label =
-        std::to_string(g + 1) + " " + std::string(arrowGroupLabel(static_cast<ArrowGroup>(g)));
+        std::to_string(g + 1) + " " + std::string(arrowGroupLabel(static_cast<viz::ArrowGroup>(g)));
     costs.push_back(std::string(g == 0 ? "costs: " : "") +
                     (s.groups[g] ? label : "(" + label + ")") + " " +
-                    numberText(groupCost(step, static_cast<ArrowGroup>(g))));
+                    numberText(viz::groupCost(step, static_cast<viz::ArrowGroup>(g))));
   }
   std::vector<std::vector<std::string>> items{aug, shown, costs};
   if (!s.note.empty()) items.push_back({s.note});
@@ -258,9 +258,109 @@ std::string timestamp() {
   return text;
 }
 
+// The viewer's state at start: the options' augmentation, step, arrow groups, SDF slice, robot
+// state and camera (the preset, orbited by the options).
+viz::ViewerState initialState(const ViewCommand& c, const pipeline::RunData& data,
+                              const viz::ViewOptions& view) {
+  const augment::Scene& scene = data.resources->scene;
+  const augment::AugmentationResult& first = pipeline::augmentationNamed(data, c.augmentation);
+  viz::ViewerState s(data);
+  s.view = view;
+  s.selectAugmentation(first.index);
+  s.step = pipeline::resolveStep(first, c.step);  // throws for a missing trace
+  for (viz::ArrowGroup g : view.groups) s.groups[static_cast<int>(g)] = true;
+  s.sdf_mode = view.sdf.mode;
+  s.sdf_axis = view.sdf.axis;
+  s.sdf_offset = view.sdf.offset;
+  s.robot_state = std::clamp(
+      view.robot_state < 0 ? s.states() + view.robot_state : view.robot_state, 0, s.states() - 1);
+  const std::string preset_name = viz::cameraName(c.view, scene);
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    if (scene.cameras[i].name == preset_name) s.preset = static_cast<int>(i);
+  }
+  const augment::CameraPreset& preset = scene.cameras[s.preset];
+  s.camera = viz::OrbitCamera::about(viz::viewCamera(c.view, scene), preset.target, preset.up,
+                                     preset.fov_y_deg);
+  s.camera_moved = c.view.azimuth_deg || c.view.elevation_deg || c.view.distance;
+  return s;
+}
+
+// What the window shows: the step layout of the state's augmentation, step and camera.
+viz::FigureRequest stateRequest(const viz::ViewerState& s, double scale) {
+  viz::FigureRequest r;
+  r.layout = viz::Layout::kStep;
+  r.augmentation = s.aug().index;
+  r.steps = {s.step};
+  r.view = s.viewOptions();
+  r.camera = s.camera.camera();
+  r.scale = scale;
+  return r;
+}
+
+// A screenshot's provenance: render's, plus where the viewer's camera and robot state were.
+render::Provenance shotProvenance(const pipeline::RunData& data, const viz::ViewerState& s,
+                                  const viz::FigureRequest& r, const std::string& preset_name) {
+  render::Provenance p = viz::figureProvenance(data, r, preset_name);
+  const augment::Scene& scene = data.resources->scene;
+  p["camera"] = scene.cameras[s.preset].name + (s.camera_moved ? " (moved in the viewer)" : "");
+  const Eigen::Vector3d eye = r.camera.eye();
+  char text[160];
+  std::snprintf(text, sizeof text, "%.4f %.4f %.4f", eye.x(), eye.y(), eye.z());
+  p["camera_eye"] = text;
+  std::snprintf(text, sizeof text, "%.4f %.4f %.4f", s.camera.target.x(), s.camera.target.y(),
+                s.camera.target.z());
+  p["camera_target"] = text;
+  p["robot_state"] = std::to_string(s.robot_state);
+  return p;
+}
+
+// The recording that key v starts and stops: wall-clock frames, so the video plays at the pace it
+// was watched.
+class ScreenRecording {
+ public:
+  explicit ScreenRecording(double fps) : fps_(fps) {}
+  bool active() const { return video_ != nullptr; }
+  double seconds() const {
+    return active() ? std::chrono::duration<double>(Clock::now() - start_).count() : 0;
+  }
+  void start(const std::filesystem::path& path, cv::Size size) {
+    path_ = path;
+    video_ = std::make_unique<render::VideoWriter>(path, fps_, size);
+    start_ = Clock::now();
+  }
+  // The frames due since the last call (at most two seconds of them), all of this figure.
+  void writeDue(const cv::Mat& figure) {
+    const int due = static_cast<int>(seconds() * fps_) + 1 - video_->frames();
+    for (int i = 0; i < std::min(due, static_cast<int>(2 * fps_)); ++i) video_->write(figure);
+  }
+  // Closes the file; what the status line says about it.
+  std::string stop() {
+    video_->close();
+    std::printf("wrote %s: %d frames at %.0f fps (%s)\n", path_.c_str(), video_->frames(), fps_,
+                video_->codec().c_str());
+    video_.reset();
+    return "wrote " + path_.string();
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  double fps_;
+  std::unique_ptr<render::VideoWriter> video_;
+  std::filesystem::path path_;
+  Clock::time_point start_;
+};
+
+bool windowClosed(const std::string& window) {
+  try {
+    return cv::getWindowProperty(window, cv::WND_PROP_VISIBLE) == 0;
+  } catch (const cv::Exception&) {
+    return true;  // the window is gone
+  }
+}
+
 int runView(const ViewCommand& c) {
   // Parse and validate everything that needs no file, then the display, then the run.
-  const ViewOptions view = viewOptions(c.view);
+  const viz::ViewOptions view = viz::viewOptions(c.view);
   if (!(c.video_fps >= 1 && c.video_fps <= 120)) {
     throw augment::InputError("--video-fps must be in [1, 120]");
   }
@@ -272,138 +372,69 @@ int runView(const ViewCommand& c) {
     throw augment::InputError("no display for 'view' (" + reason +
                               "); use 'augscope render' or 'augscope video' for offscreen output");
   }
-  const RunData data = loadRunData(c.view.source);
-  const augment::Scene& scene = data.resources->scene;
-  const augment::AugmentationResult& first = augmentationNamed(data, c.augmentation);
-  const int first_step = resolveStep(first, c.step);  // throws for a missing trace
-  const std::string preset_name = cameraName(c.view, scene);
-  const render::Camera start_camera = viewCamera(c.view, scene);  // validates the camera options
+  const pipeline::RunData data = pipeline::loadRunData(c.view.source);
+  const std::string preset_name = viz::cameraName(c.view, data.resources->scene);
+  viz::ViewerState s = initialState(c, data, view);
 
-  ViewerState s(data);
-  s.view = view;
-  s.selectAugmentation(first.index);
-  s.step = first_step;
-  for (ArrowGroup g : view.groups) s.groups[static_cast<int>(g)] = true;
-  s.sdf_mode = view.sdf.mode;
-  s.sdf_axis = view.sdf.axis;
-  s.sdf_offset = view.sdf.offset;
-  s.robot_state = std::clamp(
-      view.robot_state < 0 ? s.states() + view.robot_state : view.robot_state, 0, s.states() - 1);
-  for (size_t i = 0; i < scene.cameras.size(); ++i) {
-    if (scene.cameras[i].name == preset_name) s.preset = static_cast<int>(i);
-  }
-  const augment::CameraPreset& preset = scene.cameras[s.preset];
-  s.camera = OrbitCamera::about(start_camera, preset.target, preset.up, preset.fov_y_deg);
-  s.camera_moved = c.view.azimuth_deg || c.view.elevation_deg || c.view.distance;
-
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.background = scene.colors.background;
-  settings.samples = c.view.samples;
-  render::Renderer renderer(*context, settings);
-  FrameScene frame_scene(data);
-
+  // The window and what draws into it.
+  viz::OffscreenSession session(data.resources->scene, c.view);
+  viz::FrameScene frame_scene(data);
   const std::string window = "augscope view: " + data.run.example_name;
   cv::namedWindow(window, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   Mouse mouse;
   mouse.state = &s;
   cv::setMouseCallback(window, onMouse, &mouse);
 
-  auto request = [&] {
-    FigureRequest r;
-    r.layout = Layout::kStep;
-    r.augmentation = s.aug().index;
-    r.steps = {s.step};
-    r.view = s.viewOptions();
-    r.camera = s.camera.camera();
-    r.scale = c.view.scale;
-    return r;
-  };
-  auto provenance = [&](const FigureRequest& r) {
-    render::Provenance p = figureProvenance(data, r, preset_name);
-    p["camera"] = scene.cameras[s.preset].name + (s.camera_moved ? " (moved in the viewer)" : "");
-    const Eigen::Vector3d eye = r.camera.eye();
-    char text[160];
-    std::snprintf(text, sizeof text, "%.4f %.4f %.4f", eye.x(), eye.y(), eye.z());
-    p["camera_eye"] = text;
-    std::snprintf(text, sizeof text, "%.4f %.4f %.4f", s.camera.target.x(), s.camera.target.y(),
-                  s.camera.target.z());
-    p["camera_target"] = text;
-    p["robot_state"] = std::to_string(s.robot_state);
-    return p;
-  };
-
+  // The event loop: draw when the state changed, sleep in waitKeyEx, apply the key, step playback.
   cv::Mat figure;
   bool dirty = true;
   Clock::time_point next_step = Clock::now();
-  std::unique_ptr<render::VideoWriter> video;
-  std::filesystem::path video_path;
-  Clock::time_point video_start;
+  ScreenRecording recording(c.video_fps);
   int shown_second = -1;  // of the recording, in the status line
-  auto stopVideo = [&] {
-    video->close();
-    std::printf("wrote %s: %d frames at %.0f fps (%s)\n", video_path.c_str(), video->frames(),
-                c.video_fps, video->codec().c_str());
-    s.note = "wrote " + video_path.string();
-    video.reset();
-  };
   while (true) {
     if (dirty || mouse.moved) {
       mouse.moved = false;
       dirty = false;
-      figure = renderFigure(data, frame_scene, renderer, request()).image;
-      const double recorded =
-          video ? std::chrono::duration<double>(Clock::now() - video_start).count() : 0;
-      cv::imshow(window, composeWindow(figure, statusItems(s, video != nullptr, recorded)));
+      figure =
+          viz::renderFigure(data, frame_scene, session.renderer(), stateRequest(s, c.view.scale))
+              .image;
+      cv::imshow(window,
+                 composeWindow(figure, statusItems(s, recording.active(), recording.seconds())));
     }
-    if (video) {
-      // Wall-clock frames: the video plays at the pace it was watched.
-      const double t = std::chrono::duration<double>(Clock::now() - video_start).count();
-      const int due = static_cast<int>(t * c.video_fps) + 1 - video->frames();
-      for (int i = 0; i < std::min(due, static_cast<int>(2 * c.video_fps)); ++i) {
-        video->write(figure);
-      }
-    }
-    // Sleep in waitKeyEx: until the next play step, briefly while dragging, else 50 ms.
+    if (recording.active()) recording.writeDue(figure);
+    // Sleep until the next play step, briefly while dragging or recording, else 50 ms.
     int timeout = mouse.dragging ? 10 : 50;
     if (s.playing) {
       const auto remaining =
           std::chrono::duration_cast<std::chrono::milliseconds>(next_step - Clock::now()).count();
       timeout = static_cast<int>(std::clamp<long long>(remaining, 1, timeout));
     }
-    if (video) timeout = std::min(timeout, static_cast<int>(1000 / c.video_fps));
+    if (recording.active()) timeout = std::min(timeout, static_cast<int>(1000 / c.video_fps));
     const int key = cv::waitKeyEx(timeout);
-    bool closed = false;
-    try {
-      closed = cv::getWindowProperty(window, cv::WND_PROP_VISIBLE) == 0;
-    } catch (const cv::Exception&) {
-      closed = true;  // the window is gone
-    }
-    if (closed) break;
+    if (windowClosed(window)) break;
     const bool was_playing = s.playing;
-    const ViewerAction action = handleKey(s, key);
-    if (action == ViewerAction::kQuit) break;
-    if (action == ViewerAction::kRedraw) dirty = true;
-    if (action == ViewerAction::kScreenshot) {
-      const FigureRequest r = request();
+    const viz::ViewerAction action = viz::handleKey(s, key);
+    if (action == viz::ViewerAction::kQuit) break;
+    if (action == viz::ViewerAction::kRedraw) dirty = true;
+    if (action == viz::ViewerAction::kScreenshot) {
+      const viz::FigureRequest r = stateRequest(s, c.view.scale);
       const std::filesystem::path path =
           shots / ("view_" + safeName(data.run.example_name) + "_aug" +
                    std::to_string(r.augmentation) + "_step" + std::to_string(s.step) + ".png");
-      render::writePng(path, figure, provenance(r));
+      render::writePng(path, figure, shotProvenance(data, s, r, preset_name));
       std::printf("wrote %s\n", path.c_str());
       std::fflush(stdout);
       s.note = "saved " + path.string();
       dirty = true;
     }
-    if (action == ViewerAction::kToggleRecording) {
-      if (video) {
-        stopVideo();
+    if (action == viz::ViewerAction::kToggleRecording) {
+      if (recording.active()) {
+        s.note = recording.stop();
       } else {
-        video_path = shots / ("view_" + safeName(data.run.example_name) + "_aug" +
-                              std::to_string(s.aug().index) + "_" + timestamp() + ".mp4");
-        video = std::make_unique<render::VideoWriter>(video_path, c.video_fps, figure.size());
-        video_start = Clock::now();
-        s.note = "recording " + video_path.string() + " (v stops)";
+        recording.start(shots / ("view_" + safeName(data.run.example_name) + "_aug" +
+                                 std::to_string(s.aug().index) + "_" + timestamp() + ".mp4"),
+                        figure.size());
+        s.note = "recording " + recording.path().string() + " (v stops)";
       }
       std::fflush(stdout);
       dirty = true;
@@ -415,17 +446,16 @@ int runView(const ViewCommand& c) {
       // Rendering slower than the speed: do not try to catch up.
       if (next_step < Clock::now()) next_step = Clock::now();
     }
-    if (video && !dirty) {
+    if (recording.active() && !dirty) {
       // Keep the REC time on screen current (once a second is enough).
-      const int second =
-          static_cast<int>(std::chrono::duration<double>(Clock::now() - video_start).count());
+      const int second = static_cast<int>(recording.seconds());
       if (second != shown_second) {
         shown_second = second;
         cv::imshow(window, composeWindow(figure, statusItems(s, true, second)));
       }
     }
   }
-  if (video) stopVideo();
+  if (recording.active()) recording.stop();
   cv::destroyAllWindows();
   cv::waitKeyEx(1);
   return 0;
@@ -447,4 +477,4 @@ Runner setupView(CLI::App& sub) {
   return [c] { return runView(*c); };
 }
 
-}  // namespace app
+}  // namespace cli

@@ -11,7 +11,7 @@ namespace CLI {
 class App;
 }
 
-namespace app {
+namespace cli {
 
 using Runner = std::function<int()>;
 
@@ -31,4 +31,4 @@ Runner setupLearnValid(CLI::App& sub);
 Runner setupExport(CLI::App& sub);
 Runner setupExportWeb(CLI::App& sub);
 
-}  // namespace app
+}  // namespace cli

@@ -14,38 +14,38 @@ namespace {
 struct CommandEntry {
   const char* name;
   const char* help;
-  app::Runner (*setup)(CLI::App&);
+  cli::Runner (*setup)(CLI::App&);
 };
 
 constexpr CommandEntry kCommands[] = {
-    {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
+    {"info", "Print what a scene loads: meshes, robot, examples, timings", cli::setupInfo},
     {"simulate", "Make recordings from waypoint scripts with the rope simulator and IK",
-     app::setupSimulate},
+     cli::setupSimulate},
     {"generate-scene", "Generate a random engine-bay scene and its recordings from a seed",
-     app::setupGenerateScene},
+     cli::setupGenerateScene},
     {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
-     app::setupAugment},
-    {"batch", "Augment every recording in a folder, on all cores", app::setupBatch},
+     cli::setupAugment},
+    {"batch", "Augment every recording in a folder, on all cores", cli::setupBatch},
     {"merge", "Merge the outputs of batch/render/evaluate --shard I/N into one folder",
-     app::setupMerge},
+     cli::setupMerge},
     {"render", "Draw a figure of an augmentation run: step, objectives, progress or sheet",
-     app::setupRender},
-    {"video", "Make an MP4 of an augmentation's optimization, step by step", app::setupVideo},
+     cli::setupRender},
+    {"video", "Make an MP4 of an augmentation's optimization, step by step", cli::setupVideo},
     {"view", "Open a window to step through an augmentation run interactively (needs a display)",
-     app::setupView},
+     cli::setupView},
     {"inspect", "Table of augmentations with status, reasons and costs; --report writes figures",
-     app::setupInspect},
+     cli::setupInspect},
     {"evaluate", "Score runs for validity (re-simulation), relevance and diversity, per method",
-     app::setupEvaluate},
+     cli::setupEvaluate},
     {"learn-valid", "Learn the validity objective f(T) from free-space rope simulation",
-     app::setupLearnValid},
+     cli::setupLearnValid},
     {"export",
      "Export runs as an HDF5 training dataset (robomimic layout), or one back as recordings",
-     app::setupExport},
+     cli::setupExport},
     {"export-web", "Write a folder that shows runs in a web browser, offline (three.js)",
-     app::setupExportWeb},
+     cli::setupExportWeb},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
-     app::setupCompare},
+     cli::setupCompare},
 };
 
 }  // namespace
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   cli.failure_message([](const CLI::App*, const CLI::Error& e) {
     return "augscope: error: " + std::string(e.what()) + " (see --help)\n";
   });
-  std::map<std::string, app::Runner> runners;
+  std::map<std::string, cli::Runner> runners;
   for (const CommandEntry& command : kCommands) {
     runners[command.name] = command.setup(*cli.add_subcommand(command.name, command.help));
   }

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace app {
+namespace cli {
 
 inline CLI::Option* addSeedOption(CLI::App& sub, std::uint64_t& seed, const std::string& help) {
   return sub.add_option("--seed", seed, help)
@@ -19,4 +19,4 @@ inline CLI::Option* addSeedOption(CLI::App& sub, std::uint64_t& seed, const std:
           "UINT64"));
 }
 
-}  // namespace app
+}  // namespace cli

@@ -2,9 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
-namespace app {
+namespace cli {
 
-void addViewOptions(CLI::App& sub, ViewSettings& o) {
+void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_option("run", o.source.run, "augmentations.json, or the folder holding it")->required();
   sub.add_option("--scene", o.source.scene, "Scene file (default: the one the run names)");
   sub.add_option("--example", o.source.example, "The original example (default: the run's source)");
@@ -44,4 +44,4 @@ void addViewOptions(CLI::App& sub, ViewSettings& o) {
                  "Length of the longest arrow, metres (default 0.12)");
 }
 
-}  // namespace app
+}  // namespace cli

@@ -8,8 +8,8 @@ namespace CLI {
 class App;
 }
 
-namespace app {
+namespace cli {
 
-void addViewOptions(CLI::App& sub, ViewSettings& o);
+void addViewOptions(CLI::App& sub, viz::ViewSettings& o);
 
-}  // namespace app
+}  // namespace cli

@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-namespace app {
+namespace cli {
 
 struct WebAsset {
   const char* name;
@@ -13,4 +13,4 @@ struct WebAsset {
 extern const WebAsset kWebAssets[];
 extern const int kWebAssetCount;
 
-}  // namespace app
+}  // namespace cli

@@ -9,7 +9,7 @@
 #include "augment/json_reader.h"
 #include "augment/mesh.h"
 
-namespace app {
+namespace pipeline {
 
 augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
   if (o.count <= 0)
@@ -175,4 +175,4 @@ std::string summaryTable(const augment::AugmentationRun& run) {
   return out.str();
 }
 
-}  // namespace app
+}  // namespace pipeline

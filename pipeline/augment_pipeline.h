@@ -18,7 +18,7 @@
 #include "augment/sdf.h"
 #include "augment/solver.h"
 
-namespace app {
+namespace pipeline {
 
 struct AugmentOptions {
   std::string scene;  // empty: the scene the example names
@@ -79,4 +79,4 @@ augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
 // the totals.
 std::string summaryTable(const augment::AugmentationRun& run);
 
-}  // namespace app
+}  // namespace pipeline

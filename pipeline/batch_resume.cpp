@@ -8,7 +8,7 @@
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 // The keys of augmentations.json that say how it was made (everything but results and timing).
@@ -89,4 +89,4 @@ int removeTemporaries(const std::filesystem::path& dir) {
   return removed;
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -11,7 +11,7 @@
 
 #include "augment/augmentation_io.h"
 
-namespace app {
+namespace pipeline {
 
 struct FinishedExample {
   int accepted = 0;  // from the file's summary, for the batch's summary line
@@ -28,4 +28,4 @@ std::optional<FinishedExample> finishedExample(const augment::AugmentationRun& h
 // many. Final names are never touched.
 int removeTemporaries(const std::filesystem::path& dir);
 
-}  // namespace app
+}  // namespace pipeline

@@ -13,7 +13,7 @@
 #include "pipeline/shard.h"
 #include "pipeline/staged_directory.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -152,4 +152,4 @@ void RecordingsWriter::write(const Dataset& dataset, const fs::path& out) const 
   stage.commit();
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -15,7 +15,7 @@
 
 #include "augment/example.h"
 
-namespace app {
+namespace pipeline {
 
 // One demo: an original example or one augmentation of it.
 struct Demo {
@@ -77,4 +77,4 @@ class RecordingsWriter : public DatasetWriter {
 
 std::string demoName(int index);  // "demo_<index>" (robomimic)
 
-}  // namespace app
+}  // namespace pipeline

@@ -6,7 +6,7 @@
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 using augment::JsonReader;
@@ -147,4 +147,4 @@ std::vector<ScoredRun> readScores(const std::filesystem::path& file) {
   return runs;
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -25,7 +25,7 @@
 #include "augment/evaluation.h"
 #include "augment/scene.h"
 
-namespace app {
+namespace pipeline {
 
 inline constexpr const char* kScoresFormat = "augscope.scores";
 inline constexpr const char* kScoresFileName = "scores.json";
@@ -44,4 +44,4 @@ nlohmann::json scoresJson(const std::vector<ScoredRun>& runs);
 // Throws InputError naming the file and the key path.
 std::vector<ScoredRun> readScores(const std::filesystem::path& file);
 
-}  // namespace app
+}  // namespace pipeline

@@ -8,7 +8,7 @@
 #include "augment/input_error.h"
 #include "pipeline/hdf5_file.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -343,4 +343,4 @@ Dataset readHdf5Dataset(const fs::path& file) {
   return dataset;
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -24,7 +24,7 @@
 
 #include "pipeline/dataset.h"
 
-namespace app {
+namespace pipeline {
 
 class Hdf5DatasetWriter : public DatasetWriter {
  public:
@@ -36,4 +36,4 @@ class Hdf5DatasetWriter : public DatasetWriter {
 // does). InputError naming the file and the object for anything missing or malformed.
 Dataset readHdf5Dataset(const std::filesystem::path& file);
 
-}  // namespace app
+}  // namespace pipeline

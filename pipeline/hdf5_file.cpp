@@ -6,7 +6,7 @@
 
 #include "augment/input_error.h"
 
-namespace app::hdf5 {
+namespace pipeline::hdf5 {
 namespace {
 
 namespace fs = std::filesystem;
@@ -484,4 +484,4 @@ std::vector<double> doublesAttribute(const File& f, const std::string& owner,
   return v;
 }
 
-}  // namespace app::hdf5
+}  // namespace pipeline::hdf5

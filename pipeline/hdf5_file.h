@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace app::hdf5 {
+namespace pipeline::hdf5 {
 
 // An owned hid_t, closed by the matching H5*close.
 class Handle {
@@ -108,4 +108,4 @@ std::uint64_t u64Attribute(const File& f, const std::string& owner, const std::s
 std::vector<double> doublesAttribute(const File& f, const std::string& owner,
                                      const std::string& key);
 
-}  // namespace app::hdf5
+}  // namespace pipeline::hdf5

@@ -13,7 +13,7 @@
 
 #include "pipeline/progress.h"
 
-namespace app {
+namespace pipeline {
 
 int threadCount(int requested, int count) {
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -75,4 +75,4 @@ ProgressCallback progressBar(const std::string& unit) {
   };
 }
 
-}  // namespace app
+}  // namespace pipeline

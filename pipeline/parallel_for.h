@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-namespace app {
+namespace pipeline {
 
 using ProgressCallback = std::function<void(int done, int count)>;
 
@@ -24,4 +24,4 @@ void parallelFor(int count, int threads, const std::function<void(int)>& work,
 // plain lines.
 ProgressCallback progressBar(const std::string& unit);
 
-}  // namespace app
+}  // namespace pipeline

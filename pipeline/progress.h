@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-namespace app {
+namespace pipeline {
 
 // Seconds of wall time since `start` (steady clock).
 inline double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -31,4 +31,4 @@ inline void printProgressLine(const char* unit, int done, int total, double seco
   std::fflush(stderr);
 }
 
-}  // namespace app
+}  // namespace pipeline

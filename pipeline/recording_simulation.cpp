@@ -4,7 +4,7 @@
 
 #include "augment/rope_sim.h"
 
-namespace app {
+namespace pipeline {
 
 SimulationContext loadSimulationContext(const std::filesystem::path& scene_file,
                                         const std::filesystem::path& cache) {
@@ -38,4 +38,4 @@ augment::Example simulateScript(const SimulationContext& context,
   return example;
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -17,7 +17,7 @@
 #include "augment/scene.h"
 #include "augment/sdf.h"
 
-namespace app {
+namespace pipeline {
 
 struct SimulationContext {
   augment::Scene scene;
@@ -40,4 +40,4 @@ augment::Example simulateScript(const SimulationContext& context,
                                 const std::string& scene_ref, bool print_states,
                                 const std::string& note = "");
 
-}  // namespace app
+}  // namespace pipeline

@@ -6,7 +6,7 @@
 
 #include "augment/input_error.h"
 
-namespace app {
+namespace pipeline {
 namespace fs = std::filesystem;
 
 fs::path runFile(const std::string& given) {
@@ -175,4 +175,4 @@ int resolveStep(const augment::AugmentationResult& r, const std::string& step) {
   return static_cast<int>(resolved);
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -17,7 +17,7 @@
 #include "augment/moved_points.h"
 #include "pipeline/augment_pipeline.h"
 
-namespace app {
+namespace pipeline {
 
 struct RunData {
   std::filesystem::path file;  // the augmentations.json read
@@ -82,4 +82,4 @@ const augment::AugmentationResult& augmentationNamed(const RunData& data, const 
 // --trace or by the Gaussian baseline) or an index out of range.
 int resolveStep(const augment::AugmentationResult& r, const std::string& step);
 
-}  // namespace app
+}  // namespace pipeline

@@ -9,7 +9,7 @@
 #include "augment/json_reader.h"
 #include "augment/seeds.h"
 
-namespace app {
+namespace pipeline {
 
 Shard parseShard(const std::string& text) {
   Shard shard;
@@ -92,4 +92,4 @@ void writeShardManifest(const std::filesystem::path& dir, const nlohmann::json& 
   augment::writeFileAtomically(dir / kShardManifestName, manifest.dump(2) + "\n");
 }
 
-}  // namespace app
+}  // namespace pipeline

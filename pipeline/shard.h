@@ -30,7 +30,7 @@
 
 #include "pipeline/augment_pipeline.h"
 
-namespace app {
+namespace pipeline {
 
 inline constexpr const char* kShardFormat = "augscope.shard";
 inline constexpr const char* kShardManifestName = "shard.json";
@@ -68,4 +68,4 @@ void writeShardManifest(const std::filesystem::path& dir, const nlohmann::json& 
 // fnv1a64 of a file's bytes as 16 hex digits (InputError naming the file if unreadable).
 std::string fileFingerprint(const std::filesystem::path& file);
 
-}  // namespace app
+}  // namespace pipeline

@@ -9,7 +9,7 @@
 
 #include "augment/input_error.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -91,4 +91,4 @@ void StagedDirectory::commit() {
   if (!old.empty()) fs::remove_all(old, ec);
 }
 
-}  // namespace app
+}  // namespace pipeline

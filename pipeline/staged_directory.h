@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-namespace app {
+namespace pipeline {
 
 class StagedDirectory {
  public:
@@ -34,4 +34,4 @@ class StagedDirectory {
   bool committed_ = false;
 };
 
-}  // namespace app
+}  // namespace pipeline

@@ -1,6 +1,6 @@
 #include "viz/contact_marks.h"
 
-namespace app {
+namespace viz {
 
 Support supportOf(const Eigen::Vector3d& normal_W) {
   const double up = normal_W.z();
@@ -55,4 +55,4 @@ std::vector<ContactMark> contactMarks(const augment::SignedDistanceField& sdf,
   return marks;
 }
 
-}  // namespace app
+}  // namespace viz

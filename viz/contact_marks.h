@@ -17,7 +17,7 @@
 
 #include "augment/sdf.h"
 
-namespace app {
+namespace viz {
 
 inline constexpr double kSupportCos = 0.5;
 
@@ -41,4 +41,4 @@ std::vector<ContactMark> contactMarks(const augment::SignedDistanceField& sdf,
                                       const std::vector<std::vector<Eigen::Vector3d>>& ropes,
                                       double threshold);
 
-}  // namespace app
+}  // namespace viz

@@ -7,7 +7,7 @@
 #include "augment/objectives.h"
 #include "render/colormap.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 using augment::ContributionKind;
@@ -191,4 +191,4 @@ double groupCost(const augment::TraceStep& step, ArrowGroup group) {
   return step.objectives[*objectiveOf(group)].weighted;
 }
 
-}  // namespace app
+}  // namespace viz

@@ -23,7 +23,7 @@
 #include "augment/scene.h"
 #include "augment/trace.h"
 
-namespace app {
+namespace viz {
 
 enum class ArrowGroup : int {
   kTarget,
@@ -81,4 +81,4 @@ ArrowScales arrowScales(const std::vector<Arrow>& arrows, double max_length);
 // descent objectives).
 double groupCost(const augment::TraceStep& step, ArrowGroup group);
 
-}  // namespace app
+}  // namespace viz

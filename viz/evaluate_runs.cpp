@@ -17,7 +17,7 @@
 #include "pipeline/shard.h"
 #include "viz/evaluation_report.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 namespace fs = std::filesystem;
@@ -31,16 +31,16 @@ std::string methodOf(const augment::RunSettings& s) {
 
 // A job: score one example against its original.
 struct Job {
-  const RunData* run;
+  const pipeline::RunData* run;
   size_t run_index;                 // into the loaded runs
   const augment::Example* example;  // the original itself for "none"
   ScoredExample score;
 };
 
 void scoreAll(std::vector<Job>& jobs, int threads) {
-  parallelFor(static_cast<int>(jobs.size()), threads, [&](int i) {
+  pipeline::parallelFor(static_cast<int>(jobs.size()), threads, [&](int i) {
     Job& j = jobs[i];
-    const SceneResources& r = *j.run->resources;
+    const pipeline::SceneResources& r = *j.run->resources;
     j.score.resim = augment::resimulationError(r.sdf, augment::ropeSimSettings(r.scene),
                                                augment::heldIndices(r.scene), *j.example);
     j.score.relevance =
@@ -57,23 +57,23 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   if (c.bootstrap < 0) throw augment::InputError("--bootstrap must be ≥ 0");
   if (c.worst < 0) throw augment::InputError("--worst must be ≥ 0");
   if (c.threads < 0) throw augment::InputError("-j must be ≥ 0 (0: all cores)");
-  const Shard shard = parseShard(c.shard);
+  const pipeline::Shard shard = pipeline::parseShard(c.shard);
   std::vector<fs::path> files;
   for (const std::string& given : c.runs)
-    for (const fs::path& f : runFilesIn(given)) files.push_back(f);
+    for (const fs::path& f : pipeline::runFilesIn(given)) files.push_back(f);
   std::vector<int> positions;  // of the runs to score, in `files`
   for (size_t i = static_cast<size_t>(shard.index - 1); i < files.size();
        i += static_cast<size_t>(shard.count))
     positions.push_back(static_cast<int>(i));
-  std::vector<std::unique_ptr<RunData>> runs;
-  SceneCache scenes;  // the runs are of one scene: loaded once
+  std::vector<std::unique_ptr<pipeline::RunData>> runs;
+  pipeline::SceneCache scenes;  // the runs are of one scene: loaded once
   for (const int position : positions) {
-    RunSource source;
+    pipeline::RunSource source;
     source.run = files[position].string();
     source.cache = c.cache;
-    runs.push_back(std::make_unique<RunData>(loadRunData(source, scenes)));
-    const RunData& first = *runs.front();
-    const RunData& last = *runs.back();
+    runs.push_back(std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes)));
+    const pipeline::RunData& first = *runs.front();
+    const pipeline::RunData& last = *runs.back();
     const fs::path a = fs::weakly_canonical(first.resources->scene.file);
     const fs::path b = fs::weakly_canonical(last.resources->scene.file);
     if (a != b)
@@ -87,7 +87,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   // Originals are keyed by example name: one recording per name in a batch.
   std::set<std::string> seen;
   for (size_t i = 0; i < runs.size(); ++i) {
-    const RunData* run = runs[i].get();
+    const pipeline::RunData* run = runs[i].get();
     const std::string key = run->run.example_name;
     if (seen.insert(key).second) {
       Job j{run, i, &run->original, {}};
@@ -97,7 +97,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
     }
   }
   for (size_t i = 0; i < runs.size(); ++i) {
-    const RunData* run = runs[i].get();
+    const pipeline::RunData* run = runs[i].get();
     for (const augment::AugmentationResult& r : run->run.augmentations) {
       Job j{run, i, &r.augmented, {}};
       j.score.method = methodOf(run->run.settings);
@@ -122,14 +122,14 @@ std::string evaluateRuns(const EvaluateOptions& c) {
 
   // A shard: its scores, losslessly, and the manifest merge checks (written last: a complete
   // shard.json means a complete shard).
-  std::vector<ScoredRun> scored_runs(runs.size());
+  std::vector<pipeline::ScoredRun> scored_runs(runs.size());
   for (size_t i = 0; i < runs.size(); ++i) {
     scored_runs[i].position = positions[i];
     scored_runs[i].file = files[positions[i]].string();
     scored_runs[i].bounds = runs[i]->run.settings.transform_bounds;
   }
   for (size_t k = 0; k < jobs.size(); ++k) {
-    ScoredRun& run = scored_runs[jobs[k].run_index];
+    pipeline::ScoredRun& run = scored_runs[jobs[k].run_index];
     if (scored[k].method == "none") {
       run.original = std::move(scored[k]);
     } else {
@@ -140,7 +140,8 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw augment::InputError(dir, "cannot create the output folder: " + ec.message());
-  augment::writeFileAtomically(dir / kScoresFileName, scoresJson(scored_runs).dump() + "\n");
+  augment::writeFileAtomically(dir / pipeline::kScoresFileName,
+                               pipeline::scoresJson(scored_runs).dump() + "\n");
   nlohmann::json all = nlohmann::json::array();
   for (const fs::path& f : files) all.push_back(f.string());
   const nlohmann::json settings = {{"files", all},
@@ -154,11 +155,13 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   if (!runs.empty()) {
     scene_files.push_back(fs::absolute(runs.front()->resources->scene.file).lexically_normal());
   }
-  writeShardManifest(dir, shardManifest("evaluate", shard, settings, mine, scene_files));
+  pipeline::writeShardManifest(
+      dir, pipeline::shardManifest("evaluate", shard, settings, mine, scene_files));
   std::ostringstream text;
   text << "evaluate: shard " << shard.index << "/" << shard.count << ": scored " << jobs.size()
        << " examples of " << runs.size() << " of " << files.size() << " runs -> "
-       << (dir / kScoresFileName).string() << " (combine the shards with augscope merge)\n";
+       << (dir / pipeline::kScoresFileName).string()
+       << " (combine the shards with augscope merge)\n";
   return text.str();
 }
 
@@ -187,17 +190,17 @@ std::string mergeEvaluation(const std::vector<fs::path>& score_files,
     files.push_back(f.is_string() ? f.get<std::string>() : "");
 
   // Every run exactly once, at its place in the run list.
-  std::vector<ScoredRun> runs;
+  std::vector<pipeline::ScoredRun> runs;
   std::vector<const fs::path*> source_of;
   for (const fs::path& file : score_files) {
-    for (ScoredRun& run : readScores(file)) {
+    for (pipeline::ScoredRun& run : pipeline::readScores(file)) {
       runs.push_back(std::move(run));
       source_of.push_back(&file);
     }
   }
-  std::vector<const ScoredRun*> ordered(files.size(), nullptr);
+  std::vector<const pipeline::ScoredRun*> ordered(files.size(), nullptr);
   for (size_t i = 0; i < runs.size(); ++i) {
-    const ScoredRun& run = runs[i];
+    const pipeline::ScoredRun& run = runs[i];
     if (run.position < 0 || static_cast<size_t>(run.position) >= files.size() ||
         files[run.position] != run.file) {
       throw augment::InputError(source_of[i]->string() + ": run " + run.file + " at position " +
@@ -218,14 +221,14 @@ std::string mergeEvaluation(const std::vector<fs::path>& score_files,
   // augmentations.
   std::vector<ScoredExample> scored;
   std::set<std::string> seen;
-  for (const ScoredRun* run : ordered) {
+  for (const pipeline::ScoredRun* run : ordered) {
     if (run->original && seen.insert(run->original->example).second) {
       scored.push_back(*run->original);
     }
   }
-  for (const ScoredRun* run : ordered)
+  for (const pipeline::ScoredRun* run : ordered)
     for (const ScoredExample& e : run->augmentations) scored.push_back(e);
   return writeEvaluation(scored, ordered.front()->bounds, scene, c);
 }
 
-}  // namespace app
+}  // namespace viz

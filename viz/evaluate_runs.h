@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace app {
+namespace viz {
 
 struct EvaluateOptions {
   std::vector<std::string> runs;  // augmentations.json files, run folders or batch folders
@@ -38,4 +38,4 @@ std::string mergeEvaluation(const std::vector<std::filesystem::path>& score_file
                             const nlohmann::json& settings, const std::filesystem::path& scene_file,
                             const std::string& out);
 
-}  // namespace app
+}  // namespace viz

@@ -7,13 +7,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render/camera.h"
-#include "render/gl_context.h"
 #include "render/histogram.h"
 #include "render/layers.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
+#include "viz/offscreen_session.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 using augment::ScoredExample;
@@ -80,10 +80,8 @@ cv::Mat topDownMapFigure(const augment::Scene& scene, const std::vector<std::str
       render::Camera::lookAt({centre.x(), centre.y(), height}, {centre.x(), centre.y(), 0},
                              {0, 1, 0}, fov, panel_width, panel_height);
 
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.background = scene.colors.background;
-  render::Renderer renderer(*context, settings);
+  OffscreenSession session(scene, ViewSettings{});
+  render::Renderer& renderer = session.renderer();
 
   // Environment translucent, so ropes under the hood and beside the engine stay visible.
   std::vector<std::unique_ptr<render::Layer>> fixed;
@@ -128,4 +126,4 @@ cv::Mat topDownMapFigure(const augment::Scene& scene, const std::vector<std::str
   return figure;
 }
 
-}  // namespace app
+}  // namespace viz

@@ -11,7 +11,7 @@
 #include "augment/evaluation.h"
 #include "augment/scene.h"
 
-namespace app {
+namespace viz {
 
 // The colour that marks a method in every figure.
 Eigen::Vector3f methodColor(const std::string& method);
@@ -23,4 +23,4 @@ cv::Mat topDownMapFigure(const augment::Scene& scene, const std::vector<std::str
                          const std::vector<augment::ScoredExample>& examples,
                          int panel_width = 640);
 
-}  // namespace app
+}  // namespace viz

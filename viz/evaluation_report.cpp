@@ -12,7 +12,7 @@
 #include "render/image_io.h"
 #include "viz/evaluation_figures.h"
 
-namespace app {
+namespace viz {
 
 const std::vector<std::string> kMethodOrder = {"none",          "gaussian", "paper",
                                                "paper+learned", "contact",  "contact+learned"};
@@ -196,4 +196,4 @@ std::string writeEvaluation(const std::vector<ScoredExample>& scored,
   return text.str();
 }
 
-}  // namespace app
+}  // namespace viz

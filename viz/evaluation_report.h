@@ -11,7 +11,7 @@
 #include "augment/scene.h"
 #include "viz/evaluate_runs.h"
 
-namespace app {
+namespace viz {
 
 // The order of the rows; also the bootstrap stream of each (seed + its position here).
 extern const std::vector<std::string> kMethodOrder;
@@ -23,4 +23,4 @@ std::string writeEvaluation(const std::vector<augment::ScoredExample>& scored,
                             const augment::TransformBounds& bounds, const augment::Scene& scene,
                             const EvaluateOptions& options);
 
-}  // namespace app
+}  // namespace viz

@@ -9,7 +9,7 @@
 #include "augscope_version.h"
 #include "render/overlay.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 using augment::AugmentationResult;
@@ -26,7 +26,7 @@ int px(const render::OverlayStyle& s, double v) {
   return static_cast<int>(std::lround(v * s.scale));
 }
 
-cv::Mat blankCanvas(cv::Size size, const RunData& data, bool transparent) {
+cv::Mat blankCanvas(cv::Size size, const pipeline::RunData& data, bool transparent) {
   const Eigen::Vector3f& bg = data.resources->scene.colors.background;
   cv::Scalar fill = render::toScalar(bg);
   fill[3] = transparent ? 0 : 255;
@@ -39,7 +39,7 @@ std::string costText(const TraceStep& step, ArrowGroup g) {
   return std::isfinite(v) ? render::formatNumber(v) : "not run yet";
 }
 
-std::string augmentationTitle(const RunData& data, const AugmentationResult& r) {
+std::string augmentationTitle(const pipeline::RunData& data, const AugmentationResult& r) {
   return data.run.example_name + "  aug " + std::to_string(r.index) + " (" +
          std::string(augment::statusName(r.status)) + ")";
 }
@@ -117,7 +117,7 @@ void markRejected(cv::Mat& image, const render::OverlayStyle& style) {
 }
 
 // Pastes tiles into a grid (row-major) below an optional header band with the figure's title.
-cv::Mat composeGrid(const RunData& data, const std::vector<cv::Mat>& tiles, int cols,
+cv::Mat composeGrid(const pipeline::RunData& data, const std::vector<cv::Mat>& tiles, int cols,
                     const std::string& title, bool transparent) {
   const cv::Size tile = tiles.front().size();
   const render::OverlayStyle style = panelStyle(tile.height);
@@ -206,7 +206,7 @@ std::vector<ArrowGroup> allGroups() {
 }
 
 // "solver contact", "solver paper" or "gaussian": what made a run.
-std::string runMethodLabel(const RunData& data) {
+std::string runMethodLabel(const pipeline::RunData& data) {
   const augment::RunSettings& s = data.run.settings;
   if (s.augment.method == augment::Method::kGaussian) return "gaussian";
   return "solver " + std::string(augment::solverKindName(s.solver.kind));
@@ -284,191 +284,221 @@ Layout layoutFromName(const std::string& name) {
                             "', expected step, objectives, progress, sheet or compare");
 }
 
-Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& renderer,
-                    const FigureRequest& request, unsigned parts) {
-  Figure figure;
-  const render::Camera& camera = request.camera;
-  const render::OverlayStyle style = panelStyle(camera.height());
-  const bool transparent = renderer.settings().transparent_background;
-  const std::string suffix = request.subtitle.empty() ? "" : "  " + request.subtitle;
+namespace {
 
-  if (request.layout == Layout::kSheet) {
-    std::vector<render::LegendEntry> legend;
-    std::vector<cv::Mat> tiles;
-    tiles.push_back(
-        originalTile(scene, renderer, request, data.run.example_name + "  original", legend));
-    int shown = 0;
-    for (const AugmentationResult& r : data.run.augmentations) {
-      if (request.sheet_max > 0 && shown == request.sheet_max) break;
-      ++shown;
-      tiles.push_back(sheetTile(scene, renderer, request, r, "", legend));
-    }
-    drawSheetLegend(tiles.front(), legend);
-    const int n = static_cast<int>(tiles.size());
-    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-    const int accepted = data.run.accepted();
-    figure.image = composeGrid(data, tiles, cols,
-                               data.run.example_name + ": original and " + std::to_string(shown) +
-                                   " augmentations (" + std::to_string(accepted) + "/" +
-                                   std::to_string(data.run.augmentations.size()) +
-                                   " accepted, rejected framed red), seed " +
-                                   std::to_string(data.run.settings.augment.seed) + suffix,
-                               transparent);
-    return figure;
-  }
+// What every layout shares: the run, its scene and renderer, the request and the title's suffix.
+struct FigureContext {
+  const pipeline::RunData& data;
+  FrameScene& scene;
+  render::Renderer& renderer;
+  const FigureRequest& request;
+  bool transparent;
+  std::string suffix;  // "  " + the request's subtitle, or empty
+};
 
-  if (request.layout == Layout::kCompare) {
-    // One row per run, the same augmentation index in one column, wrapped into bands.
-    if (request.compare.empty()) throw augment::InputError("compare: no runs to compare with");
-    std::vector<const RunData*> runs{&data};
-    for (const RunData* other : request.compare) runs.push_back(other);
-    int count = static_cast<int>(data.run.augmentations.size());
-    for (const RunData* run : runs) {
-      count = std::min(count, static_cast<int>(run->run.augmentations.size()));
-    }
-    if (request.sheet_max > 0) count = std::min(count, request.sheet_max);
-    const int columns_total = count + 1;  // the original first
-    const int runs_n = static_cast<int>(runs.size());
-    // At most kCompareColumns per band, the bands equally full.
-    constexpr int kCompareColumns = 8;
-    const int bands = (columns_total + kCompareColumns - 1) / kCompareColumns;
-    const int cols = (columns_total + bands - 1) / bands;
-    std::vector<std::vector<cv::Mat>> rows(runs_n);  // per run, its tiles in column order
-    std::vector<render::LegendEntry> legend;
-    std::string counts;
-    for (int k = 0; k < runs_n; ++k) {
-      const RunData& run = *runs[k];
-      std::optional<FrameScene> own;  // the caller's scene is the first run's
-      if (k > 0) own.emplace(run);
-      FrameScene& frame_scene = k == 0 ? scene : *own;
-      const std::string label = runMethodLabel(run);
-      int accepted = 0;
-      for (int i = 0; i < count; ++i) accepted += run.run.augmentations[i].accepted();
-      const std::string summary =
-          label + ": " + std::to_string(accepted) + "/" + std::to_string(count) + " accepted";
-      counts += (counts.empty() ? "" : ", ") + summary;
-      rows[k].push_back(originalTile(frame_scene, renderer, request, summary, legend));
-      for (int i = 0; i < count; ++i) {
-        rows[k].push_back(sheetTile(frame_scene, renderer, request, run.run.augmentations[i],
-                                    label + "  ", legend));
-      }
-    }
-    drawSheetLegend(rows.front().front(), legend);
-    const cv::Mat blank = blankCanvas(rows.front().front().size(), data, transparent);
-    std::vector<cv::Mat> tiles;
-    for (int b = 0; b < bands; ++b) {
-      for (int k = 0; k < runs_n; ++k) {
-        for (int j = b * cols; j < (b + 1) * cols; ++j) {
-          tiles.push_back(j < columns_total ? rows[k][j] : blank);
-        }
-      }
-    }
-    figure.image = composeGrid(
-        data, tiles, cols,
-        data.run.example_name + ": the same " + std::to_string(count) + " draws (seed " +
-            std::to_string(data.run.settings.augment.seed) + ") by " + counts + suffix,
-        transparent);
-    return figure;
-  }
-
-  const AugmentationResult& r = augmentationAt(data, request.augmentation);
-  if (request.steps.empty()) throw augment::InputError("no step given");
-  const std::vector<ArrowGroup> plot_groups = allGroups();
-
-  if (request.layout == Layout::kStep) {
-    PanelSpec p;
-    p.aug = &r;
-    p.step = request.steps.front();
-    p.X = request.X;
-    p.view = request.view;
-    p.title = augmentationTitle(data, r) + "  " + stepTitle(r, p.step) + suffix;
-    p.plot_groups = plot_groups;
-    figure.image = renderPanel(scene, renderer, camera, p, parts, &figure.frame);
-    return figure;
-  }
-
-  if (request.layout == Layout::kObjectives) {
-    const int step = request.steps.front();
-    std::vector<ArrowGroup> groups;
-    for (ArrowGroup g : request.view.groups) {
-      if (g != ArrowGroup::kTotal) groups.push_back(g);
-    }
-    groups.push_back(ArrowGroup::kTotal);
-    // One arrow scale for all panels, so lengths compare across objectives.
-    std::vector<Arrow> all;
-    for (ArrowGroup g : groups) {
-      ViewOptions v = request.view;
-      v.groups = {g};
-      const std::vector<Arrow> a = scene.arrowsFor({&r, step, std::nullopt}, v);
-      all.insert(all.end(), a.begin(), a.end());
-    }
-    const ArrowScales scales = arrowScales(all, request.view.arrow_length);
-    std::vector<cv::Mat> tiles;
-    for (ArrowGroup g : groups) {
-      PanelSpec p;
-      p.aug = &r;
-      p.step = step;
-      p.view = request.view;
-      p.view.groups = {g};
-      for (int k = 0; k < 2; ++k) {
-        if (p.view.arrow_scales[k] <= 0) p.view.arrow_scales[k] = scales[k];
-      }
-      p.view.target_ghost = request.view.target_ghost && g == ArrowGroup::kTarget;
-      // The SDF slice belongs to the objectives defined by it.
-      if (g != ArrowGroup::kOccupancy && g != ArrowGroup::kDeltaMinDistance) {
-        p.view.sdf.mode = SdfSlice::Mode::kOff;
-      }
-      p.title = std::string(arrowGroupLabel(g)) + "  " + costText(r.trace.steps[step], g);
-      p.values = false;
-      p.plot = false;
-      tiles.push_back(renderPanel(scene, renderer, camera, p, render::kColor, nullptr));
-    }
-    // The last tile: the cost plot of all objectives with this step marked.
-    cv::Mat plot = blankCanvas(tiles.front().size(), data, transparent);
-    render::PlotOptions options;
-    options.title = "weighted cost per step (log); marker: step " + std::to_string(step);
-    options.marker_x = step;
-    const int m = px(style, 12);
-    render::drawInsetPlot(plot, {m, m, plot.cols - 2 * m, plot.rows * 3 / 5},
-                          costSeries(r, plot_groups), options, style);
-    render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, legendEntries(plot_groups), style);
-    tiles.push_back(plot);
-    const int cols = static_cast<int>(std::ceil(tiles.size() / 2.0));
-    figure.image = composeGrid(data, tiles, cols,
-                               augmentationTitle(data, r) + "  " + stepTitle(r, step) +
-                                   "  (one arrow scale for all panels)" + suffix,
-                               transparent);
-    return figure;
-  }
-
-  // Progress: the same augmentation at several steps, one arrow scale.
-  std::vector<Arrow> all;
-  for (int step : request.steps) {
-    const std::vector<Arrow> a = scene.arrowsFor({&r, step, std::nullopt}, request.view);
-    all.insert(all.end(), a.begin(), a.end());
-  }
-  ViewOptions view = request.view;
-  const ArrowScales scales = arrowScales(all, view.arrow_length);
-  for (int k = 0; k < 2; ++k) {
-    if (view.arrow_scales[k] <= 0) view.arrow_scales[k] = scales[k];
-  }
+// Sheet: the original and every augmentation's final result, on a square grid.
+cv::Mat sheetFigure(const FigureContext& f) {
+  const pipeline::RunData& data = f.data;
+  std::vector<render::LegendEntry> legend;
   std::vector<cv::Mat> tiles;
-  for (size_t i = 0; i < request.steps.size(); ++i) {
+  tiles.push_back(
+      originalTile(f.scene, f.renderer, f.request, data.run.example_name + "  original", legend));
+  int shown = 0;
+  for (const AugmentationResult& r : data.run.augmentations) {
+    if (f.request.sheet_max > 0 && shown == f.request.sheet_max) break;
+    ++shown;
+    tiles.push_back(sheetTile(f.scene, f.renderer, f.request, r, "", legend));
+  }
+  drawSheetLegend(tiles.front(), legend);
+  const int n = static_cast<int>(tiles.size());
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const int accepted = data.run.accepted();
+  return composeGrid(data, tiles, cols,
+                     data.run.example_name + ": original and " + std::to_string(shown) +
+                         " augmentations (" + std::to_string(accepted) + "/" +
+                         std::to_string(data.run.augmentations.size()) +
+                         " accepted, rejected framed red), seed " +
+                         std::to_string(data.run.settings.augment.seed) + f.suffix,
+                     f.transparent);
+}
+
+// Compare: one row per run, the same augmentation index in one column, wrapped into bands of at
+// most kCompareColumns, the bands equally full.
+cv::Mat compareFigure(const FigureContext& f) {
+  const pipeline::RunData& data = f.data;
+  if (f.request.compare.empty()) throw augment::InputError("compare: no runs to compare with");
+  std::vector<const pipeline::RunData*> runs{&data};
+  for (const pipeline::RunData* other : f.request.compare) runs.push_back(other);
+  int count = static_cast<int>(data.run.augmentations.size());
+  for (const pipeline::RunData* run : runs) {
+    count = std::min(count, static_cast<int>(run->run.augmentations.size()));
+  }
+  if (f.request.sheet_max > 0) count = std::min(count, f.request.sheet_max);
+  const int columns_total = count + 1;  // the original first
+  const int runs_n = static_cast<int>(runs.size());
+  constexpr int kCompareColumns = 8;
+  const int bands = (columns_total + kCompareColumns - 1) / kCompareColumns;
+  const int cols = (columns_total + bands - 1) / bands;
+  std::vector<std::vector<cv::Mat>> rows(runs_n);  // per run, its tiles in column order
+  std::vector<render::LegendEntry> legend;
+  std::string counts;
+  for (int k = 0; k < runs_n; ++k) {
+    const pipeline::RunData& run = *runs[k];
+    std::optional<FrameScene> own;  // the caller's scene is the first run's
+    if (k > 0) own.emplace(run);
+    FrameScene& frame_scene = k == 0 ? f.scene : *own;
+    const std::string label = runMethodLabel(run);
+    int accepted = 0;
+    for (int i = 0; i < count; ++i) accepted += run.run.augmentations[i].accepted();
+    const std::string summary =
+        label + ": " + std::to_string(accepted) + "/" + std::to_string(count) + " accepted";
+    counts += (counts.empty() ? "" : ", ") + summary;
+    rows[k].push_back(originalTile(frame_scene, f.renderer, f.request, summary, legend));
+    for (int i = 0; i < count; ++i) {
+      rows[k].push_back(sheetTile(frame_scene, f.renderer, f.request, run.run.augmentations[i],
+                                  label + "  ", legend));
+    }
+  }
+  drawSheetLegend(rows.front().front(), legend);
+  const cv::Mat blank = blankCanvas(rows.front().front().size(), data, f.transparent);
+  std::vector<cv::Mat> tiles;
+  for (int b = 0; b < bands; ++b) {
+    for (int k = 0; k < runs_n; ++k) {
+      for (int j = b * cols; j < (b + 1) * cols; ++j) {
+        tiles.push_back(j < columns_total ? rows[k][j] : blank);
+      }
+    }
+  }
+  return composeGrid(data, tiles, cols,
+                     data.run.example_name + ": the same " + std::to_string(count) +
+                         " draws (seed " + std::to_string(data.run.settings.augment.seed) +
+                         ") by " + counts + f.suffix,
+                     f.transparent);
+}
+
+// Step: one panel of one step, with the values, the legend and the cost plot.
+cv::Mat stepFigure(const FigureContext& f, const AugmentationResult& r, unsigned parts,
+                   render::Frame* frame) {
+  PanelSpec p;
+  p.aug = &r;
+  p.step = f.request.steps.front();
+  p.X = f.request.X;
+  p.view = f.request.view;
+  p.title = augmentationTitle(f.data, r) + "  " + stepTitle(r, p.step) + f.suffix;
+  p.plot_groups = allGroups();
+  return renderPanel(f.scene, f.renderer, f.request.camera, p, parts, frame);
+}
+
+// Objectives: one panel per objective at one step (one arrow scale for all), then the total and
+// a tile with the cost plot.
+cv::Mat objectivesFigure(const FigureContext& f, const AugmentationResult& r) {
+  const int step = f.request.steps.front();
+  std::vector<ArrowGroup> groups;
+  for (ArrowGroup g : f.request.view.groups) {
+    if (g != ArrowGroup::kTotal) groups.push_back(g);
+  }
+  groups.push_back(ArrowGroup::kTotal);
+  std::vector<ViewOptions> views;
+  for (ArrowGroup g : groups) {
+    ViewOptions v = f.request.view;
+    v.groups = {g};
+    v.target_ghost = f.request.view.target_ghost && g == ArrowGroup::kTarget;
+    // The SDF slice belongs to the objectives defined by it.
+    if (g != ArrowGroup::kOccupancy && g != ArrowGroup::kDeltaMinDistance) {
+      v.sdf.mode = SdfSlice::Mode::kOff;
+    }
+    views.push_back(v);
+  }
+  const ArrowScales scales = sharedArrowScales(f.scene, r, {step}, views);
+  std::vector<cv::Mat> tiles;
+  for (size_t i = 0; i < groups.size(); ++i) {
     PanelSpec p;
     p.aug = &r;
-    p.step = request.steps[i];
+    p.step = step;
+    p.view = withArrowScales(views[i], scales);
+    p.title =
+        std::string(arrowGroupLabel(groups[i])) + "  " + costText(r.trace.steps[step], groups[i]);
+    p.values = false;
+    p.plot = false;
+    tiles.push_back(renderPanel(f.scene, f.renderer, f.request.camera, p, render::kColor, nullptr));
+  }
+  // The last tile: the cost plot of all objectives with this step marked.
+  const std::vector<ArrowGroup> plot_groups = allGroups();
+  const render::OverlayStyle style = panelStyle(f.request.camera.height());
+  cv::Mat plot = blankCanvas(tiles.front().size(), f.data, f.transparent);
+  render::PlotOptions options;
+  options.title = "weighted cost per step (log); marker: step " + std::to_string(step);
+  options.marker_x = step;
+  const int m = px(style, 12);
+  render::drawInsetPlot(plot, {m, m, plot.cols - 2 * m, plot.rows * 3 / 5},
+                        costSeries(r, plot_groups), options, style);
+  render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, legendEntries(plot_groups), style);
+  tiles.push_back(plot);
+  const int cols = static_cast<int>(std::ceil(tiles.size() / 2.0));
+  return composeGrid(f.data, tiles, cols,
+                     augmentationTitle(f.data, r) + "  " + stepTitle(r, step) +
+                         "  (one arrow scale for all panels)" + f.suffix,
+                     f.transparent);
+}
+
+// Progress: the same augmentation at several steps, in a row, one arrow scale.
+cv::Mat progressFigure(const FigureContext& f, const AugmentationResult& r) {
+  const ViewOptions view = withArrowScales(
+      f.request.view, sharedArrowScales(f.scene, r, f.request.steps, {f.request.view}));
+  std::vector<cv::Mat> tiles;
+  for (size_t i = 0; i < f.request.steps.size(); ++i) {
+    PanelSpec p;
+    p.aug = &r;
+    p.step = f.request.steps[i];
     p.view = view;
     p.title = stepTitle(r, p.step);
     p.legend = i == 0;
-    p.plot_groups = plot_groups;
-    tiles.push_back(renderPanel(scene, renderer, camera, p, render::kColor, nullptr));
+    p.plot_groups = allGroups();
+    tiles.push_back(renderPanel(f.scene, f.renderer, f.request.camera, p, render::kColor, nullptr));
   }
-  figure.image = composeGrid(data, tiles, static_cast<int>(tiles.size()),
-                             augmentationTitle(data, r) + "  progress" + suffix, transparent);
+  return composeGrid(f.data, tiles, static_cast<int>(tiles.size()),
+                     augmentationTitle(f.data, r) + "  progress" + f.suffix, f.transparent);
+}
+
+}  // namespace
+
+Figure renderFigure(const pipeline::RunData& data, FrameScene& scene, render::Renderer& renderer,
+                    const FigureRequest& request, unsigned parts) {
+  const FigureContext f{data,
+                        scene,
+                        renderer,
+                        request,
+                        renderer.settings().transparent_background,
+                        request.subtitle.empty() ? "" : "  " + request.subtitle};
+  Figure figure;
+  if (request.layout == Layout::kSheet) {
+    figure.image = sheetFigure(f);
+    return figure;
+  }
+  if (request.layout == Layout::kCompare) {
+    figure.image = compareFigure(f);
+    return figure;
+  }
+  const AugmentationResult& r = pipeline::augmentationAt(data, request.augmentation);
+  if (request.steps.empty()) throw augment::InputError("no step given");
+  switch (request.layout) {
+    case Layout::kStep:
+      figure.image = stepFigure(f, r, parts, &figure.frame);
+      break;
+    case Layout::kObjectives:
+      figure.image = objectivesFigure(f, r);
+      break;
+    case Layout::kProgress:
+      figure.image = progressFigure(f, r);
+      break;
+    case Layout::kSheet:
+    case Layout::kCompare:
+      break;  // drawn above: they need no augmentation
+  }
   return figure;
 }
 
-render::Provenance figureProvenance(const RunData& data, const FigureRequest& request,
+render::Provenance figureProvenance(const pipeline::RunData& data, const FigureRequest& request,
                                     const std::string& camera_name) {
   static constexpr const char* kLayoutNames[] = {"step", "objectives", "progress", "sheet",
                                                  "compare"};
@@ -483,13 +513,13 @@ render::Provenance figureProvenance(const RunData& data, const FigureRequest& re
   };
   if (request.layout == Layout::kCompare) {
     std::string runs;
-    for (const RunData* other : request.compare) {
+    for (const pipeline::RunData* other : request.compare) {
       runs += (runs.empty() ? "" : ",") + other->file.string();
     }
     p["compare"] = runs;
   }
   if (request.layout != Layout::kSheet && request.layout != Layout::kCompare) {
-    const AugmentationResult& r = augmentationAt(data, request.augmentation);
+    const AugmentationResult& r = pipeline::augmentationAt(data, request.augmentation);
     p["augmentation"] = std::to_string(r.index);
     p["augmentation_seed"] = std::to_string(r.seed);
     std::string steps;
@@ -502,4 +532,4 @@ render::Provenance figureProvenance(const RunData& data, const FigureRequest& re
   return p;
 }
 
-}  // namespace app
+}  // namespace viz

@@ -24,7 +24,7 @@
 #include "render/renderer.h"
 #include "viz/frame_scene.h"
 
-namespace app {
+namespace viz {
 
 enum class Layout { kStep, kObjectives, kProgress, kSheet, kCompare };
 // Throws InputError for an unknown name.
@@ -39,9 +39,10 @@ struct FigureRequest {
   ViewOptions view;                          // view.groups: the objectives to show
   render::Camera camera;                     // one panel's camera (its size is the panel size)
   double scale = 1;                          // overlay scale (print resolution)
-  int sheet_max = 0;                    // sheet, compare: at most this many augmentations (0: all)
-  std::vector<const RunData*> compare;  // compare: the runs beside the main one (same example)
-  std::string subtitle;                 // appended to the title (video: frame info)
+  int sheet_max = 0;  // sheet, compare: at most this many augmentations (0: all)
+  std::vector<const pipeline::RunData*>
+      compare;           // compare: the runs beside the main one (same example)
+  std::string subtitle;  // appended to the title (video: frame info)
 };
 
 struct Figure {
@@ -51,14 +52,14 @@ struct Figure {
 
 // Renders a figure. parts: what the step layout's frame keeps besides colour (render::kDepth,
 // render::kMask).
-Figure renderFigure(const RunData& data, FrameScene& scene, render::Renderer& renderer,
+Figure renderFigure(const pipeline::RunData& data, FrameScene& scene, render::Renderer& renderer,
                     const FigureRequest& request, unsigned parts = render::kColor);
 
 // "descent (outer 1, inner 4)", "target (outer 2)", "ik", "check".
 std::string phaseText(const augment::TraceStep& step);
 
 // The provenance recorded in every output (program version, scene, example, run, seed, ...).
-render::Provenance figureProvenance(const RunData& data, const FigureRequest& request,
+render::Provenance figureProvenance(const pipeline::RunData& data, const FigureRequest& request,
                                     const std::string& camera_name);
 
-}  // namespace app
+}  // namespace viz

@@ -9,7 +9,7 @@
 #include "render/layers.h"
 #include "viz/robot_visual_mesh.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 using render::Colors;
@@ -75,7 +75,8 @@ struct FrameScene::Layers {
   augment::ExactSettings exact_settings;
 };
 
-FrameScene::FrameScene(const RunData& data) : data_(data), layers_(std::make_unique<Layers>()) {
+FrameScene::FrameScene(const pipeline::RunData& data)
+    : data_(data), layers_(std::make_unique<Layers>()) {
   const augment::Scene& scene = data.resources->scene;
   std::uint16_t id = 1;
   for (const augment::EnvironmentMesh& m : scene.environment) {
@@ -292,7 +293,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
 
   // Arrows, one scale for the frame unless the caller fixed it (figures share one across panels).
   arrows_ = arrowsFor(content, options);
-  const ArrowScales frame_scales = app::arrowScales(arrows_, options.arrow_length);
+  const ArrowScales frame_scales = viz::arrowScales(arrows_, options.arrow_length);
   for (int k = 0; k < 2; ++k) {
     arrow_scales_[k] = options.arrow_scales[k] > 0 ? options.arrow_scales[k] : frame_scales[k];
   }
@@ -394,4 +395,24 @@ std::optional<render::Colormap> FrameScene::sdfColormap() const {
   return layers_->sdf->colormap();
 }
 
-}  // namespace app
+ArrowScales sharedArrowScales(const FrameScene& scene, const augment::AugmentationResult& r,
+                              const std::vector<int>& steps,
+                              const std::vector<ViewOptions>& views) {
+  std::vector<Arrow> all;
+  for (const ViewOptions& view : views) {
+    for (int step : steps) {
+      const std::vector<Arrow> a = scene.arrowsFor({&r, step, std::nullopt}, view);
+      all.insert(all.end(), a.begin(), a.end());
+    }
+  }
+  return arrowScales(all, views.front().arrow_length);
+}
+
+ViewOptions withArrowScales(ViewOptions view, const ArrowScales& scales) {
+  for (int k = 0; k < 2; ++k) {
+    if (view.arrow_scales[k] <= 0) view.arrow_scales[k] = scales[k];
+  }
+  return view;
+}
+
+}  // namespace viz

@@ -31,7 +31,7 @@
 #include "viz/contact_marks.h"
 #include "viz/contribution_arrows.h"
 
-namespace app {
+namespace viz {
 
 // A signed-distance slice: a plane normal to world axis `axis` at `offset`, or automatic (a
 // horizontal plane two rope radii below the moved rope point closest to the environment).
@@ -93,7 +93,7 @@ std::vector<double> robotJoints(const augment::RobotModel& robot, const augment:
 
 class FrameScene {
  public:
-  explicit FrameScene(const RunData& data);
+  explicit FrameScene(const pipeline::RunData& data);
   ~FrameScene();
   FrameScene(const FrameScene&) = delete;
   FrameScene& operator=(const FrameScene&) = delete;
@@ -118,7 +118,7 @@ class FrameScene {
 
  private:
   struct Layers;
-  const RunData& data_;
+  const pipeline::RunData& data_;
   std::unique_ptr<Layers> layers_;
   std::vector<Arrow> arrows_;
   ArrowScales arrow_scales_{1, 1};
@@ -126,4 +126,11 @@ class FrameScene {
   FrameMarks marks_;
 };
 
-}  // namespace app
+// One arrow scale per kind over every arrow that the views draw at the steps of r, so arrow
+// lengths compare across the panels of a figure or the frames of a video.
+ArrowScales sharedArrowScales(const FrameScene& scene, const augment::AugmentationResult& r,
+                              const std::vector<int>& steps, const std::vector<ViewOptions>& views);
+// The view with the scales it leaves unset (≤ 0) taken from scales.
+ViewOptions withArrowScales(ViewOptions view, const ArrowScales& scales);
+
+}  // namespace viz

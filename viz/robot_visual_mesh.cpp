@@ -1,6 +1,6 @@
 #include "viz/robot_visual_mesh.h"
 
-namespace app {
+namespace viz {
 
 augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual) {
   augment::TriangleMesh mesh;
@@ -10,4 +10,4 @@ augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual) {
   return mesh;
 }
 
-}  // namespace app
+}  // namespace viz

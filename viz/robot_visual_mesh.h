@@ -6,8 +6,8 @@
 #include "augment/mesh.h"
 #include "augment/robot.h"
 
-namespace app {
+namespace viz {
 
 augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual);
 
-}  // namespace app
+}  // namespace viz

@@ -5,7 +5,7 @@
 
 #include "augment/input_error.h"
 
-namespace app {
+namespace viz {
 
 nlohmann::json viewSettingsJson(const ViewSettings& o) {
   const auto optional = [](const std::optional<double>& x) {
@@ -127,4 +127,4 @@ render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene, in
   return render::Camera::orbit(preset->target, az, el, dist, preset->up, fov, width, height);
 }
 
-}  // namespace app
+}  // namespace viz

@@ -13,10 +13,10 @@
 #include "render/camera.h"
 #include "viz/frame_scene.h"
 
-namespace app {
+namespace viz {
 
 struct ViewSettings {
-  RunSource source;
+  pipeline::RunSource source;
   std::string camera;  // preset name; empty: "engine" if the scene has it, else its first
   std::optional<double> azimuth_deg, elevation_deg, distance;
   std::string size;  // "WxH" of one panel; empty: the preset's (halved for multi-panel layouts)
@@ -55,4 +55,4 @@ render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene,
                           int default_shrink = 1, double extra_azimuth = 0);
 std::string cameraName(const ViewSettings& o, const augment::Scene& scene);
 
-}  // namespace app
+}  // namespace viz

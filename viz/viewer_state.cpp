@@ -6,7 +6,7 @@
 
 #include "augment/input_error.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 // X keysyms (GTK and Qt report them for non-printable keys).
@@ -57,14 +57,14 @@ void OrbitCamera::zoom(double notches) {
   distance = std::clamp(distance * std::pow(0.9, notches), 0.05, 100.0);
 }
 
-ViewerState::ViewerState(const RunData& d) : data(&d) {
+ViewerState::ViewerState(const pipeline::RunData& d) : data(&d) {
   for (const augment::AugmentationResult& r : d.run.augmentations) {
     if (!r.trace.steps.empty()) traced.push_back(r.index);
   }
 }
 
 const augment::AugmentationResult& ViewerState::aug() const {
-  return augmentationAt(*data, traced.at(aug_pos));
+  return pipeline::augmentationAt(*data, traced.at(aug_pos));
 }
 
 ViewOptions ViewerState::viewOptions() const {
@@ -253,4 +253,4 @@ ViewerAction handleKey(ViewerState& s, int code) {
   }
 }
 
-}  // namespace app
+}  // namespace viz

@@ -18,7 +18,7 @@
 #include "viz/contribution_arrows.h"
 #include "viz/frame_scene.h"
 
-namespace app {
+namespace viz {
 
 // An orbit camera about a target point: the mouse orbits (azimuth, elevation), pans (moves the
 // target in the image plane) and zooms (distance).
@@ -40,9 +40,9 @@ struct OrbitCamera {
 enum class ViewerAction { kNone, kRedraw, kScreenshot, kToggleRecording, kQuit };
 
 struct ViewerState {
-  explicit ViewerState(const RunData& data);
+  explicit ViewerState(const pipeline::RunData& data);
 
-  const RunData* data;
+  const pipeline::RunData* data;
   std::vector<int> traced;  // indices of the augmentations with a trace (the ones n/p visit)
   int aug_pos = 0;          // into traced
   int step = 0;
@@ -79,4 +79,4 @@ struct ViewerState {
 // Applies a waitKeyEx code. Unknown keys are kNone.
 ViewerAction handleKey(ViewerState& s, int key);
 
-}  // namespace app
+}  // namespace viz

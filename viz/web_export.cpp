@@ -13,7 +13,7 @@
 #include "viz/frame_scene.h"
 #include "viz/robot_visual_mesh.h"
 
-namespace app {
+namespace viz {
 namespace {
 
 using nlohmann::json;
@@ -78,7 +78,7 @@ json meshJson(BinaryWriter& bin, const std::vector<Eigen::Vector3d>& vertices,
 
 // What the shared scene and robot give each run.
 struct SceneContext {
-  const SceneResources* resources = nullptr;
+  const pipeline::SceneResources* resources = nullptr;
   std::vector<std::string> robot_links;  // the link of each visual, in visuals() order
   double contact_threshold = 0;
   augment::ExactSettings exact;
@@ -86,7 +86,7 @@ struct SceneContext {
 
 // The robot at every state of an example: poses (state × visual × 12) and collision flags.
 json robotStates(BinaryWriter& bin, const SceneContext& ctx, const augment::Example& example) {
-  const SceneResources& res = *ctx.resources;
+  const pipeline::SceneResources& res = *ctx.resources;
   if (!res.robot || example.joint_names.empty()) return nullptr;
   std::vector<float> poses;
   std::vector<std::uint8_t> red;
@@ -159,7 +159,7 @@ struct MarkLists {
 // The penetrating tube segments of ropes (the acceptance check's exact test), as FrameScene marks
 // them.
 std::vector<augment::TubePenetration> penetrationsOf(
-    const SceneContext& ctx, const RunData& run, const augment::ExactReference* reference,
+    const SceneContext& ctx, const pipeline::RunData& run, const augment::ExactReference* reference,
     const std::vector<std::vector<Eigen::Vector3d>>& ropes, const augment::RigidTransform& X) {
   if (!reference) return {};
   augment::Example drawn = run.original;
@@ -169,7 +169,7 @@ std::vector<augment::TubePenetration> penetrationsOf(
       .penetrations;
 }
 
-json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const RunData& run,
+json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData& run,
                       const augment::ExactReference* reference,
                       const augment::AugmentationResult& r) {
   const Eigen::Vector3d& c = run.moved.centroid;
@@ -264,7 +264,7 @@ json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const RunData&
   };
 }
 
-json runJson(BinaryWriter& bin, const SceneContext& ctx, const RunData& run) {
+json runJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData& run) {
   const augment::MovedPointLayout& layout = run.moved.layout;
   std::vector<float> moved, rope, grippers;
   for (const Eigen::Vector3d& p : run.moved.points) push(moved, p);
@@ -304,11 +304,11 @@ json runJson(BinaryWriter& bin, const SceneContext& ctx, const RunData& run) {
 
 }  // namespace
 
-WebData webData(const std::vector<const RunData*>& runs) {
+WebData webData(const std::vector<const pipeline::RunData*>& runs) {
   if (runs.empty()) throw augment::InputError("export-web: no runs to export");
   SceneContext ctx;
   ctx.resources = runs.front()->resources.get();
-  for (const RunData* run : runs) {
+  for (const pipeline::RunData* run : runs) {
     if (run->resources.get() != ctx.resources) {
       throw augment::InputError(run->file.string() + ": its scene " + run->run.scene.string() +
                                 " is not " + runs.front()->run.scene.string() +
@@ -376,7 +376,7 @@ WebData webData(const std::vector<const RunData*>& runs) {
   }
 
   json run_list = json::array();
-  for (const RunData* run : runs) run_list.push_back(runJson(bin, ctx, *run));
+  for (const pipeline::RunData* run : runs) run_list.push_back(runJson(bin, ctx, *run));
 
   WebData out;
   out.header = {
@@ -448,4 +448,4 @@ std::string webDataScript(const WebData& data) {
          ",\n\"binary\": \"" + base64(data.binary) + "\"};\n";
 }
 
-}  // namespace app
+}  // namespace viz

@@ -28,7 +28,7 @@
 
 #include "pipeline/run_data.h"
 
-namespace app {
+namespace viz {
 
 inline constexpr const char* kWebFormat = "augscope.web";
 inline constexpr int kWebVersion = 1;
@@ -39,7 +39,7 @@ struct WebData {
 };
 
 // The data of runs of one scene (InputError when their scenes differ, or there are no runs).
-WebData webData(const std::vector<const RunData*>& runs);
+WebData webData(const std::vector<const pipeline::RunData*>& runs);
 
 // The script the page loads: `window.AUGSCOPE_DATA = {"header": ..., "binary": "<base64>"};`.
 // Every '<' in the JSON is written as \u003c, so no text in it (an example named "</script>")
@@ -48,4 +48,4 @@ std::string webDataScript(const WebData& data);
 
 std::string base64(const std::string& bytes);
 
-}  // namespace app
+}  // namespace viz

@@ -5,8 +5,8 @@
 
 namespace augscope_python {
 
-void bindScene(pybind11::module_& m);   // scene_binding.cpp: Scene.load, augment, sdf
-void bindRender(pybind11::module_& m);  // render_binding.cpp: render, render_png, read_image
+void bindScene(pybind11::module_& m);     // scene_binding.cpp: Scene.load, augment, sdf
+void bindRender(pybind11::module_& m);    // render_binding.cpp: render, render_png, read_image
 void bindEvaluate(pybind11::module_& m);  // evaluate_binding.cpp: evaluate
 
 }  // namespace augscope_python

@@ -15,7 +15,7 @@ void bindEvaluate(py::module_& m) {
       "evaluate",
       [](std::vector<std::string> runs, std::string out, std::uint64_t seed, int bootstrap,
          int worst, int threads, std::string cache, bool include_rejected) {
-        app::EvaluateOptions o;
+        viz::EvaluateOptions o;
         o.runs = std::move(runs);
         o.out = std::move(out);
         o.seed = seed;
@@ -25,7 +25,7 @@ void bindEvaluate(py::module_& m) {
         o.cache = std::move(cache);
         o.include_rejected = include_rejected;
         py::gil_scoped_release release;
-        return app::evaluateRuns(o);
+        return viz::evaluateRuns(o);
       },
       py::arg("runs"), py::arg("out"), py::arg("seed") = 0, py::arg("bootstrap") = 1000,
       py::arg("worst") = 10, py::arg("threads") = 0, py::arg("cache") = "",

@@ -7,17 +7,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <regex>
 #include <sstream>
 
 #include "augment/input_error.h"
 #include "bindings.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
+#include "viz/offscreen_session.h"
 #include "viz/view_settings.h"
 
 namespace py = pybind11;
@@ -26,7 +28,7 @@ namespace augscope_python {
 namespace {
 
 struct RenderArgs {
-  app::ViewSettings view;
+  viz::ViewSettings view;
   std::string layout = "step";
   std::string augmentation = "0";
   std::string step = "last";
@@ -46,51 +48,69 @@ std::mutex& glMutex() {
 
 // The compute part of `augscope render` (cli/cmd_render.cpp), for the colour image only.
 Rendered renderRun(const RenderArgs& c) {
-  const app::Layout layout = app::layoutFromName(c.layout);
-  if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
-  const app::ViewOptions view =
-      app::viewOptions(c.view, layout == app::Layout::kObjectives ? "auto" : "off");
-  const app::RunData data = app::loadRunData(c.view.source);
+  const viz::Layout layout = viz::layoutFromName(c.layout);
+  if (c.max < 0) throw augment::InputError("max must be ≥ 0");
+  const viz::ViewOptions view =
+      viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
+  const pipeline::RunData data = pipeline::loadRunData(c.view.source);
   const augment::Scene& scene = data.resources->scene;
-  app::FigureRequest request;
+  viz::FigureRequest request;
   request.layout = layout;
   request.view = view;
   request.scale = c.view.scale;
   request.sheet_max = c.max;
-  request.camera = app::viewCamera(c.view, scene, layout == app::Layout::kStep ? 1 : 2);
-  if (layout == app::Layout::kCompare) {
+  request.camera = viz::viewCamera(c.view, scene, layout == viz::Layout::kStep ? 1 : 2);
+  if (layout == viz::Layout::kCompare) {
     throw augment::InputError(
-        "the compare layout is augscope render's (--with RUN); render() draws one run");
+        "the compare layout is augscope render's (with another run); render() draws one run");
   }
-  if (layout != app::Layout::kSheet) {
-    const augment::AugmentationResult& r = app::augmentationNamed(data, c.augmentation);
+  if (layout != viz::Layout::kSheet) {
+    const augment::AugmentationResult& r = pipeline::augmentationNamed(data, c.augmentation);
     request.augmentation = r.index;
-    if (layout == app::Layout::kProgress) {
+    if (layout == viz::Layout::kProgress) {
       std::stringstream in(c.steps);
       std::string s;
-      while (std::getline(in, s, ',')) request.steps.push_back(app::resolveStep(r, s));
+      while (std::getline(in, s, ',')) request.steps.push_back(pipeline::resolveStep(r, s));
       if (request.steps.empty()) throw augment::InputError("--steps is empty");
     } else {
-      request.steps = {app::resolveStep(r, c.step)};
+      request.steps = {pipeline::resolveStep(r, c.step)};
     }
   }
   const std::lock_guard<std::mutex> lock(glMutex());
-  std::unique_ptr<render::GlContext> context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.background = scene.colors.background;
-  settings.samples = c.view.samples;
-  settings.transparent_background = c.view.transparent;
-  render::Renderer renderer(*context, settings);
-  app::FrameScene frame_scene(data);
+  viz::OffscreenSession session(scene, c.view);
+  render::Renderer& renderer = session.renderer();
+  viz::FrameScene frame_scene(data);
   Rendered out;
-  out.image = app::renderFigure(data, frame_scene, renderer, request).image;
-  out.provenance = app::figureProvenance(data, request, app::cameraName(c.view, scene));
+  out.image = viz::renderFigure(data, frame_scene, renderer, request).image;
+  out.provenance = viz::figureProvenance(data, request, viz::cameraName(c.view, scene));
+  return out;
+}
+
+// The message with the command line's option names (--sdf-range) as render()'s keywords
+// (sdf_range): the checks are the command line's, shared through viz/view_settings.h.
+std::string pythonicMessage(const std::string& message) {
+  static const std::regex option(R"((^|[\s('"])--([a-z][a-z0-9]*(-[a-z0-9]+)*))");
+  std::string out;
+  auto last = message.cbegin();
+  for (std::sregex_iterator it(message.begin(), message.end(), option), end; it != end; ++it) {
+    out.append(last, message.cbegin() + it->position());
+    out += (*it)[1].str();
+    std::string name = (*it)[2].str();
+    std::replace(name.begin(), name.end(), '-', '_');
+    out += name;
+    last = message.cbegin() + it->position() + it->length();
+  }
+  out.append(last, message.cend());
   return out;
 }
 
 Rendered renderWithoutGil(const RenderArgs& args) {
   py::gil_scoped_release release;
-  return renderRun(args);
+  try {
+    return renderRun(args);
+  } catch (const augment::InputError& e) {
+    throw augment::InputError(pythonicMessage(e.what()));
+  }
 }
 
 // BGRA -> an HxWx3 RGB (or HxWx4 RGBA) numpy array, converted straight into its buffer.
@@ -104,7 +124,7 @@ py::array_t<std::uint8_t> toNumpy(const cv::Mat& bgra, bool alpha) {
 
 RenderArgs renderArgs(const py::kwargs& kwargs) {
   RenderArgs a;
-  app::ViewSettings& v = a.view;
+  viz::ViewSettings& v = a.view;
   for (const auto& [key_handle, value] : kwargs) {
     const std::string key = py::str(key_handle);
     if (value.is_none()) continue;

@@ -20,7 +20,7 @@ namespace augscope_python {
 namespace {
 
 struct NativeScene {
-  std::shared_ptr<const app::SceneResources> resources;
+  std::shared_ptr<const pipeline::SceneResources> resources;
 };
 
 struct AugmentArgs {
@@ -34,14 +34,14 @@ struct AugmentArgs {
 };
 
 augment::AugmentSettings settingsOf(const AugmentArgs& a) {
-  app::AugmentOptions o;
+  pipeline::AugmentOptions o;
   o.count = a.count;
   o.seed = a.seed;
   o.method = a.method;
   o.attempts = a.attempts;
   o.no_trace = !a.trace;
   o.out = a.out.empty() ? "(memory)" : a.out;  // augmentSettings insists on an output
-  return app::augmentSettings(o);
+  return pipeline::augmentSettings(o);
 }
 
 template <class T>
@@ -160,9 +160,10 @@ py::dict augmentExample(const NativeScene& scene, const std::filesystem::path& s
   {
     py::gil_scoped_release release;
     const augment::AugmentSettings settings = settingsOf(args);
-    const app::SceneResources& resources = *scene.resources;
-    const augment::AugmentationProblem problem = app::makeProblem(resources, std::move(example));
-    run = app::runHeader(source, resources, problem, settings);
+    const pipeline::SceneResources& resources = *scene.resources;
+    const augment::AugmentationProblem problem =
+        pipeline::makeProblem(resources, std::move(example));
+    run = pipeline::runHeader(source, resources, problem, settings);
     const auto start = std::chrono::steady_clock::now();
     if (args.start < 0) throw augment::InputError("start must be ≥ 0");
     if (args.start > 0 && !args.out.empty()) {
@@ -192,7 +193,7 @@ void bindScene(py::module_& m) {
           [](const std::filesystem::path& path, const std::string& cache) {
             NativeScene s;
             py::gil_scoped_release release;
-            s.resources = app::loadSceneResources(path, cache);
+            s.resources = pipeline::loadSceneResources(path, cache);
             return s;
           },
           py::arg("path"), py::arg("cache") = "")
@@ -215,7 +216,7 @@ void bindScene(py::module_& m) {
             augment::Example example;
             {
               py::gil_scoped_release release;
-              example = app::loadExampleFor(path, *s.resources);
+              example = pipeline::loadExampleFor(path, *s.resources);
             }
             return augmentExample(s, path, std::move(example),
                                   augmentArgs(n, seed, method, attempts, trace, out, start));

@@ -35,7 +35,7 @@ def test_render_equals_the_cli(run_dir, tmp_path, layout, options):
     assert augscope.render_png(run_dir, layout=layout, **kwargs) == png.read_bytes()
 
 
-def test_bad_options_carry_the_cli_messages(run_dir, tmp_path):
+def test_bad_options_carry_the_cli_messages_with_keyword_names(run_dir, tmp_path):
     with pytest.raises(augscope.InputError) as e:
         augscope.render(run_dir, layout="poster")
     assert str(e.value) == cli_error("render", run_dir, "--layout", "poster", "--out",
@@ -43,5 +43,15 @@ def test_bad_options_carry_the_cli_messages(run_dir, tmp_path):
     with pytest.raises(augscope.InputError) as e:
         augscope.render(run_dir, aug=7)
     assert str(e.value) == cli_error("render", run_dir, "--aug", "7", "--out", tmp_path / "x.png")
+    # The command line's option names become render()'s keywords.
+    cli = cli_error("render", run_dir, "--sdf-range", "-1", "--out", tmp_path / "x.png")
+    assert "--sdf-range" in cli
+    with pytest.raises(augscope.InputError) as e:
+        augscope.render(run_dir, sdf_range=-1)
+    assert str(e.value) == cli.replace("--sdf-range", "sdf_range")
+    with pytest.raises(augscope.InputError, match=r"^max must be ≥ 0$"):
+        augscope.render(run_dir, layout="sheet", max=-1)
+    with pytest.raises(augscope.InputError, match=r"^objectives names 'nope'"):
+        augscope.render(run_dir, objectives="nope")
     with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
         augscope.render(run_dir, colour="red")

@@ -89,7 +89,7 @@ TEST_F(ExportCommand, RoundTripKeepsEveryValueAndEveryRecord) {
   const auto r = runAugscope({"export", (*dir_ / "runs").string(), "--include-rejected", "--out",
                               file.string(), "--valid-fraction", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const app::Dataset dataset = app::readHdf5Dataset(file);
+  const pipeline::Dataset dataset = pipeline::readHdf5Dataset(file);
   const augment::AugmentationRun draped =
       augment::loadAugmentations(*dir_ / "runs/draped/augmentations.json");
   const augment::AugmentationRun hanging =
@@ -106,12 +106,12 @@ TEST_F(ExportCommand, RoundTripKeepsEveryValueAndEveryRecord) {
   int compared = 0;
   for (const auto* run : {&draped, &hanging}) {
     const int base = run == &draped ? 0 : 7;
-    const app::Demo& original = dataset.demos[base];
+    const pipeline::Demo& original = dataset.demos[base];
     EXPECT_TRUE(original.original());
     expectSameValues(original.example, augment::loadExample(run->source), "original");
     for (int i = 0; i < 6; ++i) {
       const augment::AugmentationResult& a = run->augmentations[i];
-      const app::Demo& d = dataset.demos[base + 1 + i];
+      const pipeline::Demo& d = dataset.demos[base + 1 + i];
       expectSameValues(d.example, a.augmented, "augmentation " + std::to_string(i));
       EXPECT_EQ(d.augmentation_index, a.index);
       EXPECT_EQ(d.attempt, a.attempt);
@@ -141,14 +141,15 @@ TEST_F(ExportCommand, RoundTripKeepsEveryValueAndEveryRecord) {
       {"export", file.string(), "--format", "recordings", "--out", recordings.string()});
   ASSERT_EQ(back.exit_code, 0) << back.err;
   for (size_t i = 0; i < dataset.demos.size(); ++i) {
-    const fs::path demo = recordings / (app::demoName(static_cast<int>(i)) + ".json");
+    const fs::path demo = recordings / (pipeline::demoName(static_cast<int>(i)) + ".json");
     const augment::Example e = augment::loadExample(demo);
     expectSameValues(e, dataset.demos[i].example, demo.string());
     EXPECT_TRUE(
         fs::equivalent(augment::scenePathOf(e, demo), sourceDir() / "scenes/engine_bay.json"));
   }
   ASSERT_FALSE(dataset.masks.at("accepted").empty());
-  const std::string accepted_demo = app::demoName(dataset.masks.at("accepted").back()) + ".json";
+  const std::string accepted_demo =
+      pipeline::demoName(dataset.masks.at("accepted").back()) + ".json";
   const auto again =
       runAugscope({"augment", (recordings / accepted_demo).string(), "-n", "1", "--no-trace",
                    "--cache", testing_common::testCacheDir(), "--out", (*dir_ / "again").string()});
@@ -165,9 +166,9 @@ TEST_F(ExportCommand, AcceptedOnlyByDefaultAndSameBytesForTheSameSeed) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(testing_common::slurp(a), testing_common::slurp(b));
-  const app::Dataset dataset = app::readHdf5Dataset(a);
+  const pipeline::Dataset dataset = pipeline::readHdf5Dataset(a);
   EXPECT_TRUE(dataset.masks.at("rejected").empty());
-  for (const app::Demo& d : dataset.demos) EXPECT_NE(d.status, "rejected");
+  for (const pipeline::Demo& d : dataset.demos) EXPECT_NE(d.status, "rejected");
   EXPECT_EQ(dataset.masks.at("accepted").size() + 2, dataset.demos.size());
 }
 
@@ -181,9 +182,9 @@ TEST_F(ExportCommand, OddCharactersInPathsAreStoredExactly) {
   const fs::path file = odd / "data ß.hdf5";
   const auto r = runAugscope({"export", (odd / "run").string(), "--out", file.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const app::Dataset dataset = app::readHdf5Dataset(file);
+  const pipeline::Dataset dataset = pipeline::readHdf5Dataset(file);
   ASSERT_GE(dataset.demos.size(), 2u);
-  for (const app::Demo& d : dataset.demos) EXPECT_EQ(d.source, recording.string());
+  for (const pipeline::Demo& d : dataset.demos) EXPECT_EQ(d.source, recording.string());
   EXPECT_EQ(dataset.demos[1].run, (odd / "run/augmentations.json").string());
 }
 
@@ -207,7 +208,7 @@ TEST_F(ExportCommand, BadInputExits2WithOneLineAndNoFile) {
   const auto forced = runAugscope(
       {"export", (*dir_ / "runs/hanging").string(), "--out", existing.string(), "--force"});
   EXPECT_EQ(forced.exit_code, 0) << forced.err;
-  EXPECT_NO_THROW(app::readHdf5Dataset(existing));
+  EXPECT_NO_THROW(pipeline::readHdf5Dataset(existing));
   // Not an HDF5 file, and a missing one, for the way back.
   const fs::path text = *dir_ / "not.hdf5";
   { std::ofstream(text) << "plain text"; }

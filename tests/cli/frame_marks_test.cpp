@@ -35,8 +35,8 @@ class FrameMarks : public ::testing::Test {
     }
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
-  static app::RunData load(const std::string& solver) {
-    return app::loadRunData({(root_ / solver).string(), "", "", testCacheDir()});
+  static pipeline::RunData load(const std::string& solver) {
+    return pipeline::loadRunData({(root_ / solver).string(), "", "", testCacheDir()});
   }
   static fs::path root_;
 };
@@ -45,12 +45,12 @@ fs::path FrameMarks::root_;
 TEST_F(FrameMarks, RedSegmentsAreTheNewlyPenetratingOnes) {
   int marked = 0, checked = 0;
   for (const char* solver : {"paper", "contact"}) {
-    const app::RunData data = load(solver);
+    const pipeline::RunData data = load(solver);
     const augment::Scene& scene = data.resources->scene;
     const auto oracle = testing_common::ExactEnvironment::fromScene(scene);
     const double radius = scene.rope.radius;
     const double tolerance = scene.acceptance.max_tube_penetration;
-    app::FrameScene frame(data);
+    viz::FrameScene frame(data);
     for (const augment::AugmentationResult& r : data.run.augmentations) {
       frame.show({&r, -1, std::nullopt}, {});
       const std::vector<augment::TubePenetration>& red = frame.marks().penetrations;
@@ -79,8 +79,8 @@ TEST_F(FrameMarks, RedSegmentsAreTheNewlyPenetratingOnes) {
 }
 
 TEST_F(FrameMarks, AcceptedRopesShowNoPenetration) {
-  const app::RunData data = load("contact");
-  app::FrameScene frame(data);
+  const pipeline::RunData data = load("contact");
+  viz::FrameScene frame(data);
   int accepted = 0;
   for (const augment::AugmentationResult& r : data.run.augmentations) {
     if (!r.accepted()) continue;
@@ -104,18 +104,18 @@ Eigen::Vector3d oracleNormal(const testing_common::ExactEnvironment& oracle,
 }
 
 TEST_F(FrameMarks, ContactsAreThePointsInContactWithTheirSupport) {
-  const app::RunData data = load("contact");
+  const pipeline::RunData data = load("contact");
   const augment::Scene& scene = data.resources->scene;
   const auto oracle = testing_common::ExactEnvironment::fromScene(scene);
   const double threshold = augment::exactSettings(scene).threshold;
   const double bound = augment::gridErrorBound(data.resources->sdf);
-  app::FrameScene frame(data);
-  app::ViewOptions options;
+  viz::FrameScene frame(data);
+  viz::ViewOptions options;
   options.contacts = true;
   int contacts = 0, classified = 0, originals = 0;
   for (const augment::AugmentationResult& r : data.run.augmentations) {
     frame.show({&r, -1, std::nullopt}, options);
-    const app::FrameMarks& marks = frame.marks();
+    const viz::FrameMarks& marks = frame.marks();
     originals += static_cast<int>(marks.original_contacts.size());
     for (size_t s = 0; s < r.augmented.states.size(); ++s) {
       const augment::Points& rope = r.augmented.states[s].rope;
@@ -135,10 +135,10 @@ TEST_F(FrameMarks, ContactsAreThePointsInContactWithTheirSupport) {
         ++contacts;
         // The class, where the face is clearly one (not at an edge, not near the class limits).
         const Eigen::Vector3d n = oracleNormal(oracle, rope[i]);
-        if (d <= 0 || std::abs(std::abs(n.z()) - app::kSupportCos) < 0.2) continue;
+        if (d <= 0 || std::abs(std::abs(n.z()) - viz::kSupportCos) < 0.2) continue;
         if (n.dot(mark->normal_W) < 0.95) continue;  // an edge or corner: the grid rounds it
         ++classified;
-        EXPECT_EQ(mark->support, app::supportOf(n)) << "aug " << r.index << " " << s << "," << i;
+        EXPECT_EQ(mark->support, viz::supportOf(n)) << "aug " << r.index << " " << s << "," << i;
       }
     }
   }
@@ -150,18 +150,19 @@ TEST_F(FrameMarks, ContactsAreThePointsInContactWithTheirSupport) {
 // Gained and lost contacts, point by point against the original. This checks the bookkeeping, so
 // contact is decided by the rule the marks use (SDF grid below θ; the geometry is checked above).
 TEST_F(FrameMarks, GainedAndLostContactsAreThoseTheOriginalDidNotOrDidHave) {
-  const app::RunData data = load("paper");  // its ropes leave the engine top and touch new faces
+  const pipeline::RunData data =
+      load("paper");  // its ropes leave the engine top and touch new faces
   const double threshold = augment::exactSettings(data.resources->scene).threshold;
   const auto contact = [&](const Eigen::Vector3d& p) {
     return data.resources->sdf.value(p) < threshold ? 1 : -1;
   };
-  app::FrameScene frame(data);
-  app::ViewOptions options;
+  viz::FrameScene frame(data);
+  viz::ViewOptions options;
   options.contacts = true;
   int gained = 0, lost = 0;
   for (const augment::AugmentationResult& r : data.run.augmentations) {
     frame.show({&r, -1, std::nullopt}, options);
-    const app::FrameMarks& marks = frame.marks();
+    const viz::FrameMarks& marks = frame.marks();
     for (size_t s = 0; s < r.augmented.states.size(); ++s) {
       for (size_t i = 0; i < r.augmented.states[s].rope.size(); ++i) {
         const Eigen::Vector3d& p = r.augmented.states[s].rope[i];

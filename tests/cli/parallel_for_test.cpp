@@ -22,7 +22,7 @@ TEST(ParallelFor, RunsEveryIndexOnceForAnyThreadCount) {
     constexpr int kCount = 1000;
     std::vector<std::atomic<int>> calls(kCount);
     std::vector<int> squares(kCount, -1);
-    app::parallelFor(kCount, threads, [&](int i) {
+    pipeline::parallelFor(kCount, threads, [&](int i) {
       ++calls[i];
       squares[i] = i * i;
     });
@@ -35,7 +35,7 @@ TEST(ParallelFor, RunsEveryIndexOnceForAnyThreadCount) {
 
 TEST(ParallelFor, NothingToDoCallsNothing) {
   int calls = 0;
-  app::parallelFor(
+  pipeline::parallelFor(
       0, 4, [&](int) { ++calls; }, [&](int, int) { ++calls; });
   EXPECT_EQ(calls, 0);
 }
@@ -44,7 +44,7 @@ TEST(ParallelFor, RethrowsTheFirstErrorOnTheCallingThreadAndStopsHandingOutWork)
   const std::thread::id caller = std::this_thread::get_id();
   std::atomic<int> started{0};
   try {
-    app::parallelFor(10000, 2, [&](int i) {
+    pipeline::parallelFor(10000, 2, [&](int i) {
       ++started;
       if (i == 17) throw std::invalid_argument("bad item 17");
     });
@@ -57,11 +57,11 @@ TEST(ParallelFor, RethrowsTheFirstErrorOnTheCallingThreadAndStopsHandingOutWork)
   // No more work is handed out after a failure: exact with one thread (with two, the other may
   // finish every trivial item before the failure is recorded).
   started = 0;
-  EXPECT_THROW(app::parallelFor(10000, 1,
-                                [&](int i) {
-                                  ++started;
-                                  if (i == 17) throw std::invalid_argument("bad item 17");
-                                }),
+  EXPECT_THROW(pipeline::parallelFor(10000, 1,
+                                     [&](int i) {
+                                       ++started;
+                                       if (i == 17) throw std::invalid_argument("bad item 17");
+                                     }),
                std::invalid_argument);
   EXPECT_EQ(started.load(), 18) << "work went on after the failure";
 }
@@ -69,7 +69,7 @@ TEST(ParallelFor, RethrowsTheFirstErrorOnTheCallingThreadAndStopsHandingOutWork)
 TEST(ParallelFor, ProgressNeverGoesBackAndEndsAtTheCount) {
   std::vector<int> seen;
   std::mutex mutex;
-  app::parallelFor(
+  pipeline::parallelFor(
       500, 4, [](int) {},
       [&](int done, int count) {
         const std::lock_guard<std::mutex> lock(mutex);
@@ -82,10 +82,10 @@ TEST(ParallelFor, ProgressNeverGoesBackAndEndsAtTheCount) {
 }
 
 TEST(ParallelFor, ThreadCountIsBetweenOneAndTheWork) {
-  EXPECT_EQ(app::threadCount(4, 2), 2);
-  EXPECT_EQ(app::threadCount(1, 100), 1);
-  EXPECT_GE(app::threadCount(0, 100), 1);
-  EXPECT_EQ(app::threadCount(3, 0), 1);
+  EXPECT_EQ(pipeline::threadCount(4, 2), 2);
+  EXPECT_EQ(pipeline::threadCount(1, 100), 1);
+  EXPECT_GE(pipeline::threadCount(0, 100), 1);
+  EXPECT_EQ(pipeline::threadCount(3, 0), 1);
 }
 
 }  // namespace

@@ -16,22 +16,22 @@ namespace {
 // The settings after parsing "run.json ARGS", or nothing if CLI11 refuses the arguments.
 std::optional<nlohmann::json> settingsFor(const std::string& args) {
   CLI::App cli("view options");
-  app::ViewSettings o;
-  app::addViewOptions(cli, o);
+  viz::ViewSettings o;
+  cli::addViewOptions(cli, o);
   try {
     cli.parse("run.json " + args, false);
   } catch (const CLI::ParseError&) {
     return std::nullopt;
   }
-  return app::viewSettingsJson(o);
+  return viz::viewSettingsJson(o);
 }
 
 TEST(ViewSettings, EveryDrawingOptionChangesTheSettings) {
   const std::optional<nlohmann::json> defaults = settingsFor("");
   ASSERT_TRUE(defaults.has_value());
   CLI::App cli("view options");
-  app::ViewSettings o;
-  app::addViewOptions(cli, o);
+  viz::ViewSettings o;
+  cli::addViewOptions(cli, o);
   // The run source: --scene and --example are recorded by the callers, --cache draws nothing.
   const std::vector<std::string> source = {"run", "--scene", "--example", "--cache", "--help"};
   int checked = 0;

@@ -1,5 +1,5 @@
-// Fuzzes what `augscope export --format recordings` reads (app::readHdf5Dataset), by structure:
-// the input is a list of edits applied through the HDF5 library to a valid export of two
+// Fuzzes what `augscope export --format recordings` reads (pipeline::readHdf5Dataset), by
+// structure: the input is a list of edits applied through the HDF5 library to a valid export of two
 // synthetic demos: delete a link or an attribute, retype an attribute, replace a dataset with
 // other dims and values (NaN and infinities included), replace a string, add a stray member. Raw
 // bytes are not fed to HDF5's own file parser: its crashes on corrupt files are the library's,
@@ -42,13 +42,13 @@ augment::Example syntheticExample(double offset) {
 // The valid file every input starts from, written once per process.
 const std::string& validFileBytes() {
   static const std::string bytes = [] {
-    app::Dataset dataset;
+    pipeline::Dataset dataset;
     dataset.env_args = {{"scene", (fuzz::workDir() / "scenes/none.json").string()}};
-    app::Demo original;
+    pipeline::Demo original;
     original.example = syntheticExample(0);
     original.status = "original";
     original.source = original.example_name = "rope";
-    app::Demo augmented = original;
+    pipeline::Demo augmented = original;
     augmented.example = syntheticExample(0.5);
     augmented.status = "rejected";
     augmented.reasons = {"occupancy: 3 points changed", "robot: link inside"};
@@ -61,7 +61,7 @@ const std::string& validFileBytes() {
     dataset.demos = {original, augmented};
     dataset.masks = {{"original", {0}}, {"rejected", {1}}, {"train", {0, 1}}, {"valid", {}}};
     const fs::path file = fuzz::workDir() / "valid.hdf5";
-    app::Hdf5DatasetWriter().write(dataset, file);
+    pipeline::Hdf5DatasetWriter().write(dataset, file);
     std::ifstream in(file, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   }();
@@ -203,8 +203,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   applyEdits(path, edits);
   try {
-    const app::Dataset dataset = app::readHdf5Dataset(path);
-    for (const app::Demo& d : dataset.demos) {
+    const pipeline::Dataset dataset = pipeline::readHdf5Dataset(path);
+    for (const pipeline::Demo& d : dataset.demos) {
       for (const augment::State& s : d.example.states) {
         for (const Eigen::Vector3d& p : s.rope) {
           if (!p.allFinite()) __builtin_trap();  // the reader must refuse non-finite values
