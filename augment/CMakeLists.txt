@@ -1,8 +1,9 @@
 # The method: SE(3) math, scene and example model, SDF, objectives, solver, IK, trace.
 # No rendering and no image I/O here.
-file(GLOB AUGMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/objectives/*.cpp)
-add_library(augment STATIC ${AUGMENT_SOURCES})
+# objectives/: one file per objective (objectives.h lists them).
+file(GLOB OBJECTIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/objectives/*.cpp)
+file(GLOB AUGMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(augment STATIC ${AUGMENT_SOURCES} ${OBJECTIVE_SOURCES})
 target_include_directories(augment PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(augment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(augment
@@ -13,9 +14,7 @@ target_link_libraries(augment
 # builds, which keep their own -O1.
 if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
   set_source_files_properties(
-    objectives/occupancy.cpp objectives/bbox.cpp objectives/delta_min_distance.cpp
-    objectives/valid.cpp objectives/target.cpp objectives.cpp sdf_batch.cpp moved_points.cpp
-    solver.cpp se3.cpp
+    ${OBJECTIVE_SOURCES} objectives.cpp sdf_batch.cpp moved_points.cpp solver.cpp se3.cpp
     DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 endif()

@@ -10,6 +10,7 @@
 #include "augment/example.h"
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "augment/scene_fields.h"
 
 namespace augment {
 
@@ -69,53 +70,31 @@ void readObjectives(const JsonReader& costs, const JsonReader* weighted,
   }
 }
 
+json weightsJson(const ObjectiveWeights& weights) {
+  json j = json::object();
+  for (const std::string& name : weightNames()) j[name] = weights[objectiveId(name)];
+  return j;
+}
+
 json settingsToJson(const RunSettings& s) {
-  const TransformBounds& b = s.transform_bounds;
+  json solver = fieldsJson(s.solver, solverFields());
+  solver["kind"] = std::string(solverKindName(s.solver.kind));
   return {
       {"method", std::string(methodName(s.augment.method))},
       {"count", s.augment.count},
       {"attempts", s.augment.attempts},
       {"trace", s.augment.trace},
       {"resimulate", s.augment.resimulate},
-      {"weights",
-       {{"bbox", s.weights.bbox},
-        {"valid", s.weights.valid},
-        {"occupancy", s.weights.occupancy},
-        {"delta_min_distance", s.weights.delta_min_distance}}},
-      {"solver",
-       {{"kind", std::string(solverKindName(s.solver.kind))},
-        {"outer_steps", s.solver.outer_steps},
-        {"inner_steps", s.solver.inner_steps},
-        {"inner_steps_last", s.solver.inner_steps_last},
-        {"step_size", s.solver.step_size},
-        {"step_decay", s.solver.step_decay},
-        {"inner_stop", s.solver.inner_stop},
-        {"outer_stop", s.solver.outer_stop},
-        {"gradient_clip_translation", s.solver.gradient_clip_translation},
-        {"gradient_clip_rotation", s.solver.gradient_clip_rotation},
-        {"gaussian_sigma_position", s.solver.gaussian_sigma_position},
-        {"gaussian_sigma_joint", s.solver.gaussian_sigma_joint}}},
-      {"occupancy",
-       {{"contact_margin", s.occupancy.contact_margin},
-        {"penetration_tolerance", s.occupancy.penetration_tolerance},
-        {"points_per_segment", s.occupancy.points_per_segment}}},
+      {"weights", weightsJson(s.weights)},
+      {"solver", solver},
+      {"occupancy", fieldsJson(s.occupancy, occupancyFields())},
       {"valid",
        {{"max_tilt", s.max_tilt},
         {"model", s.valid_model.generic_string()},
         {"threshold", s.valid_threshold}}},
-      {"acceptance",
-       {{"max_occupancy_flips", s.acceptance.max_occupancy_flips},
-        {"max_bbox_violation", s.acceptance.max_bbox_violation},
-        {"max_delta_min_distance", s.acceptance.max_delta_min_distance},
-        {"max_ik_error", s.acceptance.max_ik_error},
-        {"max_tube_penetration", s.acceptance.max_tube_penetration},
-        {"max_resim_error", s.acceptance.max_resim_error}}},
+      {"acceptance", fieldsJson(s.acceptance, acceptanceFields())},
       {"robot", {{"collision_margin", s.collision_margin}, {"ik_attempts", s.ik_attempts}}},
-      {"transform_bounds",
-       {{"translation_min", vec(b.translation_min)},
-        {"translation_max", vec(b.translation_max)},
-        {"rotation_min", vec(b.rotation_min)},
-        {"rotation_max", vec(b.rotation_max)}}},
+      {"transform_bounds", fieldsJson(s.transform_bounds, transformBoundsFields())},
       {"workspace", {{"min", vec(s.workspace.min)}, {"max", vec(s.workspace.max)}}},
       {"rope_radius", s.rope_radius},
   };
@@ -133,51 +112,25 @@ RunSettings settingsFromJson(const JsonReader& j) {
   // Runs written before re-simulation and the contact solver existed: neither, the paper's solver.
   s.augment.resimulate = j.has("resimulate") && j.at("resimulate").boolean();
   const JsonReader w = j.at("weights");
-  s.weights.bbox = w.at("bbox").number();
-  s.weights.valid = w.at("valid").number();
-  s.weights.occupancy = w.at("occupancy").number();
-  s.weights.delta_min_distance = w.at("delta_min_distance").number();
+  for (const std::string& name : weightNames()) s.weights[objectiveId(name)] = w.at(name).number();
   const JsonReader so = j.at("solver");
   s.solver.kind = SolverKind::kPaper;
   if (so.has("kind") && !parseSolverKind(so.at("kind").string(), &s.solver.kind))
     so.at("kind").fail("is '" + so.at("kind").string() + "', expected paper or contact");
   s.augment.solver = s.solver.kind;
-  s.solver.outer_steps = so.at("outer_steps").integer();
-  s.solver.inner_steps = so.at("inner_steps").integer();
-  s.solver.inner_steps_last = so.at("inner_steps_last").integer();
-  s.solver.step_size = so.at("step_size").number();
-  s.solver.step_decay = so.at("step_decay").number();
-  s.solver.inner_stop = so.at("inner_stop").number();
-  s.solver.outer_stop = so.at("outer_stop").number();
-  s.solver.gradient_clip_translation = so.at("gradient_clip_translation").number();
-  s.solver.gradient_clip_rotation = so.at("gradient_clip_rotation").number();
-  s.solver.gaussian_sigma_position = so.at("gaussian_sigma_position").number();
-  s.solver.gaussian_sigma_joint = so.at("gaussian_sigma_joint").number();
-  const JsonReader o = j.at("occupancy");
-  s.occupancy.contact_margin = o.at("contact_margin").number();
-  s.occupancy.penetration_tolerance = o.at("penetration_tolerance").number();
-  s.occupancy.points_per_segment = o.at("points_per_segment").integer();
+  readRunFields(so, s.solver, solverFields());
+  readRunFields(j.at("occupancy"), s.occupancy, occupancyFields());
   const JsonReader v = j.at("valid");
   s.max_tilt = v.at("max_tilt").number();
   // Runs written before learned models existed have neither key: the tilt rule.
   if (v.has("model")) s.valid_model = v.at("model").string();
   if (v.has("threshold")) s.valid_threshold = v.at("threshold").number();
-  const JsonReader a = j.at("acceptance");
-  s.acceptance.max_occupancy_flips = a.at("max_occupancy_flips").integer();
-  s.acceptance.max_bbox_violation = a.at("max_bbox_violation").number();
-  s.acceptance.max_delta_min_distance = a.at("max_delta_min_distance").number();
-  s.acceptance.max_ik_error = a.at("max_ik_error").number();
-  a.read("max_tube_penetration", s.acceptance.max_tube_penetration);
-  a.read("max_resim_error", s.acceptance.max_resim_error);
+  readRunFields(j.at("acceptance"), s.acceptance, acceptanceFields());
   if (j.has("robot")) {
     j.at("robot").read("collision_margin", s.collision_margin);
     j.at("robot").read("ik_attempts", s.ik_attempts);
   }
-  const JsonReader b = j.at("transform_bounds");
-  s.transform_bounds.translation_min = b.at("translation_min").vec3();
-  s.transform_bounds.translation_max = b.at("translation_max").vec3();
-  s.transform_bounds.rotation_min = b.at("rotation_min").vec3();
-  s.transform_bounds.rotation_max = b.at("rotation_max").vec3();
+  readRunFields(j.at("transform_bounds"), s.transform_bounds, transformBoundsFields());
   s.workspace.min = j.at("workspace").at("min").vec3();
   s.workspace.max = j.at("workspace").at("max").vec3();
   s.rope_radius = j.at("rope_radius").number();

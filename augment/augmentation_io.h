@@ -27,7 +27,7 @@ inline constexpr int kAugmentationsVersion = 1;
 // The scene settings the run used, recorded so a reader needs no scene file to interpret costs.
 struct RunSettings {
   AugmentSettings augment;
-  ObjectiveWeights weights;
+  ObjectiveWeights weights = kDefaultWeights;
   SolverSettings solver;
   OccupancySettings occupancy;
   double max_tilt = 0.35;

@@ -82,7 +82,7 @@ class Corrector {
       const double s = p_.sdf->value(q.points[h.point], &g);
       if (s < h.clearance) sys.add(pointRow(-g, q.points[h.point], q.centroid), h.clearance - s);
     }
-    const double wb = std::sqrt(o.weights.bbox);
+    const double wb = std::sqrt(o.weights[kBboxObjective]);
     for (int i : p_.moved.rope) {
       for (int a = 0; a < 3; ++a) {
         const double above = q.points[i][a] - o.bbox.workspace.max[a];
@@ -96,7 +96,7 @@ class Corrector {
       const DeltaMinDistanceObjective& dm = o.delta_min_distance;
       Eigen::Vector3d g;
       const double s = p_.sdf->value(q.points[dm.point], &g);
-      const double wd = std::sqrt(o.weights.delta_min_distance);
+      const double wd = std::sqrt(o.weights[kDeltaMinDistanceObjective]);
       const double change = s - dm.original_sdf;
       const double excess =
           std::abs(change) - kDminBand * p_.scene->acceptance.max_delta_min_distance;
@@ -107,8 +107,8 @@ class Corrector {
     double valid_cost = 0;
     Vector6d valid_gradient = Vector6d::Zero();
     o.valid.evaluate(q, &valid_cost, &valid_gradient, nullptr);
-    const double r = std::sqrt(std::max(0.0, o.weights.valid * valid_cost));
-    if (r > 1e-12) sys.add(o.weights.valid * valid_gradient.transpose() / (2 * r), r);
+    const double r = std::sqrt(std::max(0.0, o.weights[kValidObjective] * valid_cost));
+    if (r > 1e-12) sys.add(o.weights[kValidObjective] * valid_gradient.transpose() / (2 * r), r);
     return sys;
   }
 

@@ -62,13 +62,17 @@ JsonReader JsonReader::at(const std::string& key) const {
 }
 
 void JsonReader::allowOnly(std::initializer_list<const char*> keys) const {
+  allowOnly(std::vector<std::string>(keys.begin(), keys.end()));
+}
+
+void JsonReader::allowOnly(const std::vector<std::string>& keys) const {
   if (!node_->is_object()) fail(std::string("is ") + typeName() + ", expected an object");
   for (const auto& [key, value] : node_->items()) {
     bool known = false;
-    for (const char* k : keys) known = known || key == k;
+    for (const std::string& k : keys) known = known || key == k;
     if (!known) {
       std::string list;
-      for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+      for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
       throw InputError(*file_, (path_.empty() ? key : path_ + "." + key) +
                                    " is an unknown key (expected one of: " + list + ")");
     }

@@ -31,6 +31,7 @@ class JsonReader {
   bool has(const std::string& key) const;
   JsonReader at(const std::string& key) const;  // required key
   void allowOnly(std::initializer_list<const char*> keys) const;
+  void allowOnly(const std::vector<std::string>& keys) const;
   // Array access.
   size_t size() const;  // requires an array
   JsonReader operator[](size_t i) const;

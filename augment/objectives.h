@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "augment/moved_points.h"
+#include "augment/objective_ids.h"
 #include "augment/objectives/bbox.h"
 #include "augment/objectives/contribution.h"
 #include "augment/objectives/delta_min_distance.h"
@@ -21,17 +22,6 @@
 #include "augment/sdf.h"
 
 namespace augment {
-
-enum ObjectiveId : int {
-  kTargetObjective,
-  kBboxObjective,
-  kValidObjective,
-  kOccupancyObjective,
-  kDeltaMinDistanceObjective,
-  kObjectiveCount
-};
-inline constexpr std::array<std::string_view, kObjectiveCount> kObjectiveNames = {
-    "target", "bbox", "valid", "occupancy", "delta_min_distance"};
 
 struct ObjectiveValue {
   double cost = 0;                       // raw
@@ -46,17 +36,17 @@ struct ObjectiveSet {
   ValidObjective valid;
   OccupancyObjective occupancy;
   DeltaMinDistanceObjective delta_min_distance;
-  ObjectiveWeights weights;
+  ObjectiveWeights weights = kDefaultWeights;
 
   // Calls f(id, objective, weight, in_descent) for every objective, in ObjectiveId order.
   // in_descent: part of the inner gradient descent (the target is approached by geodesic steps).
   template <class F>
   void forEach(F&& f) const {
     f(kTargetObjective, target, 1.0, false);
-    f(kBboxObjective, bbox, weights.bbox, true);
-    f(kValidObjective, valid, weights.valid, true);
-    f(kOccupancyObjective, occupancy, weights.occupancy, true);
-    f(kDeltaMinDistanceObjective, delta_min_distance, weights.delta_min_distance, true);
+    f(kBboxObjective, bbox, weights[kBboxObjective], true);
+    f(kValidObjective, valid, weights[kValidObjective], true);
+    f(kOccupancyObjective, occupancy, weights[kOccupancyObjective], true);
+    f(kDeltaMinDistanceObjective, delta_min_distance, weights[kDeltaMinDistanceObjective], true);
   }
 };
 

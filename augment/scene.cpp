@@ -4,6 +4,7 @@
 
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "augment/scene_fields.h"
 #include "augment/valid_model.h"
 
 namespace augment {
@@ -42,12 +43,13 @@ EnvironmentMesh readEnvironmentMesh(const JsonReader& e) {
   return m;
 }
 
+// The reader's message for a non-positive number, as JsonReader::positive gives it.
+void requirePositive(const JsonReader& j, const char* key, double value) {
+  if (!(value > 0)) j.at(key).fail("is " + std::to_string(value) + ", expected a positive number");
+}
+
 void readTransformBounds(const JsonReader& j, TransformBounds& b) {
-  j.allowOnly({"translation_min", "translation_max", "rotation_min", "rotation_max"});
-  j.read("translation_min", b.translation_min);
-  j.read("translation_max", b.translation_max);
-  j.read("rotation_min", b.rotation_min);
-  j.read("rotation_max", b.rotation_max);
+  readFields(j, b, transformBoundsFields());
   for (int a = 0; a < 3; ++a) {
     if (b.translation_min[a] > b.translation_max[a])
       j.fail("has translation_min > translation_max");
@@ -58,12 +60,10 @@ void readTransformBounds(const JsonReader& j, TransformBounds& b) {
 }
 
 void readWeights(const JsonReader& j, ObjectiveWeights& w) {
-  j.allowOnly({"bbox", "valid", "occupancy", "delta_min_distance"});
-  j.read("bbox", w.bbox);
-  j.read("valid", w.valid);
-  j.read("occupancy", w.occupancy);
-  j.read("delta_min_distance", w.delta_min_distance);
-  for (double v : {w.bbox, w.valid, w.occupancy, w.delta_min_distance})
+  const std::vector<std::string> names = weightNames();
+  j.allowOnly(names);
+  for (const std::string& name : names) j.read(name, w[objectiveId(name)]);
+  for (double v : w)
     if (v < 0) j.fail("has a negative weight");
 }
 
@@ -87,25 +87,12 @@ bool parseSolverKind(std::string_view name, SolverKind* kind) {
 namespace {
 
 void readSolver(const JsonReader& j, SolverSettings& s) {
-  j.allowOnly({"kind", "outer_steps", "inner_steps", "inner_steps_last", "step_size", "step_decay",
-               "inner_stop", "outer_stop", "gradient_clip_translation", "gradient_clip_rotation",
-               "gaussian_sigma_position", "gaussian_sigma_joint"});
+  readFields(j, s, solverFields(), {"kind"});
   if (j.has("kind")) {
     const std::string kind = j.at("kind").string();
     if (!parseSolverKind(kind, &s.kind))
       j.at("kind").fail("is '" + kind + "', expected paper or contact");
   }
-  j.read("outer_steps", s.outer_steps);
-  j.read("inner_steps", s.inner_steps);
-  j.read("inner_steps_last", s.inner_steps_last);
-  j.read("step_size", s.step_size);
-  j.read("step_decay", s.step_decay);
-  j.read("inner_stop", s.inner_stop);
-  j.read("outer_stop", s.outer_stop);
-  j.read("gradient_clip_translation", s.gradient_clip_translation);
-  j.read("gradient_clip_rotation", s.gradient_clip_rotation);
-  j.read("gaussian_sigma_position", s.gaussian_sigma_position);
-  j.read("gaussian_sigma_joint", s.gaussian_sigma_joint);
   if (s.outer_steps < 1) j.at("outer_steps").fail("must be at least 1");
   if (s.inner_steps < 0 || s.inner_steps_last < 0) j.fail("has a negative inner step count");
   if (!(s.step_size > 0)) j.at("step_size").fail("must be positive");
@@ -113,40 +100,26 @@ void readSolver(const JsonReader& j, SolverSettings& s) {
 }
 
 void readOccupancy(const JsonReader& j, OccupancySettings& o) {
-  j.allowOnly({"contact_margin", "penetration_tolerance", "points_per_segment"});
-  j.read("contact_margin", o.contact_margin);
-  j.read("penetration_tolerance", o.penetration_tolerance);
-  j.read("points_per_segment", o.points_per_segment);
+  readFields(j, o, occupancyFields());
   if (o.points_per_segment < 1) j.at("points_per_segment").fail("must be at least 1");
   if (o.contact_margin < 0 || o.penetration_tolerance < 0) j.fail("has a negative distance");
 }
 
 void readValid(const JsonReader& j, ValidSettings& v) {
-  j.allowOnly({"max_tilt", "model", "threshold"});
-  j.read("max_tilt", v.max_tilt);
-  j.read("threshold", v.threshold);
+  readFields(j, v, validFields(), {"model"});
   if (j.has("model")) v.model = resolve(j.file(), j.at("model").string());
   if (v.max_tilt < 0) j.at("max_tilt").fail("must not be negative");
 }
 
 void readAcceptance(const JsonReader& j, AcceptanceThresholds& a) {
-  j.allowOnly({"max_occupancy_flips", "max_bbox_violation", "max_delta_min_distance",
-               "max_ik_error", "max_tube_penetration", "max_resim_error"});
-  j.read("max_occupancy_flips", a.max_occupancy_flips);
-  j.read("max_bbox_violation", a.max_bbox_violation);
-  j.read("max_delta_min_distance", a.max_delta_min_distance);
-  j.read("max_ik_error", a.max_ik_error);
-  j.read("max_tube_penetration", a.max_tube_penetration);
-  j.read("max_resim_error", a.max_resim_error);
+  readFields(j, a, acceptanceFields());
   if (a.max_tube_penetration < 0) j.at("max_tube_penetration").fail("must not be negative");
   if (!(a.max_resim_error > 0)) j.at("max_resim_error").fail("must be positive");
 }
 
 void readSdf(const JsonReader& j, SdfSettings& s) {
-  j.allowOnly({"resolution", "min", "max"});
-  if (j.has("resolution")) s.resolution = j.at("resolution").positive();
-  j.read("min", s.min);
-  j.read("max", s.max);
+  readFields(j, s, sdfFields());
+  requirePositive(j, "resolution", s.resolution);
   for (int a = 0; a < 3; ++a)
     if (!(s.min[a] < s.max[a])) j.fail("has min >= max on axis " + std::string(1, "xyz"[a]));
   const Eigen::Vector3d cells = (s.max - s.min) / s.resolution;
@@ -154,19 +127,16 @@ void readSdf(const JsonReader& j, SdfSettings& s) {
 }
 
 void readRope(const JsonReader& j, RopeSpec& r) {
-  j.allowOnly({"points", "length", "radius"});
-  j.read("points", r.points);
-  if (j.has("length")) r.length = j.at("length").positive();
-  if (j.has("radius")) r.radius = j.at("radius").positive();
+  readFields(j, r, ropeFields());
+  requirePositive(j, "length", r.length);
+  requirePositive(j, "radius", r.radius);
   if (r.points < 2) j.at("points").fail("must be at least 2");
 }
 
 void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
-  j.allowOnly({"urdf", "base_pose", "grippers", "collision_margin", "ik_attempts"});
+  readFields(j, r, robotFields(), {"urdf", "base_pose", "grippers"});
   r.urdf = resolve(j.file(), j.at("urdf").string());
   if (j.has("base_pose")) r.X_WB = j.at("base_pose").pose();
-  j.read("collision_margin", r.collision_margin);
-  j.read("ik_attempts", r.ik_attempts);
   if (r.collision_margin < 0) j.at("collision_margin").fail("must not be negative");
   if (r.ik_attempts < 1) j.at("ik_attempts").fail("must be at least 1");
   const JsonReader grippers = j.at("grippers");

@@ -14,7 +14,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mesh.h"
+#include "augment/mesh.h"
+#include "augment/objective_ids.h"
 
 namespace augment {
 
@@ -34,14 +35,6 @@ struct TransformBounds {
   Eigen::Vector3d translation_max = Eigen::Vector3d::Constant(0.25);
   Eigen::Vector3d rotation_min = Eigen::Vector3d::Constant(-0.5);
   Eigen::Vector3d rotation_max = Eigen::Vector3d::Constant(0.5);
-};
-
-// The paper's beta_1..beta_4.
-struct ObjectiveWeights {
-  double bbox = 0.05;
-  double valid = 1.0;
-  double occupancy = 1.0;
-  double delta_min_distance = 0.1;
 };
 
 // Which part-1 solver runs (solver.h): the paper's projected gradient descent, or the
@@ -140,7 +133,7 @@ struct Scene {
   std::vector<EnvironmentMesh> environment;
   Aabb workspace;
   TransformBounds transform_bounds;
-  ObjectiveWeights weights;
+  ObjectiveWeights weights = kDefaultWeights;
   SolverSettings solver;
   OccupancySettings occupancy;
   ValidSettings valid;

@@ -84,8 +84,9 @@ int runInfo(const InfoOptions& o) {
        " rad");
   std::snprintf(buf, sizeof buf,
                 "weights: bbox %.3g, valid %.3g, occupancy %.3g, delta-min-distance %.3g",
-                scene.weights.bbox, scene.weights.valid, scene.weights.occupancy,
-                scene.weights.delta_min_distance);
+                scene.weights[augment::kBboxObjective], scene.weights[augment::kValidObjective],
+                scene.weights[augment::kOccupancyObjective],
+                scene.weights[augment::kDeltaMinDistanceObjective]);
   line(buf);
 
   start = std::chrono::steady_clock::now();

@@ -28,37 +28,17 @@ std::optional<ArrowGroup> groupOfKind(ContributionKind kind) {
   return std::nullopt;
 }
 
+// The first groups are the objectives, in ObjectiveId order; robot and total weigh 1.
 double groupWeight(ArrowGroup group, const augment::ObjectiveWeights& w) {
-  switch (group) {
-    case ArrowGroup::kBbox:
-      return w.bbox;
-    case ArrowGroup::kValid:
-      return w.valid;
-    case ArrowGroup::kOccupancy:
-      return w.occupancy;
-    case ArrowGroup::kDeltaMinDistance:
-      return w.delta_min_distance;
-    default:
-      return 1.0;
-  }
+  const int g = static_cast<int>(group);
+  return g < augment::kObjectiveCount ? w[g] : 1.0;
 }
 
-// The objective behind a rigid group's gradient, or nothing for total (a sum).
+// The objective behind a rigid group's gradient, or nothing for robot and total.
 std::optional<augment::ObjectiveId> objectiveOf(ArrowGroup group) {
-  switch (group) {
-    case ArrowGroup::kTarget:
-      return augment::kTargetObjective;
-    case ArrowGroup::kBbox:
-      return augment::kBboxObjective;
-    case ArrowGroup::kValid:
-      return augment::kValidObjective;
-    case ArrowGroup::kOccupancy:
-      return augment::kOccupancyObjective;
-    case ArrowGroup::kDeltaMinDistance:
-      return augment::kDeltaMinDistanceObjective;
-    default:
-      return std::nullopt;
-  }
+  const int g = static_cast<int>(group);
+  if (g >= augment::kObjectiveCount) return std::nullopt;
+  return static_cast<augment::ObjectiveId>(g);
 }
 
 bool contains(const std::vector<ArrowGroup>& groups, ArrowGroup g) {

@@ -78,10 +78,10 @@ TEST_F(SceneFileTest, MinimalSceneLoadsWithPaperDefaults) {
   const augment::Aabb b = augment::bounds(s.environment[0].mesh);
   EXPECT_DOUBLE_EQ(b.min.y(), 0.5);
   EXPECT_DOUBLE_EQ(b.max.y(), 1.5);
-  EXPECT_DOUBLE_EQ(s.weights.bbox, 0.05);
-  EXPECT_DOUBLE_EQ(s.weights.valid, 1.0);
-  EXPECT_DOUBLE_EQ(s.weights.occupancy, 1.0);
-  EXPECT_DOUBLE_EQ(s.weights.delta_min_distance, 0.1);
+  EXPECT_DOUBLE_EQ(s.weights[augment::kBboxObjective], 0.05);
+  EXPECT_DOUBLE_EQ(s.weights[augment::kValidObjective], 1.0);
+  EXPECT_DOUBLE_EQ(s.weights[augment::kOccupancyObjective], 1.0);
+  EXPECT_DOUBLE_EQ(s.weights[augment::kDeltaMinDistanceObjective], 0.1);
   EXPECT_EQ(s.robot.urdf, (dir_ / "robot.urdf").lexically_normal());
   EXPECT_EQ(s.robot.grippers[1].rope_index, 24);
   ASSERT_NE(s.camera("front"), nullptr);

@@ -41,7 +41,7 @@ TEST_F(SolverTest, FreeSpaceTargetIsReachedExactly) {
   scene_.workspace.max = Eigen::Vector3d(0.8, 1.6, 0.9);
   // Delta-min-distance off: in free space it is the one active term (it holds the closest approach
   // to the box, see the next test).
-  scene_.weights.delta_min_distance = 0;
+  scene_.weights[kDeltaMinDistanceObjective] = 0;
   const AugmentationProblem p = problem(testing_common::syntheticExample(/*lift=*/0.2));
   const RigidTransform target = tangent(0.2, -0.1, 0.1, 0.1, -0.1, 0.5);
   Trace trace;
@@ -98,7 +98,7 @@ TEST_F(SolverTest, BboxProjectsTheRopeBackIntoTheWorkspace) {
 // leaves the workspace; with them it keeps the target's y motion, which the face does not block.
 // (Δd− weighs nothing here: it would trade some of the y motion for height over the box.)
 TEST_F(SolverTest, ContactSolverSlidesAlongTheWorkspaceEdge) {
-  scene_.weights.delta_min_distance = 0;
+  scene_.weights[kDeltaMinDistanceObjective] = 0;
   const AugmentationProblem p = problem(testing_common::syntheticExample(0.2));  // free space
   const RigidTransform target = tangent(0.6, 0.25, 0, 0, 0, 0);
   ContactSolverSettings stop, slide;
