@@ -25,7 +25,6 @@
 #include <memory>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "augment/input_error.h"
 #include "cli/commands.h"
@@ -34,6 +33,7 @@
 #include "pipeline/shard.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "viz/figure_settings.h"
 #include "viz/figures.h"
 #include "viz/offscreen_session.h"
 
@@ -42,11 +42,7 @@ namespace {
 
 struct RenderCommand {
   viz::ViewSettings view;
-  std::string layout = "step";
-  std::string augmentation = "0";
-  std::string step = "last";
-  std::string steps = "first,middle,last";
-  int max = 0;
+  viz::FigureSettings figure;
   std::string out, depth, mask, camera_json;
   std::string shard;              // "I/N": gallery shard (empty: all runs)
   std::vector<std::string> with;  // compare: the other runs
@@ -58,15 +54,6 @@ bool hasExtension(const std::string& path, const std::string& ext) {
   return std::filesystem::path(path).extension() == ext;
 }
 
-std::vector<int> resolveSteps(const augment::AugmentationResult& r, const std::string& list) {
-  std::vector<int> steps;
-  std::stringstream in(list);
-  std::string s;
-  while (std::getline(in, s, ',')) steps.push_back(pipeline::resolveStep(r, s));
-  if (steps.empty()) throw augment::InputError("--steps is empty");
-  return steps;
-}
-
 // One run's figure, validated: the run, what to draw and the camera's name.
 struct RunFigure {
   std::unique_ptr<pipeline::RunData> data;
@@ -74,25 +61,12 @@ struct RunFigure {
   std::string camera_name;
 };
 
-RunFigure prepareFigure(const RenderCommand& c, viz::Layout layout, const viz::ViewOptions& view,
+RunFigure prepareFigure(const RenderCommand& c, const viz::ViewOptions& view,
                         const pipeline::RunSource& source, pipeline::SceneCache& scenes) {
   RunFigure f;
   f.data = std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes));
-  const augment::Scene& scene = f.data->resources->scene;
-  viz::FigureRequest& request = f.request;
-  request.layout = layout;
-  request.view = view;
-  request.scale = c.view.scale;
-  request.sheet_max = c.max;
-  request.camera = viz::viewCamera(c.view, scene, layout == viz::Layout::kStep ? 1 : 2);
-  if (layout != viz::Layout::kSheet && layout != viz::Layout::kCompare) {
-    const augment::AugmentationResult& r = pipeline::augmentationNamed(*f.data, c.augmentation);
-    request.augmentation = r.index;
-    request.steps = layout == viz::Layout::kProgress
-                        ? resolveSteps(r, c.steps)
-                        : std::vector<int>{pipeline::resolveStep(r, c.step)};
-  }
-  f.camera_name = viz::cameraName(c.view, scene);
+  f.request = viz::figureRequest(*f.data, c.figure, c.view, view);
+  f.camera_name = viz::cameraName(c.view, f.data->resources->scene);
   return f;
 }
 
@@ -129,15 +103,15 @@ nlohmann::json gallerySettings(const RenderCommand& c, const std::vector<fs::pat
           {"files", files},
           {"scene_override", v.source.scene},
           {"example_override", v.source.example},
-          {"layout", c.layout},
-          {"aug", c.augmentation},
-          {"step", c.step},
-          {"steps", c.steps},
-          {"max", c.max},
+          {"layout", c.figure.layout},
+          {"aug", c.figure.augmentation},
+          {"step", c.figure.step},
+          {"steps", c.figure.steps},
+          {"max", c.figure.max},
           {"view", viewSettingsJson(v)}};
 }
 
-int renderGallery(const RenderCommand& c, viz::Layout layout, const viz::ViewOptions& view,
+int renderGallery(const RenderCommand& c, const viz::ViewOptions& view,
                   const pipeline::Shard& shard) {
   // Validate: every run of the shard loaded and its figure resolved before anything is drawn.
   if (!c.depth.empty() || !c.mask.empty() || !c.camera_json.empty()) {
@@ -156,7 +130,7 @@ int renderGallery(const RenderCommand& c, viz::Layout layout, const viz::ViewOpt
     pipeline::RunSource source = c.view.source;
     source.run = file.string();
     try {
-      figures.push_back(prepareFigure(c, layout, view, source, scenes));
+      figures.push_back(prepareFigure(c, view, source, scenes));
     } catch (const augment::InputError& e) {
       throw augment::InputError(file.string() + ": " + e.what());  // which run of the gallery
     }
@@ -185,7 +159,8 @@ int renderGallery(const RenderCommand& c, viz::Layout layout, const viz::ViewOpt
     written.push_back(f.data->run.example_name);
     scene_files.insert(fs::absolute(f.data->resources->scene.file).lexically_normal());
     std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", png.string().c_str(), figure.image.cols,
-                figure.image.rows, c.layout.c_str(), pipeline::secondsSince(run_start) * 1e3);
+                figure.image.rows, c.figure.layout.c_str(),
+                pipeline::secondsSince(run_start) * 1e3);
   }
   if (shard.enabled) {  // last: a complete shard.json means a complete shard
     pipeline::writeShardManifest(
@@ -200,9 +175,8 @@ int renderGallery(const RenderCommand& c, viz::Layout layout, const viz::ViewOpt
 
 int runRender(const RenderCommand& c) {
   // Parse and validate.
-  const viz::Layout layout = viz::layoutFromName(c.layout);
+  const viz::Layout layout = viz::figureLayout(c.figure);
   const pipeline::Shard shard = pipeline::parseShard(c.shard);
-  if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
   const viz::ViewOptions view =
       viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
   for (const char* image : {".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".exr"}) {
@@ -214,7 +188,7 @@ int runRender(const RenderCommand& c) {
     if (layout == viz::Layout::kCompare || !c.with.empty()) {
       throw augment::InputError(c.out, "--layout compare draws one figure: --out must be a .png");
     }
-    return renderGallery(c, layout, view, shard);
+    return renderGallery(c, view, shard);
   }
   if (shard.enabled) {
     throw augment::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
@@ -245,7 +219,7 @@ int runRender(const RenderCommand& c) {
                                   : "--with is for --layout compare");
   }
   pipeline::SceneCache scenes;
-  RunFigure f = prepareFigure(c, layout, view, source, scenes);
+  RunFigure f = prepareFigure(c, view, source, scenes);
   std::vector<std::unique_ptr<pipeline::RunData>> others;
   for (const std::string& with : c.with) {
     pipeline::RunSource other = c.view.source;
@@ -278,7 +252,7 @@ int runRender(const RenderCommand& c) {
   if (!c.mask.empty()) render::writeMaskPng(c.mask, figure.frame.mask, provenance);
   if (!c.camera_json.empty()) render::writeCameraJson(c.camera_json, f.request.camera, provenance);
   std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", c.out.c_str(), figure.image.cols,
-              figure.image.rows, c.layout.c_str(), seconds * 1e3);
+              figure.image.rows, c.figure.layout.c_str(), seconds * 1e3);
   return 0;
 }
 
@@ -287,17 +261,18 @@ int runRender(const RenderCommand& c) {
 Runner setupRender(CLI::App& sub) {
   auto c = std::make_shared<RenderCommand>();
   addViewOptions(sub, c->view);
-  sub.add_option("--layout", c->layout,
+  sub.add_option("--layout", c->figure.layout,
                  "step, objectives, progress, sheet or compare (default step)");
-  sub.add_option("--aug", c->augmentation,
+  sub.add_option("--aug", c->figure.augmentation,
                  "Augmentation: an index, or accepted / rejected (the first such; default 0)");
   sub.add_option(
-      "--step", c->step,
+      "--step", c->figure.step,
       "Trace step: a number (negative from the end), first, middle, last or peak (highest "
       "weighted cost; default last)");
-  sub.add_option("--steps", c->steps,
+  sub.add_option("--steps", c->figure.steps,
                  "progress: the steps, comma list (default first,middle,last)");
-  sub.add_option("--max", c->max, "sheet, compare: at most this many augmentations (default all)");
+  sub.add_option("--max", c->figure.max,
+                 "sheet, compare: at most this many augmentations (default all)");
   sub.add_option("--with", c->with,
                  "compare: another run of the same example and seed (repeat for more rows)");
   sub.add_option("--out", c->out,

@@ -12,12 +12,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
-#include <sstream>
 
 #include "augment/input_error.h"
 #include "bindings.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "viz/figure_settings.h"
 #include "viz/figures.h"
 #include "viz/offscreen_session.h"
 #include "viz/view_settings.h"
@@ -27,13 +27,10 @@ namespace py = pybind11;
 namespace augscope_python {
 namespace {
 
+// render()'s keywords: the plain settings structs the command line fills too.
 struct RenderArgs {
   viz::ViewSettings view;
-  std::string layout = "step";
-  std::string augmentation = "0";
-  std::string step = "last";
-  std::string steps = "first,middle,last";
-  int max = 0;
+  viz::FigureSettings figure;
 };
 
 struct Rendered {
@@ -48,34 +45,16 @@ std::mutex& glMutex() {
 
 // The compute part of `augscope render` (cli/cmd_render.cpp), for the colour image only.
 Rendered renderRun(const RenderArgs& c) {
-  const viz::Layout layout = viz::layoutFromName(c.layout);
-  if (c.max < 0) throw augment::InputError("max must be ≥ 0");
-  const viz::ViewOptions view =
-      viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
-  const pipeline::RunData data = pipeline::loadRunData(c.view.source);
-  const augment::Scene& scene = data.resources->scene;
-  viz::FigureRequest request;
-  request.layout = layout;
-  request.view = view;
-  request.scale = c.view.scale;
-  request.sheet_max = c.max;
-  request.camera = viz::viewCamera(c.view, scene, layout == viz::Layout::kStep ? 1 : 2);
+  const viz::Layout layout = viz::figureLayout(c.figure);
   if (layout == viz::Layout::kCompare) {
     throw augment::InputError(
         "the compare layout is augscope render's (with another run); render() draws one run");
   }
-  if (layout != viz::Layout::kSheet) {
-    const augment::AugmentationResult& r = pipeline::augmentationNamed(data, c.augmentation);
-    request.augmentation = r.index;
-    if (layout == viz::Layout::kProgress) {
-      std::stringstream in(c.steps);
-      std::string s;
-      while (std::getline(in, s, ',')) request.steps.push_back(pipeline::resolveStep(r, s));
-      if (request.steps.empty()) throw augment::InputError("--steps is empty");
-    } else {
-      request.steps = {pipeline::resolveStep(r, c.step)};
-    }
-  }
+  const viz::ViewOptions view =
+      viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
+  const pipeline::RunData data = pipeline::loadRunData(c.view.source);
+  const augment::Scene& scene = data.resources->scene;
+  const viz::FigureRequest request = viz::figureRequest(data, c.figure, c.view, view);
   const std::lock_guard<std::mutex> lock(glMutex());
   viz::OffscreenSession session(scene, c.view);
   render::Renderer& renderer = session.renderer();
@@ -137,15 +116,15 @@ RenderArgs renderArgs(const py::kwargs& kwargs) {
     else if (key == "cache")
       v.source.cache = py::str(value);
     else if (key == "layout")
-      a.layout = value.cast<std::string>();
+      a.figure.layout = value.cast<std::string>();
     else if (key == "aug")
-      a.augmentation = py::str(value);
+      a.figure.augmentation = py::str(value);
     else if (key == "step")
-      a.step = py::str(value);
+      a.figure.step = py::str(value);
     else if (key == "steps")
-      a.steps = value.cast<std::string>();
+      a.figure.steps = value.cast<std::string>();
     else if (key == "max")
-      a.max = value.cast<int>();
+      a.figure.max = value.cast<int>();
     else if (key == "camera")
       v.camera = value.cast<std::string>();
     else if (key == "azimuth")
