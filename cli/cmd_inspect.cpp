@@ -41,9 +41,18 @@ struct InspectCommand {
   std::vector<int> augs;  // --aug: only these indices (empty: all)
 };
 
-// The sort keys: the final weighted cost of an objective (descending), or index / status.
-constexpr const char* kCostKeys[] = {"target", "bbox", "valid", "occupancy", "delta_min_distance",
-                                     "robot",  "total"};
+// The sort keys besides index and status: the final weighted cost of an arrow group (every
+// objective, robot and total), highest first.
+std::string costKeysText(const std::string& last_separator) {
+  std::string text;
+  for (int g = 0; g < viz::kArrowGroupCount; ++g) {
+    text += std::string(g == 0                           ? ""
+                        : g + 1 == viz::kArrowGroupCount ? last_separator
+                                                         : ", ") +
+            std::string(viz::kArrowGroupNames[g]);
+  }
+  return text;
+}
 
 double finalCost(const AugmentationResult& r, const std::string& key) {
   const augment::ObjectiveValues& c = r.final_costs;
@@ -120,9 +129,15 @@ std::string figureStem(const std::string& example, int index, size_t row) {
 std::string tableText(const std::vector<Row>& rows) {
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-24s %4s %3s %-8s %9s %9s %9s %9s %9s %9s %8s  %s\n",
-                "example", "aug", "try", "status", "target", "bbox", "valid", "occupancy", "dmin",
-                "robot", "resim_mm", "reasons");
+  // One column per objective (its name, cut to the column), then robot.
+  const auto column = [](std::string_view name) { return std::string(name.substr(0, 9)); };
+  std::snprintf(line, sizeof line, "%-24s %4s %3s %-8s", "example", "aug", "try", "status");
+  out << line;
+  for (const std::string_view name : augment::kObjectiveNames) {
+    std::snprintf(line, sizeof line, " %9s", column(name).c_str());
+    out << line;
+  }
+  std::snprintf(line, sizeof line, " %9s %8s  %s\n", "robot", "resim_mm", "reasons");
   out << line;
   for (const Row& row : rows) {
     const AugmentationResult& r = *row.aug;
@@ -132,12 +147,14 @@ std::string tableText(const std::vector<Row>& rows) {
     // rest), else "-".
     char resim[16] = "-";
     if (r.check.resim_ran) std::snprintf(resim, sizeof resim, "%.1f", 1000 * r.check.resim_error);
-    std::snprintf(line, sizeof line,
-                  "%-24s %4d %3d %-8s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8s  %s\n",
-                  row.run->run.example_name.c_str(), r.index, r.attempt,
-                  std::string(augment::statusName(r.status)).c_str(), finalCost(r, "target"),
-                  finalCost(r, "bbox"), finalCost(r, "valid"), finalCost(r, "occupancy"),
-                  finalCost(r, "delta_min_distance"), r.robot_cost, resim, reasons.c_str());
+    std::snprintf(line, sizeof line, "%-24s %4d %3d %-8s", row.run->run.example_name.c_str(),
+                  r.index, r.attempt, std::string(augment::statusName(r.status)).c_str());
+    out << line;
+    for (const augment::ObjectiveValue& v : r.final_costs) {
+      std::snprintf(line, sizeof line, " %9.2e", v.weighted);
+      out << line;
+    }
+    std::snprintf(line, sizeof line, " %9.2e %8s  %s\n", r.robot_cost, resim, reasons.c_str());
     out << line;
   }
   return out.str();
@@ -149,12 +166,9 @@ int runInspect(const InspectCommand& c) {
     throw augment::InputError("--only is '" + c.only + "', expected all, accepted or rejected");
   }
   const bool by_index = c.sort == "index", by_status = c.sort == "status";
-  if (!by_index && !by_status &&
-      std::find_if(std::begin(kCostKeys), std::end(kCostKeys),
-                   [&](const char* k) { return c.sort == k; }) == std::end(kCostKeys)) {
-    throw augment::InputError("--sort is '" + c.sort +
-                              "', expected index, status, target, bbox, valid, occupancy, "
-                              "delta_min_distance, robot or total");
+  if (!by_index && !by_status && !viz::arrowGroupFromName(c.sort)) {
+    throw augment::InputError("--sort is '" + c.sort + "', expected index, status, " +
+                              costKeysText(" or "));
   }
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
   const viz::ViewOptions view = viz::viewOptions(c.view, "auto");
@@ -218,8 +232,8 @@ int runInspect(const InspectCommand& c) {
          << augment::statusName(r.status);
     for (const std::string& s : r.reasons) html << "<br>" << htmlEscape(s);
     html << "</td><td>";
-    for (const char* key : kCostKeys) {
-      html << key << " " << render::formatNumber(finalCost(r, key)) << "<br>";
+    for (const std::string_view key : viz::kArrowGroupNames) {
+      html << key << " " << render::formatNumber(finalCost(r, std::string(key))) << "<br>";
     }
     html << "</td>";
     if (r.trace.steps.empty()) {
@@ -272,9 +286,9 @@ Runner setupInspect(CLI::App& sub) {
   sub.add_option("--only", c->only, "all, accepted or rejected (default all)");
   sub.add_option("--reason", c->reason,
                  "Only augmentations with a reason containing this text (e.g. occupancy)");
-  sub.add_option("--sort", c->sort,
-                 "index (default), status, or a final weighted cost, highest first: target, bbox, "
-                 "valid, occupancy, delta_min_distance, robot, total");
+  sub.add_option(
+      "--sort", c->sort,
+      "index (default), status, or a final weighted cost, highest first: " + costKeysText(", "));
   sub.add_option("--aug", c->augs,
                  "Only these augmentation indices, comma-separated (e.g. a line of evaluate's "
                  "worst.txt)")
