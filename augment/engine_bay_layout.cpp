@@ -1,10 +1,10 @@
-#include "engine_bay_layout.h"
+#include "augment/engine_bay_layout.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 namespace {

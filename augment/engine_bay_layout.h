@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "mesh.h"
-#include "mesh_shapes.h"
-#include "seeds.h"
+#include "augment/mesh.h"
+#include "augment/mesh_shapes.h"
+#include "augment/seeds.h"
 
 namespace augment {
 

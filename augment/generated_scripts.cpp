@@ -1,4 +1,4 @@
-#include "generated_scripts.h"
+#include "augment/generated_scripts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <functional>
 #include <limits>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 namespace {

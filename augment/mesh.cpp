@@ -1,5 +1,5 @@
 // Triangle mesh I/O (assimp in, Wavefront OBJ out), closedness check and rigid transforms.
-#include "mesh.h"
+#include "augment/mesh.h"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -20,7 +20,7 @@
 #include <system_error>
 #include <unordered_map>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 namespace {

@@ -1,4 +1,4 @@
-#include "mesh_shapes.h"
+#include "augment/mesh_shapes.h"
 
 #include <algorithm>
 #include <cmath>

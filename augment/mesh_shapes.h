@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "mesh.h"
+#include "augment/mesh.h"
 
 namespace augment {
 

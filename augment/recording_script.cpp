@@ -1,4 +1,4 @@
-#include "recording_script.h"
+#include "augment/recording_script.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <random>
 
-#include "input_error.h"
-#include "json_reader.h"
+#include "augment/input_error.h"
+#include "augment/json_reader.h"
 
 namespace augment {
 namespace {

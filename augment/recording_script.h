@@ -30,12 +30,12 @@
 #include <string>
 #include <vector>
 
-#include "example.h"
-#include "robot.h"
-#include "robot_collision.h"
-#include "rope_sim.h"
-#include "scene.h"
-#include "sdf.h"
+#include "augment/example.h"
+#include "augment/robot.h"
+#include "augment/robot_collision.h"
+#include "augment/rope_sim.h"
+#include "augment/scene.h"
+#include "augment/sdf.h"
 
 namespace augment {
 

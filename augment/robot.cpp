@@ -1,6 +1,6 @@
 // RobotModel: urdfdom parsing, our own urdf→KDL chain conversion (ROS's kdl_parser would pull in
 // roscpp), FK, visuals and the damped-least-squares position IK described in robot.h.
-#include "robot.h"
+#include "augment/robot.h"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -23,7 +23,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 

@@ -43,7 +43,7 @@
 #include <string>
 #include <vector>
 
-#include "scene.h"
+#include "augment/scene.h"
 
 namespace augment {
 

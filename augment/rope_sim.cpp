@@ -1,11 +1,11 @@
-#include "rope_sim.h"
+#include "augment/rope_sim.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "example.h"
-#include "scene.h"
-#include "sdf.h"
+#include "augment/example.h"
+#include "augment/scene.h"
+#include "augment/sdf.h"
 
 namespace augment {
 

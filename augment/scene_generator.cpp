@@ -1,7 +1,7 @@
-#include "scene_generator.h"
+#include "augment/scene_generator.h"
 
-#include "generated_scripts.h"
-#include "seeds.h"
+#include "augment/generated_scripts.h"
+#include "augment/seeds.h"
 
 namespace augment {
 namespace {

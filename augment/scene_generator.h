@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "engine_bay_layout.h"
-#include "recording_script.h"
+#include "augment/engine_bay_layout.h"
+#include "augment/recording_script.h"
 
 namespace augment {
 

@@ -1,6 +1,6 @@
 // Signed distance field construction (winding-number voxelization, exact EDT, exact narrow band)
 // and its on-disk cache. The method is described in sdf.h.
-#include "sdf.h"
+#include "augment/sdf.h"
 
 #include <unistd.h>
 
@@ -15,14 +15,13 @@
 #include <map>
 #include <system_error>
 
-#include "input_error.h"
+#include "augment/input_error.h"
 
 namespace augment {
 namespace {
 
 // Bump when the construction changes, so that old cache files are not reused.
-constexpr uint32_t kSdfAlgorithmVersion =
-    2;  // 2: caches written before the session-3 mesh and SDF fixes
+constexpr uint32_t kSdfAlgorithmVersion = 2;  // its history: docs/formats.md (SDF cache)
 constexpr uint32_t kCacheFormatVersion = 1;
 constexpr char kCacheMagic[8] = {'A', 'U', 'G', 'S', 'D', 'F', '\0', '\n'};
 constexpr double kBandVoxels = 2.0;  // exact distances within this many voxels of a triangle
@@ -695,7 +694,8 @@ SdfLipschitz lipschitzBounds(const SignedDistanceField& sdf) {
   std::vector<double> own(static_cast<size_t>(nb.x()) * nb.y() * nb.z(), 0.0);
   double global = 0;
   // cellGradientBoundSquared for every cell, written out over the four x-rows of a row of cells
-  // (the cache loader runs this; the general function is ~3× slower). Differences in double, exact.
+  // (the cache loader runs this, and the general function costs more). Differences in double,
+  // exact.
   const int sy = sdf.dims.x(), sz = sdf.dims.x() * sdf.dims.y();
   const double inv_h2 = 1.0 / (sdf.resolution * sdf.resolution);
   for (int k = 0; k < cells.z(); ++k) {

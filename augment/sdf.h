@@ -32,8 +32,7 @@
 // such meshes). Known limits: an exterior gap narrower than a voxel is invisible to the
 // voxelization (depths next to it are overestimated); a buried face within h/2 of the true depth
 // can make a depth up to h/2 too shallow.
-// Measured on the bundled engine bay (1 cm): |error| <= 5.4 mm at 5000 random points against brute
-// force (the bound tested is sqrt(3)/2 h = 8.7 mm); build ~0.4 s of CPU on one core.
+// The tests hold the error to sqrt(3)/2 h against brute force (measurements: docs/benchmarks.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -44,9 +43,9 @@
 #include <string>
 #include <vector>
 
-#include "input_error.h"
-#include "mesh.h"
-#include "scene.h"
+#include "augment/input_error.h"
+#include "augment/mesh.h"
+#include "augment/scene.h"
 
 namespace augment {
 

@@ -1,6 +1,6 @@
 // SdfSampler::value for many points at once: the occupancy objective's hot loop queries a few
 // hundred rope points per evaluation, and doing them four at a time (AVX2, one point per lane)
-// takes less than half the time per point (BM_AugmentSdfBatch: 1.9x to 2.4x). Every lane does the
+// takes less time per point (BM_AugmentSdfBatch; docs/benchmarks.md). Every lane does the
 // scalar code's operations in its order, in double precision and without fused multiply-adds, so
 // each result has the same bits as SdfSampler::value (tests/augment/sdf_batch_test.cpp checks it,
 // on both paths): the fast path's when all four points are inside the centre box, else

@@ -4,8 +4,8 @@
 //
 // Part 1 (transform): X starts at identity. For each outer step k = 0 … K−1 (scene.solver):
 //   1. step toward X_target along the geodesic (se3.h interpolate) by the fraction 1/(K − k) of the
-//      remaining way, so that without projection X reaches X_target exactly at k = K−1 (the
-//      original stepped a fixed 1/5 in Euler-angle space and reached only ~67% of the target);
+//      remaining way, so that without projection X reaches X_target exactly at k = K−1 (a fixed
+//      fraction per step would stop short of the target; ../shared/ORIGINAL.md);
 //   2. projected gradient descent on Σ β·(bbox, valid, occupancy, delta-min-distance): up to
 //      inner_steps (inner_steps_last on the last k) steps X ← perturbLeft(X, −α g), g the weighted
 //      gradient clipped per component to ±gradient_clip_translation / ±gradient_clip_rotation,

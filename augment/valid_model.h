@@ -12,7 +12,7 @@
 // with one length scale for the translation axes (ℓ_t) and one for the rotation axes (ℓ_r).
 // Fitting minimizes |K_nm w − (y − bias)|² + λ wᵀ K_mm w (bias = mean label), so the normal
 // equations are M×M; ℓ_t, ℓ_r and λ are picked on a validation split (fitValidModel).
-// Prediction and gradient cost O(6M): one exp per centre (M ≤ a few hundred keeps it at µs).
+// Prediction and gradient cost O(6M): one exp per centre, so M stays at a few hundred.
 //
 // File: JSON {"format": "augscope-valid-model", "version": 1, "input_size": 6,
 // "parameterization": "tangent_t_omega", "kernel": "rbf", "standardization": {"mean", "std"},

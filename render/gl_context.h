@@ -4,9 +4,8 @@
 // implementation is OsmesaContext (Mesa's off-screen library, llvmpipe); Mesa 25.1 removed OSMesa,
 // and an EGL surfaceless context is the intended successor behind this same interface.
 //
-// Determinism: llvmpipe output was byte-identical across LP_NUM_THREADS values on one machine; the
-// option below still lets a caller pin the count (it sets LP_NUM_THREADS before the context exists,
-// which is the only time llvmpipe reads it).
+// Determinism: the option below lets a caller pin llvmpipe's thread count (it sets LP_NUM_THREADS
+// before the context exists, which is the only time llvmpipe reads it).
 #pragma once
 
 #include <memory>

@@ -1,7 +1,7 @@
 // The concrete layers (see layer.h for what a layer is). Each takes plain arrays in metres and RGB
 // colours in [0, 1]; setters drop the GPU buffers so the next draw rebuilds them. Triangle counts
-// stay small on purpose (llvmpipe: ~20 ms for 2k triangles, ~110 ms for 200k at 1280x720 4x MSAA):
-// tubes are continuous 12-sided tubes with 12x6 spheres at the ends, glyphs 10-sided.
+// stay small on purpose, since llvmpipe's frame time grows with them (docs/benchmarks.md): tubes
+// are continuous 12-sided tubes with 12x6 spheres at the ends, glyphs 10-sided.
 #pragma once
 
 #include <Eigen/Core>
