@@ -1,5 +1,7 @@
 """augscope.render draws what `augscope render` draws: a non-trivial image equal to the CLI's PNG
-(render_png: the same bytes, provenance included); bad options raise the CLI's message."""
+(render_png: the same bytes, provenance included); bad options raise the CLI's message, its option names as keywords."""
+
+import re
 
 import numpy as np
 import pytest
@@ -35,20 +37,26 @@ def test_render_equals_the_cli(run_dir, tmp_path, layout, options):
     assert augscope.render_png(run_dir, layout=layout, **kwargs) == png.read_bytes()
 
 
+def keyword_message(cli_message):
+    """The CLI's message with its option names as render()'s keywords (--sdf-range: sdf_range)."""
+    return re.sub(r"(^|(?<=[\s('\"]))--([a-z][a-z0-9-]*)",
+                  lambda m: m.group(2).replace("-", "_"), cli_message)
+
+
 def test_bad_options_carry_the_cli_messages_with_keyword_names(run_dir, tmp_path):
+    cli = cli_error("render", run_dir, "--layout", "poster", "--out", tmp_path / "x.png")
+    assert cli.startswith("--layout is 'poster'")
     with pytest.raises(augscope.InputError) as e:
         augscope.render(run_dir, layout="poster")
-    assert str(e.value) == cli_error("render", run_dir, "--layout", "poster", "--out",
-                                     tmp_path / "x.png")
+    assert str(e.value) == keyword_message(cli) == cli[2:]
     with pytest.raises(augscope.InputError) as e:
         augscope.render(run_dir, aug=7)
     assert str(e.value) == cli_error("render", run_dir, "--aug", "7", "--out", tmp_path / "x.png")
-    # The command line's option names become render()'s keywords.
     cli = cli_error("render", run_dir, "--sdf-range", "-1", "--out", tmp_path / "x.png")
     assert "--sdf-range" in cli
     with pytest.raises(augscope.InputError) as e:
         augscope.render(run_dir, sdf_range=-1)
-    assert str(e.value) == cli.replace("--sdf-range", "sdf_range")
+    assert str(e.value) == keyword_message(cli) == cli.replace("--sdf-range", "sdf_range")
     with pytest.raises(augscope.InputError, match=r"^max must be ≥ 0$"):
         augscope.render(run_dir, layout="sheet", max=-1)
     with pytest.raises(augscope.InputError, match=r"^objectives names 'nope'"):
