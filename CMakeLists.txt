@@ -43,9 +43,9 @@ find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# PCL without VTK/Qt: we only read PCD files and build kd-trees.
+# PCL without VTK/Qt: PCD files, kd-trees, and the filters and clustering of fit-rope.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/augscope_version.h @ONLY)

@@ -47,7 +47,7 @@ nlohmann::json toJson(const Eigen::Vector3d& v) {
 Example exampleFromJson(const nlohmann::json& doc, const std::filesystem::path& file,
                         int expected_points) {
   const JsonReader root(doc, file);
-  root.allowOnly({"format", "version", "name", "scene", "states", "actions", "label"});
+  root.allowOnly({"format", "version", "name", "scene", "states", "actions", "label", "fit"});
   if (root.has("format") && root.at("format").string() != kFormat)
     root.at("format").fail("is \"" + root.at("format").string() + "\", expected \"" + kFormat +
                            "\"");

@@ -161,6 +161,15 @@ void readRope(const JsonReader& j, RopeSpec& r) {
   if (r.points < 2) j.at("points").fail("must be at least 2");
 }
 
+void readFit(const JsonReader& j, FitThresholds& f) {
+  j.allowOnly({"max_residual_mean", "max_residual_max", "min_coverage", "max_stretch"});
+  if (j.has("max_residual_mean")) f.max_residual_mean = j.at("max_residual_mean").positive();
+  if (j.has("max_residual_max")) f.max_residual_max = j.at("max_residual_max").positive();
+  if (j.has("min_coverage")) f.min_coverage = j.at("min_coverage").number();
+  if (j.has("max_stretch")) f.max_stretch = j.at("max_stretch").positive();
+  if (!(f.min_coverage >= 0 && f.min_coverage <= 1)) j.at("min_coverage").fail("must be in [0, 1]");
+}
+
 void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
   j.allowOnly({"urdf", "base_pose", "grippers", "collision_margin", "ik_attempts"});
   r.urdf = resolve(j.file(), j.at("urdf").string());
@@ -233,7 +242,7 @@ Scene loadScene(const std::filesystem::path& path) {
   const JsonReader root(doc, path);
   root.allowOnly({"name", "environment", "workspace", "transform_bounds", "weights", "solver",
                   "occupancy", "valid", "acceptance", "sdf", "rope", "robot", "cameras", "colors",
-                  "examples"});
+                  "examples", "fit"});
   Scene scene;
   scene.file = path;
   scene.name = root.at("name").string();
@@ -257,6 +266,7 @@ Scene loadScene(const std::filesystem::path& path) {
   if (!scene.valid.model.empty()) setValidModel(scene, scene.valid.model);
   if (root.has("acceptance")) readAcceptance(root.at("acceptance"), scene.acceptance);
   if (root.has("sdf")) readSdf(root.at("sdf"), scene.sdf);
+  if (root.has("fit")) readFit(root.at("fit"), scene.fit);
   readRobot(root.at("robot"), scene.robot, scene.rope.points);
   if (root.has("cameras")) {
     const JsonReader cameras = root.at("cameras");

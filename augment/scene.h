@@ -119,6 +119,14 @@ struct RopeSpec {
   double radius = 0.01;
 };
 
+// Thresholds of `augscope fit-rope` (augment/rope_fit.h): a fitted state beyond any is rejected.
+struct FitThresholds {
+  double max_residual_mean = 0.004;  // metres, mean cloud distance to the fitted tube's surface
+  double max_residual_max = 0.04;    // metres, the largest such distance
+  double min_coverage = 0.5;         // share of the fitted curve with cloud points near it
+  double max_stretch = 0.1;          // |fitted length / rope length - 1|
+};
+
 struct CameraPreset {
   std::string name;
   Eigen::Vector3d eye, target, up{0, 0, 1};
@@ -148,6 +156,7 @@ struct Scene {
   SdfSettings sdf;
   RobotSpec robot;
   RopeSpec rope;
+  FitThresholds fit;
   std::vector<CameraPreset> cameras;
   SceneColors colors;
   std::filesystem::path examples_dir;  // optional folder of recordings for this scene

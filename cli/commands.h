@@ -30,5 +30,6 @@ Runner setupView(CLI::App& sub);
 Runner setupLearnValid(CLI::App& sub);
 Runner setupExport(CLI::App& sub);
 Runner setupExportWeb(CLI::App& sub);
+Runner setupFitRope(CLI::App& sub);
 
 }  // namespace app

@@ -21,6 +21,8 @@ constexpr CommandEntry kCommands[] = {
     {"info", "Print what a scene loads: meshes, robot, examples, timings", app::setupInfo},
     {"simulate", "Make recordings from waypoint scripts with the rope simulator and IK",
      app::setupSimulate},
+    {"fit-rope", "Fit ordered rope states to a recording's depth-camera clouds (PCD files)",
+     app::setupFitRope},
     {"generate-scene", "Generate a random engine-bay scene and its recordings from a seed",
      app::setupGenerateScene},
     {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",

@@ -1,0 +1,115 @@
+#include "augment/cloud_filter.h"
+
+#include <pcl/console/print.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace augment {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+// Coordinates beyond this (metres) are no scene of ours; PCL's float voxel indices and squared
+// distances would overflow on them.
+constexpr double kMaxCoordinate = 1e3;
+
+std::string formatMetres(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3f m", v);
+  return buffer;
+}
+
+}  // namespace
+
+FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& options,
+                              const std::function<bool(const Eigen::Vector3d&)>& excluded) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  FilteredCloud out;
+  out.raw = static_cast<int>(cloud.size());
+  if (cloud.empty()) {
+    out.error = "the cloud is empty";
+    return out;
+  }
+  Cloud::Ptr raw(new Cloud);
+  raw->reserve(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d& p = cloud[i];
+    if (!p.allFinite()) {
+      out.error = "point " + std::to_string(i) + " has a non-finite coordinate";
+      return out;
+    }
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      out.error = "point " + std::to_string(i) + " is more than 1 km from the origin";
+      return out;
+    }
+    raw->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                 static_cast<float>(p.z())));
+  }
+
+  Cloud::Ptr voxels(new Cloud);
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(raw);
+  const float leaf = static_cast<float>(options.voxel);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.filter(*voxels);
+  out.after_voxel = static_cast<int>(voxels->size());
+
+  Cloud::Ptr kept(new Cloud);
+  kept->reserve(voxels->size());
+  for (const pcl::PointXYZ& p : *voxels)
+    if (!excluded || !excluded(p.getVector3fMap().cast<double>())) kept->push_back(p);
+  out.after_exclusion = static_cast<int>(kept->size());
+
+  Cloud::Ptr inliers(new Cloud);
+  if (static_cast<int>(kept->size()) > options.outlier_neighbors) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(kept);
+    sor.setMeanK(options.outlier_neighbors);
+    sor.setStddevMulThresh(options.outlier_stddev);
+    sor.filter(*inliers);
+  } else {
+    *inliers = *kept;
+  }
+  out.after_outliers = static_cast<int>(inliers->size());
+  if (inliers->empty()) {
+    out.error = "no points are left outside the environment and the grippers";
+    return out;
+  }
+
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(inliers);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+  extraction.setClusterTolerance(options.cluster_tolerance);
+  extraction.setMinClusterSize(options.min_cluster_points);
+  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(inliers);
+  extraction.extract(clusters);
+  for (const pcl::PointIndices& cluster : clusters) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+    for (const int i : cluster.indices) {
+      const Eigen::Vector3d p = (*inliers)[i].getVector3fMap().cast<double>();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+      out.points.push_back(p);
+    }
+    out.largest_span = std::max(out.largest_span, (hi - lo).norm());
+    ++out.clusters;
+  }
+  if (out.largest_span < options.min_rope_span) {
+    out.error = "no rope-sized cluster (the largest of " + std::to_string(out.clusters) +
+                " spans " + formatMetres(out.largest_span) + ", expected at least " +
+                formatMetres(options.min_rope_span) + ")";
+  }
+  return out;
+}
+
+}  // namespace augment

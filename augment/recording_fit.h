@@ -1,0 +1,48 @@
+// Recording fit: `augscope fit-rope`'s method over a whole raw recording (raw_recording.h). Each
+// state's cloud is filtered (cloud_filter.h, with cloud_exclusion.h's predicate for its joints);
+// then the states are fitted in order (rope_fit.h), each with the previous state's fit as its
+// prior. A cloud that gives no rope (empty, no rope-sized cluster, far from both grippers) is bad
+// input: InputError "FILE: states[k].rope.cloud (NAME): why". A state whose diagnostics pass a
+// scene threshold (Scene::fit) is an outcome: its reasons are listed, one phrase each.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "augment/cloud_exclusion.h"
+#include "augment/cloud_filter.h"
+#include "augment/raw_recording.h"
+#include "augment/rope_fit.h"
+#include "augment/scene.h"
+
+namespace augment {
+
+struct RecordingFitOptions {
+  CloudFilterOptions filter;
+  RopeFitOptions fit;
+  double environment_margin = 0.01;  // metres inside the environment before a point is dropped
+};
+
+struct StateFit {
+  FilteredCloud filtered;
+  RopeFit fit;
+  std::vector<std::string> rejections;  // empty: within the scene's thresholds
+};
+
+// Runs work(i) for every i in [0, count), in any order and on any threads (results go to slot i).
+using ForEach = std::function<void(int count, const std::function<void(int)>& work)>;
+
+// joints[k]: state k's joints in RobotModel::jointNames order (may be empty without exclusion).
+// The returned states' ropes are written into `raw.example` by fittedExample.
+std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
+                                   const CloudExclusion* exclusion,
+                                   const std::vector<std::vector<double>>& joints,
+                                   const RecordingFitOptions& options,
+                                   const ForEach& for_each = {});
+
+// The standard recording: the raw one with the fitted ropes, and the diagnostics under "fit".
+nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<StateFit>& fits);
+
+}  // namespace augment

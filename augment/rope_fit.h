@@ -1,0 +1,100 @@
+// Rope fit: the ordered rope state of one frame, fitted to the rope's points of a depth camera's
+// cloud (cloud_filter.h gives those points). The rope is a tube of radius r about a curve through
+// P points x_0..x_{P-1}, x_0 at the left gripper and x_{P-1} at the right one (the grippers hold
+// the rope's ends), consecutive points one segment length h = rope length / (P - 1) apart.
+//
+// The curve is a chain of M = k (P - 1) + 1 nodes (k = nodes_per_segment), found in three steps:
+// 1. Ordering. The points are voxelized into skeleton nodes, each moved twice to the mean of the
+//    cloud points within contraction_radius (which pulls a tube's surface points onto its axis)
+//    and merged on a grid of node_spacing. The order is the shortest path from the left gripper
+//    through every node to the right gripper (farthest insertion, then 2-opt and or-opt moves):
+//    along the rope nodes are closer than across a bend, a hairpin's neck or a gap, and a path
+//    that skipped a loop would have to come back for it.
+// 2. Refinement, `iterations` times: each cloud point q is projected onto its nearest chain
+//    segment (a, a+1) at parameter t, and the chain minimizes
+//      Σ_q |(1 - t) x_a + t x_{a+1} - q|²  +  w_b Σ_j |x_{j-1} - 2 x_j + x_{j+1}|²
+//        +  w_l Σ_j |x_{j+1} - x_j - (L / (M - 1)) τ_j|²
+//    with x_0 and x_{M-1} fixed at the grippers, τ_j the current unit direction of segment j (the
+//    inextensibility of the rope, linearized), w_b = smoothness · n / M and w_l = length_weight ·
+//    n / M for n points used, and points farther than r + trim from the chain left out. The
+//    normal equations are solved for all three coordinates with one M×M Cholesky, then the chain
+//    is resampled to equal arc-length spacing. Across an occlusion gap the nodes have no points;
+//    the bending and length terms bridge it with a curve of the rope's length.
+// 3. Placement. The points are walked along the chain from the left gripper, each the first
+//    place on the chain one segment length h (a straight line) from the one before, and likewise
+//    from the right gripper; point i blends the two walks, weighted by (1 - i/(P-1))
+//    exp(-g_left / walk_gap_scale) and (i/(P-1)) exp(-g_right / walk_gap_scale), g the occluded
+//    chain length a walk crossed to reach it: a walk is trusted until it crosses a gap, whose
+//    true length is unknown.
+// Temporal prior: given the previous state's fit, its points moved with the grippers (point i by
+// (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower
+// robust residual mean(min(|d - r|, trim)) is kept, the prior on ties. Both keep point i at the
+// same length of rope from the left gripper, the same material point of an inextensible rope.
+//
+// Diagnostics: residual = |d - r|, d the distance of a cloud point from the chain (its distance
+// to the fitted tube's surface); coverage = the share of chain samples (every coverage_step) that
+// have a cloud point within r + coverage_distance; occluded spans = the arc-length intervals of
+// the uncovered samples; stretch = the chain's length / the rope's length. Deterministic: no
+// random draws, a fixed order everywhere.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "augment/example.h"
+
+namespace augment {
+
+struct RopeFitOptions {
+  int nodes_per_segment = 1;
+  double skeleton_voxel = 0.02;
+  double contraction_radius = 0.02;
+  double node_spacing = 0.012;  // contracted nodes are merged on a grid of this size
+  int iterations = 30;
+  double smoothness = 0.003;
+  double length_weight = 2.0;
+  double walk_gap_scale = 0.01;  // metres of occluded chain that cut a walk's weight by e
+  double trim = 0.03;
+  double coverage_distance = 0.01;
+  double coverage_step = 0.005;
+  double max_gripper_distance = 0.1;  // the cloud must come this close to at least one gripper
+};
+
+struct RopeFitInput {
+  const Points* cloud = nullptr;  // the rope's points, world frame (filterRopeCloud)
+  std::array<Eigen::Vector3d, 2> grippers;
+  int points = 25;
+  double length = 0.8;
+  double radius = 0.01;
+  const Points* prior = nullptr;  // the previous state's fit (points entries), or null
+};
+
+struct OccludedSpan {
+  double begin = 0, end = 0;  // arc length from point 0, metres
+};
+
+struct RopeFitDiagnostics {
+  static constexpr double kNotRun = std::numeric_limits<double>::quiet_NaN();
+  double residual_mean = kNotRun, residual_max = kNotRun;
+  double coverage = kNotRun;
+  double stretch = kNotRun;
+  double curve_length = kNotRun;
+  int cloud_points = 0;     // points the fit saw
+  bool from_prior = false;  // the prior's refinement won
+  std::vector<OccludedSpan> occluded;
+};
+
+struct RopeFit {
+  Points rope;  // `points` entries; empty when error is set
+  RopeFitDiagnostics diagnostics;
+  std::string error;  // empty: fitted; else why not (one phrase)
+};
+
+RopeFit fitRope(const RopeFitInput& input, const RopeFitOptions& options = {});
+
+// Arc-length resampling of a polyline to n >= 2 points, the first and last kept exactly.
+Points resampleByArcLength(const Points& polyline, int n);
+
+}  // namespace augment

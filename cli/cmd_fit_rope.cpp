@@ -1,0 +1,146 @@
+// `augscope fit-rope RAW.json --out FITTED.json [--scene S] [--threads N] [--figure FILE.png]
+//  [--figure-state K] [--allow-rejected]`: turns a raw recording, whose states hold a depth
+// camera's cloud of the rope (augment/raw_recording.h), into a standard recording of ordered rope
+// states (augment/recording_fit.h), with the per-state fit diagnostics under "fit". A cloud that
+// gives no rope is bad input (one line naming the file and state, exit 2); a state beyond the
+// scene's fit thresholds is printed with its reasons, one line each, and makes the command exit 1
+// without output unless --allow-rejected. Nothing is written before everything is fitted; the
+// recording and the figure go through a temporary file and a rename. The fit draws no random
+// numbers, so its output is the same for every thread count.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "augment/input_error.h"
+#include "augment/json_reader.h"
+#include "augment/raw_recording.h"
+#include "augment/recording_fit.h"
+#include "cli/commands.h"
+#include "pipeline/augment_pipeline.h"
+#include "pipeline/parallel_for.h"
+#include "viz/fit_figure.h"
+
+namespace app {
+namespace {
+
+struct FitRopeOptions {
+  std::string raw, out, scene, cache, figure;
+  int threads = 0;
+  int figure_state = -1;
+  bool allow_rejected = false;
+};
+
+// State k's joints in the robot's order (its home joints where the recording names none).
+std::vector<double> robotOrder(const augment::RobotModel& robot, const augment::Example& example,
+                               int k) {
+  std::vector<double> q = robot.homeJoints();
+  const std::vector<std::string> names = robot.jointNames();
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
+    if (it != example.joint_names.end())
+      q[i] = example.states[k].joints[it - example.joint_names.begin()];
+  }
+  return q;
+}
+
+int runFitRope(const FitRopeOptions& o) {
+  namespace fs = std::filesystem;
+  const auto start = std::chrono::steady_clock::now();
+  // Parse and validate.
+  if (o.threads < 0) throw augment::InputError("--threads is negative, expected >= 0");
+  if (!o.figure.empty() && fs::path(o.figure).extension() != ".png")
+    throw augment::InputError("--figure " + o.figure + ": expected a .png file");
+  const fs::path raw_file = o.raw;
+  const fs::path scene_file = sceneFileFor(raw_file, o.scene);
+  const auto resources = loadSceneResources(scene_file, o.cache);
+  const augment::Scene& scene = resources->scene;
+  augment::RawRecording raw = augment::loadRawRecording(raw_file, scene.rope.points);
+  const augment::RobotSpec& spec = scene.robot;
+  if (spec.grippers[0].rope_index != 0 || spec.grippers[1].rope_index != scene.rope.points - 1)
+    throw augment::InputError(scene.file, "robot.grippers hold rope points " +
+                                              std::to_string(spec.grippers[0].rope_index) +
+                                              " and " +
+                                              std::to_string(spec.grippers[1].rope_index) +
+                                              ", fit-rope needs the rope's ends (0 and " +
+                                              std::to_string(scene.rope.points - 1) + ")");
+  std::vector<std::vector<double>> joints;
+  const augment::RobotModel* robot = resources->robot ? &*resources->robot : nullptr;
+  if (robot != nullptr) {
+    augment::checkJointNames(raw.example, robot->jointNames(), raw_file);
+    for (size_t k = 0; k < raw.example.states.size(); ++k)
+      joints.push_back(robotOrder(*robot, raw.example, static_cast<int>(k)));
+  }
+  const int states = static_cast<int>(raw.example.states.size());
+  if (o.figure_state < -states || o.figure_state >= states)
+    throw augment::InputError("--figure-state " + std::to_string(o.figure_state) +
+                              " is out of range for " + std::to_string(states) + " states");
+
+  // Compute.
+  const augment::RecordingFitOptions options;
+  const augment::CloudExclusion exclusion(&resources->sdf, options.environment_margin, robot);
+  const auto fits = augment::fitRecording(raw, scene, &exclusion, joints, options,
+                                          [&](int count, const std::function<void(int)>& work) {
+                                            parallelFor(count, o.threads, work);
+                                          });
+  int rejected = 0;
+  for (int k = 0; k < states; ++k) {
+    const augment::RopeFitDiagnostics& d = fits[k].fit.diagnostics;
+    std::printf(
+        "state %d (%s): %d of %d points on the rope, residual mean %.4f max %.4f m, "
+        "coverage %.3f, stretch %.4f%s\n",
+        k, raw.cloud_names[k].c_str(), d.cloud_points, fits[k].filtered.raw, d.residual_mean,
+        d.residual_max, d.coverage, d.stretch, d.from_prior ? ", from the previous state" : "");
+    for (const std::string& reason : fits[k].rejections) {
+      std::fprintf(stderr, "augscope: fit-rope: %s: states[%d] (%s) rejected: %s\n",
+                   raw_file.filename().c_str(), k, raw.cloud_names[k].c_str(), reason.c_str());
+    }
+    rejected += !fits[k].rejections.empty();
+  }
+  if (rejected > 0 && !o.allow_rejected) {
+    std::fprintf(stderr,
+                 "augscope: fit-rope: %d of %d states rejected, nothing written "
+                 "(--allow-rejected writes them anyway)\n",
+                 rejected, states);
+    return 1;
+  }
+
+  // Write.
+  const fs::path out = fs::absolute(o.out).lexically_normal();
+  raw.example.scene =
+      fs::absolute(scene_file).lexically_normal().lexically_relative(out.parent_path());
+  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
+  if (!o.figure.empty()) {
+    const int k = o.figure_state < 0 ? states + o.figure_state : o.figure_state;
+    writeFitFigure(scene, raw.clouds[k], fits[k], o.figure);
+  }
+  augment::writeFileAtomically(out, augment::fittedRecordingJson(raw, fits).dump(1) + "\n");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("wrote %s (%d states) in %.2f s\n", out.c_str(), states, seconds);
+  return 0;
+}
+
+}  // namespace
+
+Runner setupFitRope(CLI::App& sub) {
+  auto o = std::make_shared<FitRopeOptions>();
+  sub.add_option("raw", o->raw, "Raw recording: states with \"rope\": {\"cloud\": \"FILE.pcd\"}")
+      ->required();
+  sub.add_option("--out", o->out, "The fitted recording (JSON) to write")->required();
+  sub.add_option("--scene", o->scene, "Scene file (overrides the recording's \"scene\")");
+  sub.add_option("--threads", o->threads, "Threads for the cloud filtering (0: all cores)");
+  sub.add_option("--cache", o->cache, "SDF cache folder (default: $AUGSCOPE_CACHE or ~/.cache)");
+  sub.add_option("--figure", o->figure, "Also draw one state's cloud and fit into this PNG");
+  sub.add_option("--figure-state", o->figure_state,
+                 "The state --figure shows (negative counts from the end; default -1)");
+  sub.add_flag("--allow-rejected", o->allow_rejected,
+               "Write the recording even when states are beyond the scene's fit thresholds");
+  return [o]() { return runFitRope(*o); };
+}
+
+}  // namespace app
