@@ -1,0 +1,220 @@
+// `augscope fit-rope` end to end, on raw recordings of synthetic depth-camera clouds drawn from
+// known ropes (augment/synthetic_cloud.h): the fitted recording is a standard one whose points are
+// within the error bounds of the truth (the truth is the oracle), the same bytes for any thread
+// count, and it augments, renders and evaluates like a bundled one. Bad clouds give one line
+// naming the file and the state, exit code 2 and no output. A generated scene
+// (`augscope generate-scene`) is fitted too.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "augment/example.h"
+#include "augment/scene.h"
+#include "augment/seeds.h"
+#include "augment/synthetic_cloud.h"
+#include "common/run_command.h"
+#include "common/scene_copy.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using testing_common::runAugscope;
+using testing_common::slurp;
+using testing_common::sourceDir;
+using testing_common::testCacheDir;
+
+fs::path bundled(const std::string& name) {
+  return sourceDir() / "assets/examples" / (name + ".json");
+}
+
+// The raw recording of a true one, written beside its clouds.
+fs::path writeRaw(const fs::path& truth_file, const fs::path& dir, double outliers = 0.05) {
+  const augment::Example truth = augment::loadExample(truth_file);
+  augment::SyntheticCloudOptions options;
+  options.outlier_share = outliers;
+  return augment::writeSyntheticRawRecording(truth, truth_file, dir, 0.01, options, 5);
+}
+
+struct Errors {
+  double mean = 0, max = 0;  // the worst state's mean and the largest point error
+  int states = 0;
+};
+
+Errors errorsAgainst(const fs::path& fitted_file, const fs::path& truth_file, int points = 25) {
+  const augment::Example fitted = augment::loadExample(fitted_file, points);
+  const augment::Example truth = augment::loadExample(truth_file, points);
+  Errors e;
+  EXPECT_EQ(fitted.states.size(), truth.states.size());
+  for (size_t k = 0; k < std::min(fitted.states.size(), truth.states.size()); ++k) {
+    double mean = 0;
+    for (size_t i = 0; i < truth.states[k].rope.size(); ++i) {
+      const double d = (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm();
+      mean += d / static_cast<double>(truth.states[k].rope.size());
+      e.max = std::max(e.max, d);
+    }
+    e.mean = std::max(e.mean, mean);
+    ++e.states;
+  }
+  return e;
+}
+
+class FitRopeCommand : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing_common::freshDir("fit_rope"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(FitRopeCommand, FitsAugmentsRendersAndEvaluates) {
+  const fs::path raw = writeRaw(bundled("draped_engine"), dir_ / "raw");
+  const fs::path one = dir_ / "one" / "draped_engine.json",
+                 two = dir_ / "two" / "draped_engine.json";
+  const auto r1 = runAugscope({"fit-rope", raw.string(), "--out", one.string(), "--threads", "1",
+                               "--cache", testCacheDir()});
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  const auto r2 = runAugscope({"fit-rope", raw.string(), "--out", two.string(), "--threads", "2",
+                               "--cache", testCacheDir()});
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_TRUE(slurp(one) == slurp(two)) << "the thread count changed the output";
+
+  const Errors e = errorsAgainst(one, bundled("draped_engine"));
+  EXPECT_EQ(e.states, 4);
+  EXPECT_LE(e.mean, 0.005);
+  EXPECT_LE(e.max, 0.015);
+  const nlohmann::json doc = nlohmann::json::parse(slurp(one));
+  ASSERT_EQ(doc.at("fit").at("states").size(), 4u);
+  for (const auto& state : doc["fit"]["states"]) {
+    EXPECT_GT(state.at("coverage").get<double>(), 0.7);
+    EXPECT_LT(state.at("residual_mean").get<double>(), 0.004);
+    EXPECT_TRUE(state.at("rejections").empty());
+  }
+
+  const fs::path run = dir_ / "run";
+  const auto a = runAugscope({"augment", one.string(), "-n", "2", "--seed", "1", "--cache",
+                              testCacheDir(), "--out", run.string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto r = runAugscope({"render", run.string(), "--size", "320x240", "--cache",
+                              testCacheDir(), "--out", (dir_ / "step.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(fs::file_size(dir_ / "step.png"), 1000u);
+  const auto v = runAugscope({"evaluate", run.string(), "--bootstrap", "50", "--cache",
+                              testCacheDir(), "--out", (dir_ / "eval").string()});
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_FALSE(testing_common::filesIn(dir_ / "eval").empty());
+}
+
+TEST_F(FitRopeCommand, DrawsTheFigure) {
+  const fs::path raw = writeRaw(bundled("hanging_free"), dir_ / "raw");
+  const fs::path png = dir_ / "fit.png";
+  const auto r = runAugscope({"fit-rope", raw.string(), "--out", (dir_ / "fit.json").string(),
+                              "--figure", png.string(), "--cache", testCacheDir()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(fs::file_size(png), 10000u);
+}
+
+// Bad clouds: one line naming the file and the state, exit code 2, nothing written.
+TEST_F(FitRopeCommand, RefusesBadCloudsWithOneLine) {
+  const fs::path raw = writeRaw(bundled("hanging_free"), dir_ / "raw");
+  const fs::path pcd = dir_ / "raw" / "hanging_free_state_002.pcd";
+  const std::string good = slurp(pcd);
+  const auto expectRefused = [&](const std::string& what, const std::string& needle) {
+    SCOPED_TRACE(what);
+    const fs::path out = dir_ / "out.json";
+    const auto r =
+        runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache", testCacheDir()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(testing_common::lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("hanging_free.json: states[2].rope.cloud (hanging_free_state_002.pcd)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  };
+  fs::remove(pcd);
+  expectRefused("missing", "not found");
+  std::ofstream(pcd).close();
+  expectRefused("empty file", "empty");
+  std::ofstream(pcd) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                        "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0.5 0.2\nnan 0.5 0.2\n";
+  expectRefused("NaN", "non-finite");
+  // Scattered points only: no rope-sized cluster.
+  augment::Rng rng(3);
+  augment::Points scattered;
+  for (int i = 0; i < 300; ++i)
+    scattered.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(0.2, 1.2), rng.uniform(0, 0.8));
+  augment::writePcdPoints(scattered, pcd);
+  expectRefused("scattered", "no rope-sized cluster");
+  // The rope lifted half a metre: far from both grippers.
+  augment::Points lifted = augment::syntheticRopeCloud(
+      augment::loadExample(bundled("hanging_free")).states[2].rope, 0.01, {}, 3);
+  for (auto& p : lifted) p.z() += 0.5;
+  augment::writePcdPoints(lifted, pcd);
+  expectRefused("far", "from the nearer gripper");
+  std::ofstream(pcd) << good;
+  const auto ok = runAugscope(
+      {"fit-rope", raw.string(), "--out", (dir_ / "out.json").string(), "--cache", testCacheDir()});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+// States beyond the scene's fit thresholds: one line each, exit 1, nothing written.
+TEST_F(FitRopeCommand, RejectsStatesBeyondTheScenesThresholds) {
+  const fs::path copy = testing_common::writeSceneCopy(dir_ / "scene", [](nlohmann::json& scene) {
+    scene["fit"] = {{"min_coverage", 0.999}};
+  });
+  const fs::path raw = writeRaw(bundled("on_platform"), dir_ / "raw");
+  const fs::path out = dir_ / "out.json";
+  const auto r = runAugscope({"fit-rope", raw.string(), "--scene", copy.string(), "--out",
+                              out.string(), "--cache", testCacheDir()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(testing_common::lineCount(r.err), 4) << r.err;  // 3 states and the summary
+  EXPECT_NE(r.err.find("states[0] (on_platform_state_000.pcd) rejected: coverage"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A scene of `augscope generate-scene`: every recording, every state, within the bounds.
+TEST_F(FitRopeCommand, FitsAGeneratedScene) {
+  const fs::path scene_dir = dir_ / "scene";
+  const auto g = runAugscope(
+      {"generate-scene", "--seed", "3", "--out", scene_dir.string(), "--cache", testCacheDir()});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const augment::Scene scene = augment::loadScene(scene_dir / "scene.json");
+  int recordings = 0, states = 0;
+  double worst_mean = 0, worst_max = 0;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(scene_dir / "examples"))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const augment::Example truth = augment::loadExample(file, scene.rope.points);
+    const fs::path raw =
+        augment::writeSyntheticRawRecording(truth, file, dir_ / "raw", scene.rope.radius, {}, 5);
+    const fs::path out = dir_ / "fitted" / file.filename();
+    const auto r =
+        runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache", testCacheDir()});
+    ASSERT_EQ(r.exit_code, 0) << file << ": " << r.err;
+    const Errors e = errorsAgainst(out, file, scene.rope.points);
+    EXPECT_LE(e.mean, 0.005) << file;
+    EXPECT_LE(e.max, 0.015) << file;
+    std::printf("%-32s %d states: worst mean %.2f mm, max %.2f mm\n", file.filename().c_str(),
+                e.states, 1e3 * e.mean, 1e3 * e.max);
+    worst_mean = std::max(worst_mean, e.mean);
+    worst_max = std::max(worst_max, e.max);
+    states += e.states;
+    ++recordings;
+  }
+  std::printf("generated scene 3: %d recordings, %d states: worst mean %.2f mm, max %.2f mm\n",
+              recordings, states, 1e3 * worst_mean, 1e3 * worst_max);
+  EXPECT_GE(recordings, 4);
+  EXPECT_GE(states, 3 * recordings);
+}
+
+}  // namespace
