@@ -133,6 +133,14 @@ void readRope(const JsonReader& j, RopeSpec& r) {
   if (r.points < 2) j.at("points").fail("must be at least 2");
 }
 
+void readFit(const JsonReader& j, FitThresholds& f) {
+  readFields(j, f, fitFields());
+  requirePositive(j, "max_residual_mean", f.max_residual_mean);
+  requirePositive(j, "max_residual_max", f.max_residual_max);
+  requirePositive(j, "max_stretch", f.max_stretch);
+  if (!(f.min_coverage >= 0 && f.min_coverage <= 1)) j.at("min_coverage").fail("must be in [0, 1]");
+}
+
 void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
   readFields(j, r, robotFields(), {"urdf", "base_pose", "grippers"});
   r.urdf = resolve(j.file(), j.at("urdf").string());
@@ -203,7 +211,7 @@ Scene loadScene(const std::filesystem::path& path) {
   const JsonReader root(doc, path);
   root.allowOnly({"name", "environment", "workspace", "transform_bounds", "weights", "solver",
                   "occupancy", "valid", "acceptance", "sdf", "rope", "robot", "cameras", "colors",
-                  "examples"});
+                  "examples", "fit"});
   Scene scene;
   scene.file = path;
   scene.name = root.at("name").string();
@@ -227,6 +235,7 @@ Scene loadScene(const std::filesystem::path& path) {
   if (!scene.valid.model.empty()) setValidModel(scene, scene.valid.model);
   if (root.has("acceptance")) readAcceptance(root.at("acceptance"), scene.acceptance);
   if (root.has("sdf")) readSdf(root.at("sdf"), scene.sdf);
+  if (root.has("fit")) readFit(root.at("fit"), scene.fit);
   readRobot(root.at("robot"), scene.robot, scene.rope.points);
   if (root.has("cameras")) {
     const JsonReader cameras = root.at("cameras");

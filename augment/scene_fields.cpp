@@ -105,6 +105,19 @@ std::span<const Field<TransformBounds>> transformBoundsFields() {
   return fields;
 }
 
+std::span<const Field<FitThresholds>> fitFields() {
+  using S = FitThresholds;
+  static const Field<S> fields[] = {
+      {"max_residual_mean", &S::max_residual_mean,
+       "fit-rope: largest mean cloud distance to the fitted tube's surface (m)"},
+      {"max_residual_max", &S::max_residual_max, "fit-rope: the largest such distance (m)"},
+      {"min_coverage", &S::min_coverage,
+       "fit-rope: least share of the fitted curve with cloud points within 1 cm of the tube"},
+      {"max_stretch", &S::max_stretch, "fit-rope: largest |fitted length / rope length − 1|"},
+  };
+  return fields;
+}
+
 std::vector<std::string> weightNames() {
   std::vector<std::string> names;
   for (int id = 0; id < kObjectiveCount; ++id) {
@@ -139,6 +152,7 @@ std::string settingsReferenceMarkdown() {
   md += fieldsMarkdown("rope", ropeFields());
   md += fieldsMarkdown("robot", robotFields());
   md += fieldsMarkdown("transform_bounds", transformBoundsFields());
+  md += fieldsMarkdown("fit", fitFields());
   return md;
 }
 

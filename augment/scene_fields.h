@@ -18,6 +18,7 @@ std::span<const Field<SdfSettings>> sdfFields();
 std::span<const Field<RopeSpec>> ropeFields();
 std::span<const Field<RobotSpec>> robotFields();  // without urdf, base_pose, grippers
 std::span<const Field<TransformBounds>> transformBoundsFields();
+std::span<const Field<FitThresholds>> fitFields();
 
 // The weights' keys: the objectives in the descent (every one but the target, whose weight is 1).
 std::vector<std::string> weightNames();
