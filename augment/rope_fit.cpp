@@ -248,7 +248,11 @@ void refine(Points& chain, const Points& cloud, const RopeFitInput& in, const Ro
     next[0] = in.grippers[0];
     next[m - 1] = in.grippers[1];
     for (int j = 0; j < k; ++j) next[j + 1] = x.row(j).transpose();
-    chain = resampleByArcLength(next, m);
+    next = resampleByArcLength(next, m);
+    double moved = 0;
+    for (int j = 0; j < m; ++j) moved = std::max(moved, (next[j] - chain[j]).norm());
+    chain = std::move(next);
+    if (moved < o.stop_step) break;
   }
 }
 

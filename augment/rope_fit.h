@@ -10,7 +10,8 @@
 //    through every node to the right gripper (farthest insertion, then 2-opt and or-opt moves):
 //    along the rope nodes are closer than across a bend, a hairpin's neck or a gap, and a path
 //    that skipped a loop would have to come back for it.
-// 2. Refinement, `iterations` times: each cloud point q is projected onto its nearest chain
+// 2. Refinement, up to `iterations` times (until no node moves stop_step): each cloud point q is
+// projected onto its nearest chain
 //    segment (a, a+1) at parameter t, and the chain minimizes
 //      Σ_q |(1 - t) x_a + t x_{a+1} - q|²  +  w_b Σ_j |x_{j-1} - 2 x_j + x_{j+1}|²
 //        +  w_l Σ_j |x_{j+1} - x_j - (L / (M - 1)) τ_j|²
@@ -53,6 +54,7 @@ struct RopeFitOptions {
   double contraction_radius = 0.02;
   double node_spacing = 0.012;  // contracted nodes are merged on a grid of this size
   int iterations = 30;
+  double stop_step = 1e-4;  // refinement stops once no node moves farther than this (metres)
   double smoothness = 0.003;
   double length_weight = 2.0;
   double walk_gap_scale = 0.01;  // metres of occluded chain that cut a walk's weight by e
