@@ -30,11 +30,12 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   # FuzzRegression.* replays every committed fuzz finding and seed through its fuzz target.
   # EvaluateCommand.* draws its map through OSMesa (see above); EvaluateCommandInput.* runs here.
   # The export-web tests that ask `render` for its camera and mask are left out for the same
-  # reason; the rest of them (the browser, escaping, bad input) run here.
+  # reason; the rest of them (the browser, escaping, bad input) run here. The fit-rope tests that
+  # render (its figure; render and evaluate of a fitted run) are left out too; the rest run here.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt:print_suppressions=0 \
     ctest --test-dir build-asan --output-on-failure --no-tests=error -j2 --timeout 900 \
-      -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\.|ExportWeb\.(RopeLands|HashStep)|ExportWebSideBySide"
+      -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\.|ExportWeb\.(RopeLands|HashStep)|ExportWebSideBySide|FitRopeCommand\.(FitsAugmentsRendersAndEvaluates|DrawsTheFigure)"
   echo "test.sh: sanitizer build and tests took $(( $(date +%s) - start )) s"
 fi
 # Then each libFuzzer target (tests/fuzz/, built above) for AUGSCOPE_FUZZ_SECONDS (25 s) on a

@@ -72,7 +72,7 @@ class FitRopeCommand : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(FitRopeCommand, FitsAugmentsRendersAndEvaluates) {
+TEST_F(FitRopeCommand, FitsTheSameForAnyThreadCount) {
   const fs::path raw = writeRaw(bundled("draped_engine"), dir_ / "raw");
   const fs::path one = dir_ / "one" / "draped_engine.json",
                  two = dir_ / "two" / "draped_engine.json";
@@ -95,7 +95,16 @@ TEST_F(FitRopeCommand, FitsAugmentsRendersAndEvaluates) {
     EXPECT_LT(state.at("residual_mean").get<double>(), 0.004);
     EXPECT_TRUE(state.at("rejections").empty());
   }
+}
 
+// A fitted recording is a recording: augment, render and evaluate take it as they take a bundled
+// one.
+TEST_F(FitRopeCommand, FitsAugmentsRendersAndEvaluates) {
+  const fs::path raw = writeRaw(bundled("draped_engine"), dir_ / "raw");
+  const fs::path one = dir_ / "one" / "draped_engine.json";
+  const auto f =
+      runAugscope({"fit-rope", raw.string(), "--out", one.string(), "--cache", testCacheDir()});
+  ASSERT_EQ(f.exit_code, 0) << f.err;
   const fs::path run = dir_ / "run";
   const auto a = runAugscope({"augment", one.string(), "-n", "2", "--seed", "1", "--cache",
                               testCacheDir(), "--out", run.string()});
