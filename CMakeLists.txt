@@ -16,7 +16,8 @@ option(AUGSCOPE_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang; implies
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM by their targets).
 add_library(augscope_warnings INTERFACE)
-target_compile_options(augscope_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+target_compile_options(augscope_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wno-deprecated-copy)
 if(AUGSCOPE_WERROR)
   target_compile_options(augscope_warnings INTERFACE -Werror)
 endif()

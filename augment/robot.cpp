@@ -695,8 +695,8 @@ double RobotModel::Impl::solveArm(int arm, const KDL::Chain& chain, const KDL::V
     }
     if (c && !near.empty()) {
       // The clearance task in the tool task's null space P = I − Jwᵀ A⁻¹ Jp (on free joints).
-      std::sort(near.begin(), near.end(), [](const ClearancePoint& a, const ClearancePoint& b) {
-        return a.d < b.d || (a.d == b.d && a.order < b.order);
+      std::sort(near.begin(), near.end(), [](const ClearancePoint& x, const ClearancePoint& y) {
+        return x.d < y.d || (x.d == y.d && x.order < y.order);
       });
       const int m_rows =
           std::min<int>({static_cast<int>(near.size()), c->max_points, ClearanceRows::kMaxRows});

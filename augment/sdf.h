@@ -250,8 +250,8 @@ inline double SdfSampler::valueClamped(const Eigen::Vector3d& p, Eigen::Vector3d
   double off2 = 0;
   for (int a = 0; a < 3; ++a) {
     const double u = (p[a] - origin[a]) * inv;
-    const double hi = dims[a] - 1;
-    const double c = u > 0 ? (u < hi ? u : hi) : 0;  // NaN clamps to 0; off below stays NaN
+    const double top = dims[a] - 1;
+    const double c = u > 0 ? (u < top ? u : top) : 0;  // NaN clamps to 0; off below stays NaN
     int i = static_cast<int>(c);
     if (i > dims[a] - 2) i = dims[a] - 2;
     i0[a] = i;

@@ -137,10 +137,10 @@ int runVideo(const VideoCommand& c) {
   for (const augment::AugmentationResult* r : augs) {
     // One arrow scale per augmentation (its longest arrow over all steps), so arrow lengths
     // compare across frames instead of every frame being normalized to its own longest arrow.
-    std::vector<int> steps(r->trace.steps.size());
-    std::iota(steps.begin(), steps.end(), 0);
+    std::vector<int> all_steps(r->trace.steps.size());
+    std::iota(all_steps.begin(), all_steps.end(), 0);
     view = viz::withArrowScales(base_view,
-                                viz::sharedArrowScales(frame_scene, *r, steps, {base_view}));
+                                viz::sharedArrowScales(frame_scene, *r, all_steps, {base_view}));
     augment::RigidTransform previous;
     const int n = static_cast<int>(r->trace.steps.size());
     for (int s = 0; s < n; ++s) {

@@ -280,8 +280,8 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
       layers_->robot[i]->X_WL = visuals[i].second;
       layers_->robot[i]->alpha = options.robot_alpha * (after_ik ? 1.0f : 0.4f);
       layers_->robot[i]->cacheable = true;  // the cache compares its pose and alpha
-      const bool red = std::any_of(colliding.begin(), colliding.end(), [&](const auto& c) {
-        return c.link == layers_->robot_links[i];
+      const bool red = std::any_of(colliding.begin(), colliding.end(), [&](const auto& collision) {
+        return collision.link == layers_->robot_links[i];
       });
       if (red != (layers_->robot_red[i] != 0)) {
         layers_->robot[i]->setVertexColors(

@@ -208,6 +208,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"BatchOfMissingFolder", {"batch", "ROOT/none", "--out", "OUT"}, "none"},
         BadInput{"BatchWithABadRecording", {"batch", "ROOT", "--out", "OUT"}, "broken.json"},
         BadInput{"BatchNegativeThreads", {"batch", "EXAMPLES", "-j", "-1", "--out", "OUT"}, "-j"}),
-    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<BadInput>& test) { return test.param.name; });
 
 }  // namespace

@@ -131,7 +131,7 @@ INSTANTIATE_TEST_SUITE_P(
         PcdCase{"NonNumeric", PCD_HEADER(25) "DATA ascii\n1 2 abc\n", "\"abc\" is not a number"},
         PcdCase{"Truncated", PCD_HEADER(25) "DATA ascii\n1 2 3\n", "has 1 data lines"},
         PcdCase{"TruncatedBinary", PCD_HEADER(25) "DATA binary\n\x01\x02", "truncated"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 struct BadCase {
   const char* name;
@@ -178,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"WrongFormat", [](auto& j) { j["format"] = "other"; }, "format is \"other\""},
         BadCase{"MissingPcd", [](auto& j) { j["states"][0]["rope"] = "nope.pcd"; },
                 "PCD file not found"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 TEST_F(ExampleTest, UnknownJointNameAgainstRobot) {
   writeText(dir_ / "ex.json", example_.dump());

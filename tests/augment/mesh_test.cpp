@@ -184,9 +184,9 @@ TEST_F(TempDir, SaveAndLoadRoundTrip) {
   // floats exactly, and assimp reads into floats (ai_real): the error is float rounding.
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d& p = m.vertices[m.triangles[t][c]];
-      EXPECT_LT((back.vertices[back.triangles[t][c]] - p).norm(), 1e-7 * p.norm()) << t;
-      EXPECT_EQ(back.vertices[back.triangles[t][c]], p.cast<float>().cast<double>()) << t;
+      const Eigen::Vector3d& v = m.vertices[m.triangles[t][c]];
+      EXPECT_LT((back.vertices[back.triangles[t][c]] - v).norm(), 1e-7 * v.norm()) << t;
+      EXPECT_EQ(back.vertices[back.triangles[t][c]], v.cast<float>().cast<double>()) << t;
     }
   }
   EXPECT_TRUE(augment::checkWatertight(back).watertight());

@@ -311,8 +311,8 @@ TEST_P(ObjectiveGradientTest, MatchesCentralDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(EveryObjective, ObjectiveGradientTest,
                          ::testing::Range(0, static_cast<int>(kObjectiveCount)),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(kObjectiveNames[info.param]);
+                         [](const ::testing::TestParamInfo<int>& test) {
+                           return std::string(kObjectiveNames[test.param]);
                          });
 
 }  // namespace

@@ -166,8 +166,8 @@ std::vector<fs::path> recordings() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, Recording, ::testing::ValuesIn(recordings()),
-                         [](const ::testing::TestParamInfo<fs::path>& info) {
-                           std::string name = info.param.stem().string();
+                         [](const ::testing::TestParamInfo<fs::path>& test) {
+                           std::string name = test.param.stem().string();
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });

@@ -179,7 +179,7 @@ INSTANTIATE_TEST_SUITE_P(
                   j["transform_bounds"] = {{"rotation_max", {4, 0, 0}}};
                 },
                 "beyond pi"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 TEST_F(SceneFileTest, MalformedJsonNamesFileAndLine) {
   writeText(dir_ / "scene.json", "{\"name\": \"x\",\n \"environment\": [}");

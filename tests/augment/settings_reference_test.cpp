@@ -33,13 +33,13 @@ TEST(SettingsReference, DocsSettingsMdIsTheFieldTables) {
 // run's settings written and read back carry those values.
 template <class S>
 void setEveryField(nlohmann::json& section, std::span<const augment::Field<S>> fields, int* count) {
+  static const S defaults{};
   for (const augment::Field<S>& f : fields) {
     std::visit(
         [&](auto member) {
-          using T = std::remove_reference_t<decltype(S{}.*member)>;
-          const S defaults{};
+          using T = std::decay_t<decltype(defaults.*member)>;
           if constexpr (std::is_same_v<T, double>) {
-            section[f.name] = defaults.*member * 1.5 + 0.001;
+            section[f.name] = defaults.*member * 0.9 + 0.0001;  // within every range checked
           } else if constexpr (std::is_same_v<T, int>) {
             section[f.name] = defaults.*member + 1;
           } else {

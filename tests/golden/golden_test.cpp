@@ -138,7 +138,7 @@ std::vector<std::string> caseNames() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Golden, ::testing::ValuesIn(caseNames()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& test) { return test.param; });
 
 // Perturbations of the first case that must NOT match its golden image.
 class GoldenTolerance : public ::testing::Test {

@@ -133,7 +133,7 @@ TEST(Renderer, BoxFacesAreDistinguishable) {
               static_cast<int>(std::lround(uv.x())));
   };
   const cv::Vec4b px = face({0.1, 0, 0}), my = face({0, -0.1, 0}), pz = face({0, 0, 0.1});
-  const auto diff = [](cv::Vec4b a, cv::Vec4b b) { return std::abs(int(a[2]) - int(b[2])); };
+  const auto diff = [](cv::Vec4b u, cv::Vec4b v) { return std::abs(int(u[2]) - int(v[2])); };
   EXPECT_GT(diff(px, my), 10);
   EXPECT_GT(diff(px, pz), 10);
   EXPECT_GT(diff(my, pz), 10);
