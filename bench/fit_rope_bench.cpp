@@ -24,6 +24,7 @@
 #include "augment/sdf.h"
 #include "augment/seeds.h"
 #include "augment/synthetic_cloud.h"
+#include "bench/wall_timing.h"
 
 namespace {
 
@@ -77,17 +78,8 @@ const BenchFit& fitBay() {
   return *instance;
 }
 
-double medianMs(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  return ms.empty() ? 0 : ms[ms.size() / 2];
-}
-
-template <typename F>
-double timeMs(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using bench::medianMs;
+using bench::timeMs;
 
 void voxelFloor(const augment::Points& cloud) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr raw(new pcl::PointCloud<pcl::PointXYZ>);

@@ -13,6 +13,7 @@
 #include "augment/mesh.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
+#include "bench/wall_timing.h"
 #include "render/colormap.h"
 #include "render/layers.h"
 #include "render/renderer.h"
@@ -100,17 +101,8 @@ BenchScene& scene() {
   return s;
 }
 
-double medianMs(std::vector<double> ms) {
-  std::sort(ms.begin(), ms.end());
-  return ms.empty() ? 0 : ms[ms.size() / 2];
-}
-
-template <typename F>
-double timeMs(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using bench::medianMs;
+using bench::timeMs;
 
 void BM_RenderFloor(benchmark::State& state) {
   BenchScene& s = scene();

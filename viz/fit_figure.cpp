@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "render/camera.h"
-#include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/layers.h"
 #include "render/renderer.h"
+#include "viz/offscreen_session.h"
 
 namespace viz {
 namespace {
@@ -75,10 +75,8 @@ void writeFitFigure(const augment::Scene& scene, const augment::Points& raw_clou
   tube.setPointColors(colors);
   render::PointsLayer points("fit points", rope, 1.15 * scene.rope.radius, {kFitPointColor});
 
-  auto context = render::createOsmesaContext();
-  render::RenderSettings settings;
-  settings.background = scene.colors.background;
-  render::Renderer renderer(*context, settings);
+  OffscreenSession session(scene, ViewSettings{});
+  render::Renderer& renderer = session.renderer();
   std::vector<render::Layer*> left, right;
   for (const auto& layer : environment) {
     left.push_back(layer.get());
