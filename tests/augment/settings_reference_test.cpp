@@ -44,7 +44,7 @@ void setEveryField(nlohmann::json& section, std::span<const augment::Field<S>> f
             section[f.name] = defaults.*member + 1;
           } else {
             const Eigen::Vector3d v = defaults.*member * 1.1;
-            section[f.name] = {v.x(), v.y(), v.z()};
+            section[f.name] = nlohmann::json::array({v.x(), v.y(), v.z()});
           }
         },
         f.member);
