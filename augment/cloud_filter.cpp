@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "augment/text_format.h"
+
 namespace augment {
 namespace {
 
@@ -19,12 +21,6 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 // Coordinates beyond this (metres) are no scene of ours; PCL's float voxel indices and squared
 // distances would overflow on them.
 constexpr double kMaxCoordinate = 1e3;
-
-std::string formatMetres(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3f m", v);
-  return buffer;
-}
 
 }  // namespace
 
@@ -106,8 +102,8 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
   }
   if (out.largest_span < options.min_rope_span) {
     out.error = "no rope-sized cluster (the largest of " + std::to_string(out.clusters) +
-                " spans " + formatMetres(out.largest_span) + ", expected at least " +
-                formatMetres(options.min_rope_span) + ")";
+                " spans " + format("%.3f m", out.largest_span) + ", expected at least " +
+                format("%.3f m", options.min_rope_span) + ")";
   }
   return out;
 }

@@ -4,27 +4,25 @@
 #include <cstdio>
 
 #include "augment/input_error.h"
+#include "augment/text_format.h"
 
 namespace augment {
 namespace {
 
-std::string number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4g", v);
-  return buffer;
-}
-
 std::vector<std::string> rejections(const RopeFitDiagnostics& d, const FitThresholds& t) {
   std::vector<std::string> out;
   if (!(d.residual_mean <= t.max_residual_mean))
-    out.push_back("residual mean " + number(d.residual_mean) + " m > " +
-                  number(t.max_residual_mean));
+    out.push_back("residual mean " + format("%.4g", d.residual_mean) + " m > " +
+                  format("%.4g", t.max_residual_mean));
   if (!(d.residual_max <= t.max_residual_max))
-    out.push_back("residual max " + number(d.residual_max) + " m > " + number(t.max_residual_max));
+    out.push_back("residual max " + format("%.4g", d.residual_max) + " m > " +
+                  format("%.4g", t.max_residual_max));
   if (!(d.coverage >= t.min_coverage))
-    out.push_back("coverage " + number(d.coverage) + " < " + number(t.min_coverage));
+    out.push_back("coverage " + format("%.4g", d.coverage) + " < " +
+                  format("%.4g", t.min_coverage));
   if (!(std::abs(d.stretch - 1) <= t.max_stretch))
-    out.push_back("stretch " + number(d.stretch) + " beyond 1 ± " + number(t.max_stretch));
+    out.push_back("stretch " + format("%.4g", d.stretch) + " beyond 1 ± " +
+                  format("%.4g", t.max_stretch));
   return out;
 }
 

@@ -9,15 +9,10 @@
 
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "augment/text_format.h"
 
 namespace augment {
 namespace {
-
-std::string format(const char* fmt, double a, double b = 0, double c = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof(buffer), fmt, a, b, c);
-  return buffer;
-}
 
 nlohmann::json settingsJson(const RopeSimSettings& s) {
   return {{"points", s.points},

@@ -8,6 +8,8 @@
 #include <tuple>
 
 #include "augment/input_error.h"
+#include "augment/polyline.h"
+#include "augment/text_format.h"
 
 namespace augment {
 namespace {
@@ -54,12 +56,6 @@ Projection project(const Points& chain, const Vector3d& q, int near = -1) {
     if (d < out.distance) out = {s, t, d};
   }
   return out;
-}
-
-double polylineLength(const Points& p) {
-  double length = 0;
-  for (size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
-  return length;
 }
 
 // Skeleton nodes: voxel centroids (std::map: a fixed order), then two contraction rounds.
@@ -375,33 +371,7 @@ Points placePoints(const Points& chain, const std::vector<OccludedSpan>& occlude
   return out;
 }
 
-std::string metres(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3f m", v);
-  return buffer;
-}
-
 }  // namespace
-
-Points resampleByArcLength(const Points& polyline, int n) {
-  AUGSCOPE_CHECK(polyline.size() >= 2 && n >= 2, "polyline of %zu points to %d", polyline.size(),
-                 n);
-  std::vector<double> s(polyline.size(), 0.0);
-  for (size_t i = 1; i < polyline.size(); ++i)
-    s[i] = s[i - 1] + (polyline[i] - polyline[i - 1]).norm();
-  Points out(n);
-  out.front() = polyline.front();
-  out.back() = polyline.back();
-  size_t seg = 0;
-  for (int i = 1; i + 1 < n; ++i) {
-    const double target = s.back() * i / (n - 1);
-    while (seg + 2 < polyline.size() && s[seg + 1] < target) ++seg;
-    const double len = s[seg + 1] - s[seg];
-    const double t = len > 0 ? std::clamp((target - s[seg]) / len, 0.0, 1.0) : 0.0;
-    out[i] = (1 - t) * polyline[seg] + t * polyline[seg + 1];
-  }
-  return out;
-}
 
 RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   AUGSCOPE_CHECK(in.cloud != nullptr && in.points >= 2 && o.nodes_per_segment >= 1,
@@ -417,8 +387,9 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   for (const Vector3d& g : in.grippers)
     for (const Vector3d& q : cloud) nearest = std::min(nearest, (q - g).norm());
   if (nearest > o.max_gripper_distance) {
-    fit.error = "the rope's points are " + metres(nearest) +
-                " from the nearer gripper, expected at most " + metres(o.max_gripper_distance);
+    fit.error = "the rope's points are " + format("%.3f m", nearest) +
+                " from the nearer gripper, expected at most " +
+                format("%.3f m", o.max_gripper_distance);
     return fit;
   }
   const int m = o.nodes_per_segment * (in.points - 1) + 1;
@@ -441,7 +412,7 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   const int max_nodes = static_cast<int>(2 * in.length / o.node_spacing) + 20;
   if (static_cast<int>(nodes.size()) > max_nodes) {
     fit.error = "the rope's points spread over " + std::to_string(nodes.size()) +
-                " skeleton nodes, more than a rope of " + metres(in.length) + " gives (" +
+                " skeleton nodes, more than a rope of " + format("%.3f m", in.length) + " gives (" +
                 std::to_string(max_nodes) + ")";
     return fit;
   }

@@ -10,17 +10,11 @@
 #include "augment/gaussian.h"
 #include "augment/input_error.h"
 #include "augment/seeds.h"
+#include "augment/text_format.h"
 
 namespace augment {
 
 namespace {
-
-template <class... Args>
-std::string format(const char* fmt, Args... args) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, fmt, args...);
-  return buffer;
-}
 
 // Clips each component: translation to ±clip_t, rotation to ±clip_r.
 Vector6d clipGradient(const Vector6d& g, double clip_t, double clip_r) {
