@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "augment/input_error.h"
+#include "augment/polyline.h"
 
 namespace augment {
 namespace {
@@ -24,12 +25,6 @@ std::uint64_t scriptSeed(std::uint64_t scene_seed, const std::string& name, int 
   std::uint64_t s = splitmix64(scene_seed ^ fnv1a64("generated_script:" + name));
   s = splitmix64(s ^ static_cast<std::uint64_t>(draw));
   return splitmix64(s ^ static_cast<std::uint64_t>(sub_draw));
-}
-
-double polylineLength(const Points& via) {
-  double length = 0;
-  for (size_t i = 1; i < via.size(); ++i) length += (via[i] - via[i - 1]).norm();
-  return length;
 }
 
 // Moves both end points along their segments (equally) so that the polyline is `length` long.

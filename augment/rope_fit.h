@@ -96,7 +96,4 @@ struct RopeFit {
 
 RopeFit fitRope(const RopeFitInput& input, const RopeFitOptions& options = {});
 
-// Arc-length resampling of a polyline to n >= 2 points, the first and last kept exactly.
-Points resampleByArcLength(const Points& polyline, int n);
-
 }  // namespace augment

@@ -6,10 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "augment/polyline.h"
 #include "render/camera.h"
 #include "render/image_io.h"
 #include "render/layers.h"
 #include "render/renderer.h"
+#include "viz/environment_layers.h"
 #include "viz/offscreen_session.h"
 
 namespace viz {
@@ -51,9 +53,7 @@ void writeFitFigure(const augment::Scene& scene, const augment::Points& raw_clou
                                                       Eigen::Vector3d::UnitZ(), fov, 800, 600);
 
   std::vector<std::unique_ptr<render::Layer>> environment;
-  for (const augment::EnvironmentMesh& m : scene.environment) {
-    auto layer =
-        std::make_unique<render::MeshLayer>(m.name, m.mesh.vertices, m.mesh.triangles, m.color);
+  for (std::unique_ptr<render::MeshLayer>& layer : environmentLayers(scene)) {
     layer->alpha = 0.45f;
     environment.push_back(std::move(layer));
   }
