@@ -43,9 +43,9 @@ EnvironmentMesh readEnvironmentMesh(const JsonReader& e) {
   return m;
 }
 
-// The reader's message for a non-positive number, as JsonReader::positive gives it.
-void requirePositive(const JsonReader& j, const char* key, double value) {
-  if (!(value > 0)) j.at(key).fail("is " + std::to_string(value) + ", expected a positive number");
+// A key that must be positive when given (every default is): JsonReader::positive's check.
+void requirePositive(const JsonReader& j, const char* key) {
+  if (j.has(key)) j.at(key).positive();
 }
 
 void readTransformBounds(const JsonReader& j, TransformBounds& b) {
@@ -119,7 +119,7 @@ void readAcceptance(const JsonReader& j, AcceptanceThresholds& a) {
 
 void readSdf(const JsonReader& j, SdfSettings& s) {
   readFields(j, s, sdfFields());
-  requirePositive(j, "resolution", s.resolution);
+  requirePositive(j, "resolution");
   for (int a = 0; a < 3; ++a)
     if (!(s.min[a] < s.max[a])) j.fail("has min >= max on axis " + std::string(1, "xyz"[a]));
   const Eigen::Vector3d cells = (s.max - s.min) / s.resolution;
@@ -128,16 +128,16 @@ void readSdf(const JsonReader& j, SdfSettings& s) {
 
 void readRope(const JsonReader& j, RopeSpec& r) {
   readFields(j, r, ropeFields());
-  requirePositive(j, "length", r.length);
-  requirePositive(j, "radius", r.radius);
+  requirePositive(j, "length");
+  requirePositive(j, "radius");
   if (r.points < 2) j.at("points").fail("must be at least 2");
 }
 
 void readFit(const JsonReader& j, FitThresholds& f) {
   readFields(j, f, fitFields());
-  requirePositive(j, "max_residual_mean", f.max_residual_mean);
-  requirePositive(j, "max_residual_max", f.max_residual_max);
-  requirePositive(j, "max_stretch", f.max_stretch);
+  requirePositive(j, "max_residual_mean");
+  requirePositive(j, "max_residual_max");
+  requirePositive(j, "max_stretch");
   if (!(f.min_coverage >= 0 && f.min_coverage <= 1)) j.at("min_coverage").fail("must be in [0, 1]");
 }
 
