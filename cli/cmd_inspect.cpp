@@ -41,19 +41,6 @@ struct InspectCommand {
   std::vector<int> augs;  // --aug: only these indices (empty: all)
 };
 
-// The sort keys besides index and status: the final weighted cost of an arrow group (every
-// objective, robot and total), highest first.
-std::string costKeysText(const std::string& last_separator) {
-  std::string text;
-  for (int g = 0; g < viz::kArrowGroupCount; ++g) {
-    text += std::string(g == 0                           ? ""
-                        : g + 1 == viz::kArrowGroupCount ? last_separator
-                                                         : ", ") +
-            std::string(viz::kArrowGroupNames[g]);
-  }
-  return text;
-}
-
 double finalCost(const AugmentationResult& r, const std::string& key) {
   const augment::ObjectiveValues& c = r.final_costs;
   if (key == "robot") return r.robot_cost;
@@ -168,7 +155,7 @@ int runInspect(const InspectCommand& c) {
   const bool by_index = c.sort == "index", by_status = c.sort == "status";
   if (!by_index && !by_status && !viz::arrowGroupFromName(c.sort)) {
     throw augment::InputError("--sort is '" + c.sort + "', expected index, status, " +
-                              costKeysText(" or "));
+                              viz::arrowGroupNamesText(", ", " or "));
   }
   if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
   const viz::ViewOptions view = viz::viewOptions(c.view, "auto");
@@ -286,9 +273,9 @@ Runner setupInspect(CLI::App& sub) {
   sub.add_option("--only", c->only, "all, accepted or rejected (default all)");
   sub.add_option("--reason", c->reason,
                  "Only augmentations with a reason containing this text (e.g. occupancy)");
-  sub.add_option(
-      "--sort", c->sort,
-      "index (default), status, or a final weighted cost, highest first: " + costKeysText(", "));
+  sub.add_option("--sort", c->sort,
+                 "index (default), status, or a final weighted cost, highest first: " +
+                     viz::arrowGroupNamesText(", ", ", "));
   sub.add_option("--aug", c->augs,
                  "Only these augmentation indices, comma-separated (e.g. a line of evaluate's "
                  "worst.txt)")

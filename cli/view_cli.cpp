@@ -6,18 +6,6 @@
 #include "viz/contribution_arrows.h"
 
 namespace cli {
-namespace {
-
-// "target,bbox,...,robot,total": every arrow group, in order.
-std::string arrowGroupList() {
-  std::string list;
-  for (int g = 0; g < viz::kArrowGroupCount; ++g) {
-    list += (g ? "," : "") + std::string(viz::kArrowGroupNames[g]);
-  }
-  return list;
-}
-
-}  // namespace
 
 void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_option("run", o.source.run, "augmentations.json, or the folder holding it")->required();
@@ -33,9 +21,9 @@ void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_flag("--transparent", o.transparent, "Transparent background (PNG alpha)");
   sub.add_option("--samples", o.samples, "Multisample antialiasing: 1, 2 or 4 (default 4)")
       ->check(CLI::IsMember({1, 2, 4}));
-  sub.add_option(
-      "--objectives", o.objectives,
-      "Arrows to show: comma list of " + arrowGroupList() + ", or all, or none (default all)");
+  sub.add_option("--objectives", o.objectives,
+                 "Arrows to show: comma list of " + viz::arrowGroupNamesText(",", ",") +
+                     ", or all, or none (default all)");
   sub.add_option("--sdf-slice", o.sdf_slice,
                  "SDF slice: auto (through the point nearest the environment), off, or AXIS=OFFSET "
                  "such as y=0.7 (default: auto in the objectives layout, else off)");

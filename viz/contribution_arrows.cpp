@@ -58,6 +58,15 @@ std::string_view arrowGroupName(ArrowGroup group) {
   return kArrowGroupNames[static_cast<int>(group)];
 }
 
+std::string arrowGroupNamesText(std::string_view separator, std::string_view last_separator) {
+  std::string text;
+  for (int g = 0; g < kArrowGroupCount; ++g) {
+    if (g > 0) text += g + 1 == kArrowGroupCount ? last_separator : separator;
+    text += kArrowGroupNames[g];
+  }
+  return text;
+}
+
 std::string_view arrowGroupLabel(ArrowGroup group) {
   static constexpr std::array<std::string_view, kArrowGroupCount> labels = {
       "target", "bbox", "valid", "occupancy", "delta min dist", "robot (IK)", "total"};

@@ -39,6 +39,8 @@ inline constexpr std::array<std::string_view, kArrowGroupCount> kArrowGroupNames
     "target", "bbox", "valid", "occupancy", "delta_min_distance", "robot", "total"};
 std::optional<ArrowGroup> arrowGroupFromName(std::string_view name);
 std::string_view arrowGroupName(ArrowGroup group);
+// Every group's name in order, joined by separator (last_separator before the last name).
+std::string arrowGroupNamesText(std::string_view separator, std::string_view last_separator);
 // Short labels for legends and panel titles ("delta min dist").
 std::string_view arrowGroupLabel(ArrowGroup group);
 Eigen::Vector3f arrowGroupColor(ArrowGroup group);

@@ -46,9 +46,8 @@ std::vector<ArrowGroup> parseGroups(const std::string& list) {
   while (std::getline(in, name, ',')) {
     const std::optional<ArrowGroup> g = arrowGroupFromName(name);
     if (!g) {
-      throw augment::InputError("--objectives names '" + name +
-                                "', expected target, bbox, valid, occupancy, delta_min_distance, "
-                                "robot, total, all or none");
+      throw augment::InputError("--objectives names '" + name + "', expected " +
+                                arrowGroupNamesText(", ", ", ") + ", all or none");
     }
     groups.push_back(*g);
   }
