@@ -11,6 +11,7 @@
 #include "render/layers.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
+#include "viz/environment_layers.h"
 #include "viz/offscreen_session.h"
 
 namespace viz {
@@ -85,9 +86,7 @@ cv::Mat topDownMapFigure(const augment::Scene& scene, const std::vector<std::str
 
   // Environment translucent, so ropes under the hood and beside the engine stay visible.
   std::vector<std::unique_ptr<render::Layer>> fixed;
-  for (const augment::EnvironmentMesh& m : scene.environment) {
-    auto layer =
-        std::make_unique<render::MeshLayer>(m.name, m.mesh.vertices, m.mesh.triangles, m.color);
+  for (std::unique_ptr<render::MeshLayer>& layer : environmentLayers(scene)) {
     layer->alpha = 0.35f;
     fixed.push_back(std::move(layer));
   }

@@ -7,6 +7,7 @@
 #include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "render/layers.h"
+#include "viz/environment_layers.h"
 #include "viz/robot_visual_mesh.h"
 
 namespace viz {
@@ -79,9 +80,7 @@ FrameScene::FrameScene(const pipeline::RunData& data)
     : data_(data), layers_(std::make_unique<Layers>()) {
   const augment::Scene& scene = data.resources->scene;
   std::uint16_t id = 1;
-  for (const augment::EnvironmentMesh& m : scene.environment) {
-    auto layer =
-        std::make_unique<render::MeshLayer>(m.name, m.mesh.vertices, m.mesh.triangles, m.color);
+  for (std::unique_ptr<render::MeshLayer>& layer : environmentLayers(scene)) {
     layer->id = id++;
     layer->cacheable = true;  // never changes: drawn once per camera (render/layer.h)
     layers_->environment.push_back(std::move(layer));
