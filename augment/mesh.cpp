@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include <unordered_map>
 
 #include "augment/input_error.h"
+#include "augment/mesh_header_checks.h"
 
 namespace augment {
 namespace {
@@ -52,39 +52,6 @@ void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) collectNode(scene, *node.mChildren[c], X, out);
-}
-
-// Whether some line of `head` is the token end_header (after spaces or tabs, before a space, tab,
-// CR or the line's end), the way assimp's PLY header parser matches it.
-bool hasEndHeaderLine(const std::string& head) {
-  for (size_t pos = 0; pos < head.size();) {
-    const size_t eol = std::min(head.find('\n', pos), head.size());
-    const size_t b = head.find_first_not_of(" \t", pos);
-    if (b < eol && head.compare(b, 10, "end_header") == 0) {
-      const char next = b + 10 < head.size() ? head[b + 10] : '\n';
-      if (next == '\n' || next == '\r' || next == ' ' || next == '\t') return true;
-    }
-    pos = eol + 1;
-  }
-  return false;
-}
-
-// assimp 5.2's PLY reader never returns on a header without an end_header line (found by
-// tests/fuzz: regressions/mesh/ply_without_end_header, and ply_end_header_not_a_token, whose
-// "pend_header" a substring search took for one), so a PLY file (by extension or by its "ply"
-// magic, as assimp decides) must show one first.
-void checkPlyHeader(const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return;  // assimp reports it
-  std::string head(64 * 1024, '\0');
-  head.resize(std::fread(head.data(), 1, head.size(), f));
-  std::fclose(f);
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool ply = ext == ".ply" || head.rfind("ply", 0) == 0;
-  if (ply && !hasEndHeaderLine(head)) {
-    throw InputError(path, "PLY header has no end_header (within its first 64 KiB)");
-  }
 }
 
 // Drops triangles of exactly zero area (a repeated corner, or three collinear ones) and repeats of
@@ -141,7 +108,7 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
     throw InputError(
         path, std::filesystem::exists(path, ec) ? "is not a regular file" : "mesh file not found");
   }
-  checkPlyHeader(path);
+  checkMeshHeader(path);
   Assimp::Importer importer;
   // Keep lines and points out of the way; we only want surfaces.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,

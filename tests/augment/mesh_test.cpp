@@ -172,6 +172,34 @@ TEST_F(TempDir, NonFiniteVertexIsRejected) {
   expectInputError(write("inf.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n"), "not finite");
 }
 
+// A tetrahedron in OFF, with `header` in place of the "OFF" line and `counts` of the counts line.
+std::string tetrahedronOff(const std::string& header, const std::string& counts) {
+  return header + counts + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+}
+
+TEST_F(TempDir, OffCountsBeyondTheFileAreRefusedBeforeAssimpAllocatesThem) {
+  // Each of these once made assimp 5.2 allocate gigabytes for the declared faces.
+  expectInputError(write("faces.off", tetrahedronOff("OFF\n", "4 3340530119 0\n")),
+                   "OFF header declares 4 vertices and 3340530119 faces, more than its");
+  expectInputError(write("vertices.off", tetrahedronOff("# a comment\nCOFF\n", "2000000000 4 0\n")),
+                   "2000000000 vertices");
+  // The counts wrap around in 32 bits as assimp reads them: 2^32 + 60 is 60.
+  expectInputError(write("wrapped.off", tetrahedronOff("OFF ", "4 4294967356 0\n")),
+                   "OFF header declares 4 vertices and 60 faces");
+  expectInputError(write("dimension.off", tetrahedronOff("nOFF 3\n", "4 900 0\n")), "900 faces");
+  // A header-less file is an OFF file by its extension, and its first number is the vertex count.
+  expectInputError(write("headerless.off", tetrahedronOff("", "999 4 0\n")), "999 vertices");
+}
+
+TEST_F(TempDir, OffCountsWithinTheFileLoad) {
+  for (const std::string header : {"OFF\n", "# made by hand\nOFF\n", "OFF "}) {
+    SCOPED_TRACE(header);
+    const TriangleMesh m =
+        augment::loadMesh(write("tetrahedron.off", tetrahedronOff(header, "4 4 0\n")));
+    EXPECT_EQ(m.vertices.size(), 4u);
+    EXPECT_EQ(m.triangles.size(), 4u);
+  }
+}
 TEST_F(TempDir, SaveAndLoadRoundTrip) {
   TriangleMesh m = box({-0.1, 0.2, -0.3}, {0.123456789, 0.5, 0.7});
   m.vertices[7] += Eigen::Vector3d(3e-6, -2e-6, 0);  // not representable in %g with 6 digits
