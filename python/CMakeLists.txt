@@ -41,7 +41,7 @@ add_test(NAME PythonPackage
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonPackage PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${AUGSCOPE_PYTHON_DIR};AUGSCOPE_BINARY=$<TARGET_FILE:augscope>;AUGSCOPE_CACHE=${CMAKE_BINARY_DIR}/test-cache;AUGSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  TIMEOUT 600)
+  TIMEOUT 600 LABELS RENDERS_GL)  # its render() tests draw through OSMesa
 
 # `cmake --install build --component python` puts the package where Debian's /usr/bin/python3 finds
 # it (with the default prefix /usr/local: /usr/local/lib/python3.11/dist-packages/augscope).

@@ -15,9 +15,10 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # libraries compile once for both the sanitized test suite and the fuzz targets. clang at -O1 with
 # line tables only (ASan's reports keep file:line) compiles much faster than GCC's -O2 -g ASan
 # build (docs/benchmarks.md). The build leaves out what this stage does not run (the Python
-# module, bench/, tools/, tests/golden/).
-# Tests that render with OSMesa are left out of this stage: Debian's libOSMesa.so.8 carries its own
-# allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
+# module, bench/, tools/, the *_gl_test.cpp binaries).
+# Tests that draw through OSMesa (ctest label RENDERS_GL: the *_gl_test.cpp files, see
+# tests/CMakeLists.txt) are left out of this stage, and not built: Debian's libOSMesa.so.8 carries
+# its own allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
 # alloc-dealloc-mismatch and double frees inside OSMesaDestroyContext on a trivial quad render; the
 # normal build runs them. Warnings stay warnings here (the normal build has them as errors).
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
@@ -29,14 +30,10 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   echo "test.sh: sanitizer build took $(( $(date +%s) - start )) s"
   # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot free.
   # FuzzRegression.* replays every committed fuzz finding and seed through its fuzz target.
-  # EvaluateCommand.* draws its map through OSMesa (see above); EvaluateCommandInput.* runs here.
-  # The export-web tests that ask `render` for its camera and mask are left out for the same
-  # reason; the rest of them (the browser, escaping, bad input) run here. The fit-rope tests that
-  # render (its figure; render and evaluate of a fitted run) are left out too; the rest run here.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt:print_suppressions=0 \
     ctest --test-dir build-asan --output-on-failure --no-tests=error -j2 --timeout 900 \
-      -E "Renderer|Demo|Golden|View|Video|Inspect|RenderCommand|KilledCommands|FullDisk|EvaluateCommand\.|ExportWeb\.(RopeLands|HashStep)|ExportWebSideBySide|FitRopeCommand\.(FitsAugmentsRendersAndEvaluates|DrawsTheFigure)"
+      -LE RENDERS_GL
   echo "test.sh: sanitizer build and tests took $(( $(date +%s) - start )) s"
 fi
 # Then each libFuzzer target (tests/fuzz/, built above) for AUGSCOPE_FUZZ_SECONDS (25 s) on a

@@ -1,4 +1,5 @@
-# One gtest binary per source folder; each test case is a ctest test (gtest_discover_tests).
+# Two gtest binaries per source folder (see below); each test case is a ctest test
+# (gtest_discover_tests).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # comes with liburdfdom-dev
@@ -21,29 +22,41 @@ target_compile_definitions(common_tests PRIVATE
   AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
-# Sanitizer builds leave out golden/: every test there renders through OSMesa, which ASan cannot run
-# (scripts/test.sh, sanitizer stage), so building it would be wasted time.
-set(test_folders augment render cli golden)
-if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
-  list(REMOVE_ITEM test_folders golden)
-endif()
-foreach(folder ${test_folders})
-  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
-  if(tests)
-    add_executable(${folder}_tests ${tests})
-    target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${folder}_tests PRIVATE augment render augscope_test_support
+# Per folder two binaries: <folder>_tests, and <folder>_gl_tests from the *_gl_test.cpp files, the
+# tests that draw through OSMesa (in process, or by running a command that renders). Their ctest
+# tests carry the label RENDERS_GL, which the sanitizer stage excludes (scripts/test.sh: ASan
+# cannot run Debian's OSMesa); sanitizer builds do not build them at all.
+foreach(folder augment render cli golden)
+  file(GLOB all_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  set(gl_tests ${all_tests})
+  list(FILTER gl_tests INCLUDE REGEX "_gl_test\\.cpp$")
+  set(plain_tests ${all_tests})
+  list(FILTER plain_tests EXCLUDE REGEX "_gl_test\\.cpp$")
+  set(binaries)
+  if(plain_tests)
+    add_executable(${folder}_tests ${plain_tests})
+    list(APPEND binaries ${folder}_tests)
+  endif()
+  if(gl_tests AND NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
+    add_executable(${folder}_gl_tests ${gl_tests})
+    list(APPEND binaries ${folder}_gl_tests)
+  endif()
+  foreach(binary ${binaries})
+    target_include_directories(${binary} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${binary} PRIVATE augment render augscope_test_support
                           GTest::gtest_main GTest::gmock augscope_warnings)
-    add_dependencies(${folder}_tests augscope)
+    add_dependencies(${binary} augscope)
     if(folder STREQUAL "cli")
-      target_link_libraries(cli_tests PRIVATE augscope_cli)  # unit tests of the command line
+      target_link_libraries(${binary} PRIVATE augscope_cli)  # unit tests of the command line
     endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
-    target_compile_definitions(${folder}_tests PRIVATE
+    target_compile_definitions(${binary} PRIVATE
       AUGSCOPE_BINARY_PATH="$<TARGET_FILE:augscope>" AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
       AUGSCOPE_TEST_CACHE_PATH="${CMAKE_BINARY_DIR}/test-cache")
-    gtest_discover_tests(${folder}_tests
-      DISCOVERY_TIMEOUT 60)
-  endif()
+    if(binary MATCHES "_gl_tests$")
+      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS RENDERS_GL)
+    else()
+      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 60)
+    endif()
+  endforeach()
 endforeach()
-

@@ -1,8 +1,8 @@
 // `augscope fit-rope` end to end, on raw recordings of synthetic depth-camera clouds drawn from
 // known ropes (augment/synthetic_cloud.h): the fitted recording is a standard one whose points are
 // within the error bounds of the truth (the truth is the oracle), the same bytes for any thread
-// count, and it augments, renders and evaluates like a bundled one. Bad clouds give one line
-// naming the file and the state, exit code 2 and no output. A generated scene
+// count (fit_rope_cli_gl_test.cpp: it augments, renders and evaluates like a bundled one). Bad
+// clouds give one line naming the file and the state, exit code 2 and no output. A generated scene
 // (`augscope generate-scene`) is fitted too.
 #include <gtest/gtest.h>
 
@@ -19,6 +19,7 @@
 #include "augment/scene.h"
 #include "augment/seeds.h"
 #include "augment/synthetic_cloud.h"
+#include "cli/fit_rope_fixture.h"
 #include "common/run_command.h"
 #include "common/scene_copy.h"
 
@@ -29,18 +30,7 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 using testing_common::testCacheDir;
-
-fs::path bundled(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
-
-// The raw recording of a true one, written beside its clouds.
-fs::path writeRaw(const fs::path& truth_file, const fs::path& dir, double outliers = 0.05) {
-  const augment::Example truth = augment::loadExample(truth_file);
-  augment::SyntheticCloudOptions options;
-  options.outlier_share = outliers;
-  return augment::writeSyntheticRawRecording(truth, truth_file, dir, 0.01, options, 5);
-}
+using namespace fit_rope_cli;
 
 struct Errors {
   double mean = 0, max = 0;  // the worst state's mean and the largest point error
@@ -65,13 +55,6 @@ Errors errorsAgainst(const fs::path& fitted_file, const fs::path& truth_file, in
   return e;
 }
 
-class FitRopeCommand : public ::testing::Test {
- protected:
-  void SetUp() override { dir_ = testing_common::freshDir("fit_rope"); }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
-
 TEST_F(FitRopeCommand, FitsTheSameForAnyThreadCount) {
   const fs::path raw = writeRaw(bundled("draped_engine"), dir_ / "raw");
   const fs::path one = dir_ / "one" / "draped_engine.json",
@@ -95,37 +78,6 @@ TEST_F(FitRopeCommand, FitsTheSameForAnyThreadCount) {
     EXPECT_LT(state.at("residual_mean").get<double>(), 0.004);
     EXPECT_TRUE(state.at("rejections").empty());
   }
-}
-
-// A fitted recording is a recording: augment, render and evaluate take it as they take a bundled
-// one.
-TEST_F(FitRopeCommand, FitsAugmentsRendersAndEvaluates) {
-  const fs::path raw = writeRaw(bundled("draped_engine"), dir_ / "raw");
-  const fs::path one = dir_ / "one" / "draped_engine.json";
-  const auto f =
-      runAugscope({"fit-rope", raw.string(), "--out", one.string(), "--cache", testCacheDir()});
-  ASSERT_EQ(f.exit_code, 0) << f.err;
-  const fs::path run = dir_ / "run";
-  const auto a = runAugscope({"augment", one.string(), "-n", "2", "--seed", "1", "--cache",
-                              testCacheDir(), "--out", run.string()});
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  const auto r = runAugscope({"render", run.string(), "--size", "320x240", "--cache",
-                              testCacheDir(), "--out", (dir_ / "step.png").string()});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(fs::file_size(dir_ / "step.png"), 1000u);
-  const auto v = runAugscope({"evaluate", run.string(), "--bootstrap", "50", "--cache",
-                              testCacheDir(), "--out", (dir_ / "eval").string()});
-  ASSERT_EQ(v.exit_code, 0) << v.err;
-  EXPECT_FALSE(testing_common::filesIn(dir_ / "eval").empty());
-}
-
-TEST_F(FitRopeCommand, DrawsTheFigure) {
-  const fs::path raw = writeRaw(bundled("hanging_free"), dir_ / "raw");
-  const fs::path png = dir_ / "fit.png";
-  const auto r = runAugscope({"fit-rope", raw.string(), "--out", (dir_ / "fit.json").string(),
-                              "--figure", png.string(), "--cache", testCacheDir()});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(fs::file_size(png), 10000u);
 }
 
 // Bad clouds: one line naming the file and the state, exit code 2, nothing written.

@@ -1,6 +1,7 @@
 // `augscope evaluate`: the comparison table per method from real runs (optimize and gaussian of
 // two bundled recordings), byte-identical outputs (numbers and pixels) for a fixed seed, and one
-// line with exit code 2 and no output for bad input (no runs, runs of another scene).
+// line with exit code 2 and no output for runs of another scene (evaluate_input_test.cpp has the
+// bad input refused before anything is drawn).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -119,17 +120,6 @@ TEST_F(EvaluateCommand, RejectsRunsOfAnotherScene) {
   EXPECT_NE(r.err.find("evaluate compares runs of one scene"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
-}
-
-TEST(EvaluateCommandInput, RejectsAMissingRun) {
-  const fs::path root = testing_common::freshDir("evaluate_missing");
-  const fs::path out = root / "out";
-  const auto r = runAugscope({"evaluate", (root / "no_such_run").string(), "--cache",
-                              testCacheDir(), "--out", out.string()});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("no_such_run"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-  fs::remove_all(root);
 }
 
 }  // namespace

@@ -1,8 +1,7 @@
 // `augscope render BATCH_DIR --out GALLERY_DIR [--shard I/N]`: a gallery holds, per run, the very
 // bytes `render RUN --out FILE.png` writes for it; N gallery shards merged equal the unsharded
 // gallery file for file; merge refuses shards of other settings, other kinds, missing or repeated
-// ones, and bad gallery input exits 2 with one line and writes nothing. (Suite names contain
-// "RenderCommand": OSMesa renders, left out of the ASan stage by scripts/test.sh.)
+// ones, and bad gallery input exits 2 with one line and writes nothing.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -2,8 +2,7 @@
 // bytes of one unsharded evaluate (every file, both figures included) whatever N, also when several
 // batches augment the same recordings (each original is scored once); the shards' scores cover
 // the run list disjointly; merge refuses shards of other settings, missing or repeated ones with
-// one line, exit 2 and no output. (The suite name ends in "EvaluateCommand": map.png renders
-// through OSMesa, left out of the ASan stage by scripts/test.sh.)
+// one line, exit 2 and no output.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -154,17 +153,6 @@ TEST_F(ShardedEvaluateCommand, MergeRefusesShardsOfOtherSettingsAndWritesNothing
   { std::ofstream(damaged / "scores.json") << scores.dump(); }
   testing_common::expectMergeRefused({good[0], damaged.string()}, "is not in the shards' run list",
                                      *root_ / "refused_damaged");
-}
-
-TEST(ShardedEvaluateInput, BadShardExitsTwoWithOneLine) {
-  const fs::path out = testing_common::freshDir("evaluate_bad_shard") / "out";
-  const auto r = runAugscope({"evaluate", (sourceDir() / "assets/examples").string(), "--shard",
-                              "0/2", "--out", out.string()});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(lineCount(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("--shard"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-  fs::remove_all(out.parent_path());
 }
 
 }  // namespace

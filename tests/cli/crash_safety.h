@@ -1,0 +1,151 @@
+// Helpers of the crash-safety tests (crash_safety_gl_test.cpp, batch_resume_test.cpp): start
+// augscope and SIGKILL it, and check that every final-named output file is complete.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <thread>
+
+#include "common/run_command.h"
+
+namespace crash_safety {
+
+namespace fs = std::filesystem;
+using testing_common::runAugscope;
+using testing_common::slurp;
+using testing_common::sourceDir;
+
+using Clock = std::chrono::steady_clock;
+
+inline fs::path example(const std::string& name) {
+  return sourceDir() / "assets/examples" / (name + ".json");
+}
+
+// Starts augscope with output to files; returns its pid.
+inline pid_t spawnAugscope(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  const std::string program = testing_common::augscopeBinary().string();
+  std::vector<std::string> argv_s{program};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// Runs the command, SIGKILLs it after `delay` (unless it ended before); true if it was killed.
+inline bool runAndKill(const std::vector<std::string>& args, std::chrono::milliseconds delay,
+                       const fs::path& log) {
+  const pid_t pid = spawnAugscope(args, log);
+  EXPECT_GT(pid, 0);
+  const auto deadline = Clock::now() + delay;
+  int status = 0;
+  while (Clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status);
+}
+
+// Wall time of an uninterrupted run, to spread the kill moments over it.
+inline std::chrono::milliseconds timeRun(const std::vector<std::string>& args) {
+  const auto start = Clock::now();
+  const auto r = runAugscope(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+}
+
+inline bool isTemporary(const fs::path& p) {
+  return p.filename().string().front() == '.';
+}
+
+// Every final-named file under dir is complete; returns how many were checked.
+inline int checkFinalFiles(const fs::path& dir) {
+  int checked = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file() || isTemporary(entry.path())) continue;
+    if (entry.path().filename() == "filler") continue;  // FullDisk's
+    const fs::path& p = entry.path();
+    const std::string ext = p.extension().string();
+    SCOPED_TRACE(p.string());
+    if (ext == ".json") {
+      EXPECT_TRUE(nlohmann::json::accept(slurp(p)));
+    } else if (ext == ".csv") {
+      const std::string text = slurp(p);
+      EXPECT_TRUE(!text.empty() && text.back() == '\n');
+    } else if (ext == ".mp4") {
+      cv::VideoCapture video(p.string(), cv::CAP_FFMPEG);
+      EXPECT_TRUE(video.isOpened());
+      const int stated = static_cast<int>(video.get(cv::CAP_PROP_FRAME_COUNT));
+      int decoded = 0;
+      for (cv::Mat frame; video.read(frame);) ++decoded;
+      EXPECT_GT(decoded, 0);
+      EXPECT_EQ(decoded, stated);
+    } else if (ext == ".png") {
+      EXPECT_FALSE(cv::imread(p.string(), cv::IMREAD_UNCHANGED).empty());
+    } else {
+      ADD_FAILURE() << "unexpected output file";
+    }
+    ++checked;
+  }
+  return checked;
+}
+
+// Files under dir by relative path; augmentations.json without "timing" (the only part two runs
+// with the same seed may differ in).
+inline std::map<std::string, std::string> outputsOf(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::string contents = slurp(entry.path());
+    if (entry.path().filename() == "augmentations.json") {
+      nlohmann::json j = nlohmann::json::parse(contents);
+      j.erase("timing");
+      contents = j.dump();
+    }
+    files[fs::relative(entry.path(), dir).string()] = contents;
+  }
+  return files;
+}
+
+// Three recordings in their own folder, with the bundled scene's absolute path.
+struct BatchInput {
+  fs::path folder;
+  std::vector<std::string> args(const fs::path& out) const {
+    return {"batch",   folder.string(),
+            "-n",      "4",
+            "--seed",  "3",
+            "-j",      "2",
+            "--scene", (sourceDir() / "scenes/engine_bay.json").string(),
+            "--out",   out.string()};
+  }
+};
+
+inline BatchInput makeBatchInput(const fs::path& root) {
+  BatchInput in{root / "recordings"};
+  fs::create_directories(in.folder);
+  for (const char* name : {"draped_engine", "hanging_free", "on_platform"}) {
+    fs::copy_file(example(name), in.folder / (std::string(name) + ".json"));
+  }
+  return in;
+}
+
+}  // namespace crash_safety

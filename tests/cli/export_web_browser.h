@@ -1,0 +1,154 @@
+// What the export-web tests share (export_web_test.cpp, export_web_gl_test.cpp): headless chromium,
+// the rope's pixels of a screenshot, render's camera JSON, and one exported run of the bundled
+// draped-over-engine recording.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "augment/augmentation_io.h"
+#include "augment/example.h"
+#include "common/run_command.h"
+#include "common/skip_unless_ci.h"
+
+namespace export_web {
+
+namespace fs = std::filesystem;
+using testing_common::CommandResult;
+using testing_common::runAugscope;
+using testing_common::slurp;
+using testing_common::sourceDir;
+using testing_common::testCacheDir;
+
+inline constexpr int kWidth = 1280, kHeight = 720;
+
+inline fs::path chromiumBinary() {
+  if (const char* env = std::getenv("AUGSCOPE_CHROMIUM")) return env;
+  return "/usr/bin/chromium";
+}
+
+// Runs headless chromium on a page with the given extra arguments (--screenshot=..., --dump-dom),
+// in a profile of its own (tests may run in parallel). Root needs --no-sandbox; software WebGL
+// (SwiftShader) must be asked for since Chromium 137.
+inline CommandResult chromium(const std::string& url, std::vector<std::string> args) {
+  const fs::path profile = testing_common::freshDir("chromium_profile");
+  std::vector<std::string> all = {
+      "--headless",
+      "--no-sandbox",
+      "--enable-unsafe-swiftshader",
+      "--use-angle=swiftshader",
+      "--no-first-run",
+      "--disable-extensions",
+      "--hide-scrollbars",
+      "--user-data-dir=" + profile.string(),
+      "--window-size=" + std::to_string(kWidth) + "," + std::to_string(kHeight)};
+  all.insert(all.end(), args.begin(), args.end());
+  all.push_back(url);
+  CommandResult r = testing_common::runProgram(chromiumBinary(), all);
+  fs::remove_all(profile);
+  return r;
+}
+
+inline bool blue(const cv::Vec3b& bgr) {
+  return bgr[0] > bgr[2] + 60 && bgr[0] > bgr[1] + 60;
+}
+
+// The rope's pixels of a screenshot (the rope's blues; nothing else in the scene is blue).
+inline cv::Mat ropeMask(const cv::Mat& bgr) {
+  cv::Mat mask(bgr.size(), CV_8U, cv::Scalar(0));
+  for (int v = 0; v < bgr.rows; ++v) {
+    for (int u = 0; u < bgr.cols; ++u) mask.at<uint8_t>(v, u) = blue(bgr.at<cv::Vec3b>(v, u));
+  }
+  return mask;
+}
+
+struct PinholeCamera {
+  Eigen::Matrix3d K;
+  Eigen::Matrix4d X_CW;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_W) const {
+    const Eigen::Vector3d p_C = (X_CW * p_W.homogeneous()).head<3>();
+    if (p_C.z() <= 0.01) return std::nullopt;
+    const Eigen::Vector3d uv = K * (p_C / p_C.z());
+    if (uv.x() < 0 || uv.y() < 0 || uv.x() > kWidth - 1 || uv.y() > kHeight - 1)
+      return std::nullopt;
+    return uv.head<2>();
+  }
+};
+
+inline PinholeCamera readCamera(const fs::path& file) {
+  const nlohmann::json cam = nlohmann::json::parse(slurp(file));
+  PinholeCamera c;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c.K(i, j) = cam["K"][i][j];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) c.X_CW(i, j) = cam["X_CW"][i][j];
+  return c;
+}
+
+// Everything but the rope and the scene hidden, panels off (the canvas fills the window).
+inline const std::string kRopeOnly =
+    "&hide=target,bbox,valid,occupancy,delta_min_distance,robot,total,original,target_ghost,"
+    "robot_model,grippers,workspace,contacts,penetrations&camera=engine&ui=0";
+
+// One run of the bundled draped-over-engine recording (3 augmentations with traces, seed 0) and
+// its export, shared by the tests of this process.
+class ExportWeb : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = testing_common::freshDir("export_web");
+    auto r = runAugscope({"augment", (sourceDir() / "assets/examples/draped_engine.json").string(),
+                          "-n", "3", "--seed", "0", "--cache", testCacheDir(), "--out",
+                          (root_ / "run").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = runAugscope({"export-web", (root_ / "run").string(), "--cache", testCacheDir(), "--out",
+                     (root_ / "web").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  void SetUp() override {
+    if (!fs::exists(chromiumBinary())) {
+      AUGSCOPE_SKIP_UNLESS_CI(chromiumBinary().string() +
+                              " not found (scripts/install_deps.sh installs Debian's chromium)");
+    }
+  }
+  static std::string page(const std::string& hash) {
+    return "file://" + (root_ / "web/index.html").string() + "#" + hash;
+  }
+  // A screenshot of the page at `hash` (the window's size).
+  static cv::Mat screenshot(const std::string& hash, const std::string& name) {
+    const fs::path png = root_ / (name + ".png");
+    const CommandResult r = chromium(page(hash), {"--screenshot=" + png.string()});
+    EXPECT_TRUE(fs::exists(png)) << r.err;
+    return cv::imread(png.string(), cv::IMREAD_COLOR);
+  }
+  static augment::AugmentationRun run() {
+    return augment::loadAugmentations(root_ / "run/augmentations.json");
+  }
+  // The recorded rope points of every state at a step of an augmentation (-1: its result).
+  static std::vector<Eigen::Vector3d> ropeAt(int aug, int step) {
+    const augment::AugmentationRun r = run();
+    const augment::Example original =
+        augment::loadExample(sourceDir() / "assets/examples/draped_engine.json");
+    const augment::AugmentationResult& a = r.augmentations.at(aug);
+    std::vector<Eigen::Vector3d> points;
+    for (size_t s = 0; s < original.states.size(); ++s) {
+      for (size_t i = 0; i < original.states[s].rope.size(); ++i) {
+        points.push_back(
+            step < 0 ? a.augmented.states[s].rope[i]
+                     : a.trace.steps.at(step).X.apply(original.states[s].rope[i], r.centroid));
+      }
+    }
+    return points;
+  }
+  static fs::path root_;
+};
+inline fs::path ExportWeb::root_;
+
+}  // namespace export_web
