@@ -1,9 +1,10 @@
-// `augscope view RUN [--aug N] [--step S] [view options] [--shots DIR] [--video-fps F]`: an
-// interactive window (OpenCV HighGUI) on an augmentation run: the step layout of figures.h, drawn
-// offscreen as `render` does, with a status bar and a help line below it. Keys and mouse change a
-// ViewerState (viewer_state.h); the figure is re-rendered only when the state changes or while
-// playing, and the loop sleeps in cv::waitKeyEx in between. Screenshots (PNG with provenance) and
-// videos (MP4) hold the figure without the viewer's bars, exactly what `render` would write.
+// `augscope view RUN [--aug N] [--step S] [view options] [--shots DIR] [--video-fps F]
+// [--log-frames]`: an interactive window (OpenCV HighGUI) on an augmentation run: the step layout
+// of figures.h, drawn offscreen as `render` does, with a status bar and a help line below it. Keys
+// and mouse change a ViewerState (viewer_state.h); the figure is re-rendered only when the state
+// changes or while playing, and the loop sleeps in cv::waitKeyEx in between. Screenshots (PNG with
+// provenance) and videos (MP4) hold the figure without the viewer's bars, exactly what `render`
+// would write.
 //
 // Without a display it fails with one line before any window is made: HighGUI's Qt and GTK
 // backends abort the process when they cannot connect, so X is probed first (XOpenDisplay through
@@ -42,6 +43,28 @@ struct ViewCommand {
   std::string step = "last";
   std::string shots = ".";
   double video_fps = 10;
+  bool log_frames = false;
+};
+
+// With --log-frames, one stdout line per window update once it is on screen: "frame F key K
+// recorded R", where K counts the keys handled before it and R the recording's frames. A script
+// (or a test) that sends its N-th key waits for a line with K >= N instead of sleeping.
+class FrameLog {
+ public:
+  explicit FrameLog(bool on) : on_(on) {}
+  void shown() { pending_ = true; }
+  // After the event loop's wait, in which HighGUI paints what imshow queued.
+  void painted(int keys_handled, int recorded) {
+    if (!on_ || !pending_) return;
+    pending_ = false;
+    std::printf("frame %d key %d recorded %d\n", ++frames_, keys_handled, recorded);
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_;
+  bool pending_ = false;
+  int frames_ = 0;
 };
 
 // Why no window can open ("" if one can, or if X cannot be probed and HighGUI has to try).
@@ -320,6 +343,7 @@ class ScreenRecording {
  public:
   explicit ScreenRecording(double fps) : fps_(fps) {}
   bool active() const { return video_ != nullptr; }
+  int frames() const { return active() ? video_->frames() : 0; }
   double seconds() const {
     return active() ? std::chrono::duration<double>(Clock::now() - start_).count() : 0;
   }
@@ -388,6 +412,8 @@ int runView(const ViewCommand& c) {
   // The event loop: draw when the state changed, sleep in waitKeyEx, apply the key, step playback.
   cv::Mat figure;
   bool dirty = true;
+  FrameLog frame_log(c.log_frames);
+  int keys_handled = 0;
   Clock::time_point next_step = Clock::now();
   ScreenRecording recording(c.video_fps);
   int shown_second = -1;  // of the recording, in the status line
@@ -400,6 +426,7 @@ int runView(const ViewCommand& c) {
               .image;
       cv::imshow(window,
                  composeWindow(figure, statusItems(s, recording.active(), recording.seconds())));
+      frame_log.shown();
     }
     if (recording.active()) recording.writeDue(figure);
     // Sleep until the next play step, briefly while dragging or recording, else 50 ms.
@@ -411,6 +438,8 @@ int runView(const ViewCommand& c) {
     }
     if (recording.active()) timeout = std::min(timeout, static_cast<int>(1000 / c.video_fps));
     const int key = cv::waitKeyEx(timeout);
+    frame_log.painted(keys_handled, recording.frames());
+    if (key != -1) ++keys_handled;
     if (windowClosed(window)) break;
     const bool was_playing = s.playing;
     const viz::ViewerAction action = viz::handleKey(s, key);
@@ -418,6 +447,8 @@ int runView(const ViewCommand& c) {
     if (action == viz::ViewerAction::kRedraw) dirty = true;
     if (action == viz::ViewerAction::kScreenshot) {
       const viz::FigureRequest r = stateRequest(s, c.view.scale);
+      // A drag in the same wait as the key moved the camera after the last frame was drawn.
+      if (mouse.moved) figure = viz::renderFigure(data, frame_scene, session.renderer(), r).image;
       const std::filesystem::path path =
           shots / ("view_" + safeName(data.run.example_name) + "_aug" +
                    std::to_string(r.augmentation) + "_step" + std::to_string(s.step) + ".png");
@@ -452,6 +483,7 @@ int runView(const ViewCommand& c) {
       if (second != shown_second) {
         shown_second = second;
         cv::imshow(window, composeWindow(figure, statusItems(s, true, second)));
+        frame_log.shown();
       }
     }
   }
@@ -474,6 +506,9 @@ Runner setupView(CLI::App& sub) {
   sub.add_option("--shots", c->shots,
                  "Folder for screenshots (S, F12) and videos (v) (default: the current folder)");
   sub.add_option("--video-fps", c->video_fps, "Frame rate of recorded videos (default 10)");
+  sub.add_flag("--log-frames", c->log_frames,
+               "Print 'frame F key K recorded R' once each window update is on screen (K: keys "
+               "handled before it; R: frames recorded), for scripts that drive the window");
   return [c] { return runView(*c); };
 }
 

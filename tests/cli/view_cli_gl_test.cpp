@@ -9,11 +9,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -241,9 +243,33 @@ class ViewUnderXvfb : public ViewCommand {
   CommandResult tool(const std::string& name, const std::vector<std::string>& args) {
     return run(tools_[name], args, env_, dir_, 30);
   }
-  void key(const std::string& window, const std::string& keys) {
-    const auto r = tool("xdotool", {"key", "--window", window, keys});
+  // Sends one key; the viewer counts it in its --log-frames lines.
+  void key(const std::string& window, const std::string& name) {
+    const auto r = tool("xdotool", {"key", "--window", window, name});
     ASSERT_EQ(r.exit_code, 0) << r.err;
+    ++keys_sent_;
+  }
+  struct Frame {
+    int keys = -1, recorded = -1;
+  };
+  // The first --log-frames line on screen after every key sent so far, with at least `recorded`
+  // video frames (keys = -1 if none within the safety net).
+  Frame frameAfterKeys(int recorded = 0) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < end) {
+      std::istringstream lines(slurp(dir_ / "view.out"));
+      for (std::string line; std::getline(lines, line);) {
+        Frame f;
+        int number = 0;
+        if (std::sscanf(line.c_str(), "frame %d key %d recorded %d", &number, &f.keys,
+                        &f.recorded) == 3 &&
+            f.keys >= keys_sent_ && f.recorded >= recorded) {
+          return f;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return {};
   }
   cv::Mat screenshot(const std::string& window, const std::string& name) {
     const fs::path p = dir_ / name;
@@ -257,6 +283,7 @@ class ViewUnderXvfb : public ViewCommand {
   std::unique_ptr<Xvfb> xvfb_;
   std::vector<std::string> env_;
   std::optional<Process> viewer_;
+  int keys_sent_ = 0;
 };
 
 // Fraction of pixels whose largest channel difference exceeds `threshold`.
@@ -275,7 +302,7 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   fs::create_directories(shots);
   viewer_ = spawn(testing_common::augscopeBinary(),
                   viewArgs({"--aug", "1", "--step", "first", "--size", "640x360", "--samples", "1",
-                            "--shots", shots.string()}),
+                            "--shots", shots.string(), "--log-frames"}),
                   env_, dir_ / "view.out", dir_ / "view.err");
   ASSERT_GT(viewer_->pid, 0);
 
@@ -294,7 +321,7 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   ASSERT_TRUE(waitForFile(shotPath(0), 30)) << slurp(dir_ / "view.err");
   EXPECT_EQ(render::readPngText(shotPath(0)).at("step"), "0");
   EXPECT_EQ(render::readPngText(shotPath(0)).at("augmentation"), "1");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the redraw with the note
+  ASSERT_GE(frameAfterKeys().keys, 0) << "no redraw with the note";
   const cv::Mat first = screenshot(window, "first.png");
   ASSERT_FALSE(first.empty());
   // The window is the figure plus the status and help band below it.
@@ -309,7 +336,7 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   EXPECT_EQ(p.at("step"), std::to_string(last_step_));
   EXPECT_EQ(p.at("layout"), "step");
   EXPECT_EQ(p.at("example"), example_);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_GE(frameAfterKeys().keys, 0);
   const cv::Mat last = screenshot(window, "last.png");
   ASSERT_EQ(last.size(), first.size());
   // The rope moved and the status changed.
@@ -330,21 +357,20 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
 
   // 4: occupancy arrows off. The status bar's cost line shows the group in parentheses.
   key(window, "4");
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_GE(frameAfterKeys().keys, 0);
   const cv::Mat toggled = screenshot(window, "toggled.png");
   ASSERT_EQ(toggled.size(), last.size());
   const cv::Rect band(0, 360, 640, last.rows - 360);
   EXPECT_GT(differingFraction(last(band), toggled(band)), 0.001);
 
   // [: the robot shows the previous recording state; a left drag orbits the camera. The next
-  // screenshot records both.
+  // screenshot records both (the drag's events reach the viewer before the key that follows).
   key(window, "bracketleft");
   const auto drag =
       tool("xdotool", {"mousemove", "--window", window, "200", "180", "mousedown", "1", "mousemove",
                        "--window", window, "260", "190", "mousemove", "--window", window, "320",
                        "200", "mouseup", "1"});
   ASSERT_EQ(drag.exit_code, 0) << drag.err;
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   fs::remove(shotPath(last_step_));
   key(window, "F12");
   ASSERT_TRUE(waitForFile(shotPath(last_step_), 30));
@@ -354,9 +380,10 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   const cv::Mat orbited = cv::imread(shotPath(last_step_).string(), cv::IMREAD_COLOR);
   EXPECT_GT(differingFraction(saved, orbited), 0.01);
 
-  // v records what is shown until v again.
+  // v records what is shown until v again: here until 12 frames are in (wall-clock frames at 10
+  // fps: the video plays at the pace it was watched).
   key(window, "v");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_GE(frameAfterKeys(12).keys, 0) << slurp(dir_ / "view.out");
   key(window, "v");
   // Done when the viewer names the file (it is written under a temporary name until then).
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -372,11 +399,17 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   ASSERT_NE(at, std::string::npos) << out;
   const fs::path video = out.substr(at + 6, mp4 + 4 - (at + 6));
   ASSERT_TRUE(fs::exists(video)) << video;
-  EXPECT_GT(fs::file_size(video), 1000u);
-  // About 1.5 s at 10 fps (wall-clock frames).
+  // It holds the frames it says, each the figure shown (the last F12's orbited view).
   const int frames = std::stoi(out.substr(mp4 + 6));
-  EXPECT_GE(frames, 10);
-  EXPECT_LE(frames, 40);
+  EXPECT_GE(frames, 12);
+  cv::VideoCapture capture(video.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(capture.isOpened()) << video;
+  int decoded = 0;
+  for (cv::Mat frame; capture.read(frame); ++decoded) {
+    ASSERT_EQ(frame.size(), orbited.size());
+    EXPECT_LT(differingFraction(frame, orbited, 48), 0.02) << "frame " << decoded;
+  }
+  EXPECT_EQ(decoded, frames);
 
   // q quits with 0.
   key(window, "q");
