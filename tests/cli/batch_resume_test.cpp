@@ -1,9 +1,7 @@
-// `batch --resume` after a SIGKILL at seeded random moments finishes the killed batch into exactly
+// `batch --resume` after a SIGKILL at points of its progress finishes the killed batch into exactly
 // what an uninterrupted run writes (every file byte for byte; augmentations.json apart from its
 // "timing"), and refuses to continue a run made with other settings.
 #include <gtest/gtest.h>
-
-#include <random>
 
 #include "cli/crash_safety.h"
 
@@ -16,18 +14,19 @@ using testing_common::runAugscope;
 TEST(BatchResume, FinishesAKilledBatchIntoTheUninterruptedResult) {
   const fs::path root = testing_common::freshDir("resume");
   const BatchInput batch = makeBatchInput(root);
-  const fs::path reference = root / "reference";
-  const auto batch_time = timeRun(batch.args(reference));
+  // At the trials' depth: the runs name the scene by a relative path.
+  const fs::path reference = root / "reference" / "out";
+  ASSERT_EQ(runAugscope(batch.args(reference)).exit_code, 0);
   const auto expected = outputsOf(reference);
   ASSERT_GE(expected.size(), 6u);
 
-  std::mt19937 rng(8);
   bool skipped_some = false;
   for (int trial = 0; trial < 4; ++trial) {
-    const fs::path out = root / ("trial" + std::to_string(trial));
+    const fs::path out = root / ("trial" + std::to_string(trial)) / "out";
+    fs::create_directories(out.parent_path());
     if (trial == 0) {
       // Kill right after the first example is complete, so resume has something to skip.
-      const pid_t pid = spawnAugscope(batch.args(out), root / "trial0.log");
+      const pid_t pid = spawnAugscope(batch.args(out), out.parent_path() / "batch.log");
       int status = 0;
       bool ended = false;
       while (!ended) {
@@ -45,10 +44,10 @@ TEST(BatchResume, FinishesAKilledBatchIntoTheUninterruptedResult) {
         waitpid(pid, &status, 0);
       }
     } else {
-      runAndKill(batch.args(out),
-                 std::chrono::milliseconds(std::uniform_int_distribution<long>(
-                     0, static_cast<long>(batch_time.count()))(rng)),
-                 root / "kill.log");
+      // Then at its 1st, 3rd and 5th output under a temporary name.
+      EXPECT_TRUE(runAndKillAt(batch.args(out), out.parent_path(), {2 * trial - 1, 0},
+                               out.parent_path() / "batch.log"))
+          << "trial " << trial << " ended before its kill point";
     }
     std::vector<std::string> args = batch.args(out);
     args.push_back("--resume");

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -48,32 +49,50 @@ inline pid_t spawnAugscope(const std::vector<std::string>& args, const fs::path&
   return pid;
 }
 
-// Runs the command, SIGKILLs it after `delay` (unless it ended before); true if it was killed.
-inline bool runAndKill(const std::vector<std::string>& args, std::chrono::milliseconds delay,
-                       const fs::path& log) {
+inline bool isTemporary(const fs::path& p) {
+  return p.filename().string().front() == '.';
+}
+
+// Where a run is killed: once the n-th temporary file or folder (a name starting with '.') has
+// appeared under the watched folder and one of them holds at least `min_bytes` (a folder counts at
+// once). A point in the command's progress, not in time: the same on a fast and a slow machine.
+struct KillPoint {
+  int nth_temporary = 1;
+  uintmax_t min_bytes = 0;
+};
+
+// Whether the run has reached `at`; `seen` collects the temporaries found so far.
+inline bool reached(const fs::path& watch, const KillPoint& at, std::set<fs::path>& seen) {
+  bool big_enough = false;
+  std::error_code ec;
+  // Files come and go while this walks: an error ends this walk, the next one starts afresh.
+  for (auto it = fs::recursive_directory_iterator(watch, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!isTemporary(it->path())) continue;
+    seen.insert(it->path());
+    std::error_code size_ec;
+    const bool folder = it->is_directory(size_ec);
+    big_enough = big_enough || folder || fs::file_size(it->path(), size_ec) >= at.min_bytes;
+  }
+  return static_cast<int>(seen.size()) >= at.nth_temporary && big_enough;
+}
+
+// Runs the command and SIGKILLs it at `at` under `watch`; true if it was killed there, false if
+// it ended first.
+inline bool runAndKillAt(const std::vector<std::string>& args, const fs::path& watch,
+                         const KillPoint& at, const fs::path& log) {
   const pid_t pid = spawnAugscope(args, log);
   EXPECT_GT(pid, 0);
-  const auto deadline = Clock::now() + delay;
+  std::set<fs::path> seen;
   int status = 0;
-  while (Clock::now() < deadline) {
+  for (;;) {
     if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (reached(watch, at, seen)) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
   kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
   return WIFSIGNALED(status);
-}
-
-// Wall time of an uninterrupted run, to spread the kill moments over it.
-inline std::chrono::milliseconds timeRun(const std::vector<std::string>& args) {
-  const auto start = Clock::now();
-  const auto r = runAugscope(args);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
-}
-
-inline bool isTemporary(const fs::path& p) {
-  return p.filename().string().front() == '.';
 }
 
 // Every final-named file under dir is complete; returns how many were checked.

@@ -1,15 +1,17 @@
 // Crash-safe outputs of the commands that draw: `augment`, `batch` and `video` killed with SIGKILL
-// at seeded random moments leave no partial file under a final name (every final-named JSON
-// parses, every CSV ends in a full line, every MP4 decodes to its stated frame count, every PNG
-// decodes), and a full disk (a small tmpfs) gives one error line, exit code 2 and no corrupt
-// final-named file from augment, render, video and batch. Under CI=true a tmpfs that cannot be
-// mounted fails the test instead of skipping it.
+// at points of their progress (the n-th output under a temporary name, a share of the video's
+// bytes) leave no partial file under a final name (every final-named JSON parses, every CSV ends
+// in a full line, every MP4 decodes to its stated frame count, every PNG decodes), and a full disk
+// (a small tmpfs) gives one error line, exit code 2 and no corrupt final-named file from augment,
+// render, video and batch. Under CI=true a tmpfs that cannot be mounted fails the test instead of
+// skipping it.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <random>
+#include <map>
 
 #include "cli/crash_safety.h"
 #include "common/skip_unless_ci.h"
@@ -22,7 +24,6 @@ using testing_common::runAugscope;
 
 TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
   const fs::path root = testing_common::freshDir("kill");
-  std::mt19937 rng(8);  // seeded: the same kill moments on every run
   const std::vector<std::string> augment_args = {
       "augment", example("draped_engine").string(), "-n", "5", "--seed", "2"};
   auto withOut = [](std::vector<std::string> args, const fs::path& out) {
@@ -30,38 +31,45 @@ TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
     return args;
   };
   const fs::path reference = root / "reference";
-  const auto augment_time = timeRun(withOut(augment_args, reference));
+  ASSERT_EQ(runAugscope(withOut(augment_args, reference)).exit_code, 0);
   const BatchInput batch = makeBatchInput(root);
-  const auto batch_time = timeRun(batch.args(root / "batch_reference"));
   const std::vector<std::string> video_args = {
       "video",   reference.string(),  "--aug", "0",      "--size",
       "320x240", "--frames-per-step", "1",     "--hold", "0.2"};
-  const auto video_time = timeRun(withOut(video_args, root / "reference.mp4"));
+  ASSERT_EQ(runAugscope(withOut(video_args, root / "reference.mp4")).exit_code, 0);
+  const uintmax_t video_bytes = fs::file_size(root / "reference.mp4");
 
-  int killed = 0, checked = 0;
+  // Kill points in each command's progress: augment and batch at their first, second, ... output
+  // written under a temporary name; video when its temporary file holds a fifth, two fifths, ...
+  // of the finished video.
+  std::map<std::string, int> killed;
+  int checked = 0;
   for (int trial = 0; trial < 4; ++trial) {
-    auto moment = [&](std::chrono::milliseconds total) {
-      return std::chrono::milliseconds(
-          std::uniform_int_distribution<long>(0, static_cast<long>(total.count()))(rng));
-    };
     const fs::path dir = root / ("trial" + std::to_string(trial));
-    fs::create_directories(dir / "video");
     // A second run into a folder that holds a complete earlier run is the harder case: old and
     // new files must never mix under final names.
-    fs::copy(reference, dir / "augment", fs::copy_options::recursive);
-    killed += runAndKill(withOut(augment_args, dir / "augment"), moment(augment_time),
-                         dir / "augment.log");
-    killed += runAndKill(batch.args(dir / "batch"), moment(batch_time), dir / "batch.log");
-    killed += runAndKill(withOut(video_args, dir / "video" / "aug.mp4"), moment(video_time),
-                         dir / "video.log");
+    fs::create_directories(dir / "augment");
+    fs::copy(reference, dir / "augment" / "run", fs::copy_options::recursive);
+    killed["augment"] += runAndKillAt(withOut(augment_args, dir / "augment" / "run"),
+                                      dir / "augment", {trial + 1, 0}, dir / "augment.log");
+    fs::create_directories(dir / "batch");
+    killed["batch"] += runAndKillAt(batch.args(dir / "batch" / "out"), dir / "batch",
+                                    {trial + 1, 0}, dir / "batch.log");
+    fs::create_directories(dir / "video");
+    killed["video"] += runAndKillAt(withOut(video_args, dir / "video" / "aug.mp4"), dir / "video",
+                                    {1, video_bytes * (trial + 1) / 5}, dir / "video.log");
     checked += checkFinalFiles(dir / "augment") + checkFinalFiles(dir / "batch") +
                checkFinalFiles(dir / "video");
   }
-  EXPECT_GE(killed, 6) << "too few runs were killed before they ended to test anything";
-  EXPECT_GT(checked, 0);
+  for (const auto& [command, count] : killed) {
+    std::printf("%s: killed at %d of 4 points\n", command.c_str(), count);
+    EXPECT_GE(count, 3) << command << " ended before its kill points";
+  }
+  EXPECT_GE(checked, 4 * 6) << "the earlier run's files under final names, at least";
   fs::remove_all(root);
 }
 
+// A tmpfs of `kib` KiB at dir, unmounted by the destructor; mounted() is false when not permitted.
 struct SmallDisk {
   fs::path dir;
   bool ok = false;
