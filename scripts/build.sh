@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Configures and builds augscope into build/ (or $1). Warnings are errors when CI=true.
+# Configures and builds augscope into build/ (or $1): every target, or only those named in
+# AUGSCOPE_BUILD_TARGETS (e.g. "augscope": the command and its libraries, no tests or benchmarks).
+# Warnings are errors when CI=true.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=${1:-build}
@@ -13,4 +15,6 @@ if [ "${CI:-}" = "true" ]; then
   ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")
 fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror "${ci_flags[@]}" "$@" >/dev/null
-cmake --build "$dir" -j"$(nproc)"
+targets=()
+for t in ${AUGSCOPE_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$dir" -j"$(nproc)" "${targets[@]}"

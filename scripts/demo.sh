@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/build.sh build
+AUGSCOPE_BUILD_TARGETS=augscope bash scripts/build.sh build  # the demo runs only the command
 A=./build/augscope
 mkdir -p out
 $A info scenes/engine_bay.json --out out/info.txt
