@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "augment/example.h"
+#include "augment/example_checks.h"
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/robot.h"
@@ -135,6 +136,7 @@ int runInfo(const InfoOptions& o) {
       start = std::chrono::steady_clock::now();
       const augment::Example ex = augment::loadExample(f, scene.rope.points);
       augment::checkJointNames(ex, names, f);
+      augment::checkExampleFitsScene(ex, scene, &robot, f);
       std::snprintf(buf, sizeof buf, "  %-28s %zu states  %.1f ms", f.filename().c_str(),
                     ex.states.size(), pipeline::secondsSince(start) * 1e3);
       std::string label;

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "augment/example_checks.h"
 #include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/mesh.h"
@@ -98,6 +99,8 @@ augment::Example loadExampleFor(const std::filesystem::path& example_file,
   if (resources.robot && !example.joint_names.empty()) {
     augment::checkJointNames(example, resources.robot->jointNames(), example_file);
   }
+  augment::checkExampleFitsScene(example, resources.scene,
+                                 resources.robot ? &*resources.robot : nullptr, example_file);
   if (example.name.empty()) throw augment::InputError(example_file, "name is empty");
   return example;
 }

@@ -155,6 +155,21 @@ TEST_P(AugmentBadInput, ExitsTwoWithOneLineAndWritesNothing) {
   scene = std::regex_replace(scene, std::regex("\"points\": 25"), "\"points\": 30");
   std::ofstream(root / "scene30.json") << scene;
   std::ofstream(root / "broken.json") << "{\"format\": ";
+  // Recordings that parse but do not fit the scene: a finite but absurd rope point, a stretched
+  // segment, a joint outside its URDF limits.
+  const auto recording = [&](const std::string& name, auto change) {
+    nlohmann::json r =
+        nlohmann::json::parse(slurp(sourceDir() / "assets/examples/hanging_free.json"));
+    r["scene"] = (sourceDir() / "scenes/engine_bay.json").string();
+    change(r);
+    std::ofstream(root / name) << r.dump();
+  };
+  recording("far.json", [](nlohmann::json& r) { r["states"][1]["rope"][3][0] = 1e308; });
+  recording("stretched.json", [](nlohmann::json& r) {
+    r["states"][0]["rope"][12][2] = r["states"][0]["rope"][12][2].get<double>() + 0.05;
+  });
+  recording("joint.json",
+            [](nlohmann::json& r) { r["states"][2]["joints"]["right_joint_4"] = 99.0; });
   const fs::path out = root / "out";
   std::vector<std::string> args;
   for (std::string a : GetParam().args) {
@@ -193,6 +208,15 @@ INSTANTIATE_TEST_SUITE_P(
                  {"augment", "EXAMPLES/hanging_free.json", "--scene", "ROOT/scene30.json", "--out",
                   "OUT"},
                  "expected 30"},
+        BadInput{"RopePointFarOutside",
+                 {"augment", "ROOT/far.json", "--out", "OUT"},
+                 "far.json: states[1].rope[3] (1e+308, "},
+        BadInput{"StretchedRopeSegment",
+                 {"augment", "ROOT/stretched.json", "--out", "OUT"},
+                 "stretched.json: states[0].rope segment 11-12 is 0.0"},
+        BadInput{"JointOutsideItsLimits",
+                 {"augment", "ROOT/joint.json", "--out", "OUT"},
+                 "joint.json: states[2].joints.right_joint_4 is 99 rad, outside its URDF limits"},
         BadInput{"ZeroCount",
                  {"augment", "EXAMPLES/hanging_free.json", "-n", "0", "--out", "OUT"},
                  "-n must be at least 1, got 0"},
