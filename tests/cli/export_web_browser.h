@@ -1,6 +1,5 @@
-// What the export-web tests share (export_web_test.cpp, export_web_gl_test.cpp): headless chromium,
-// the rope's pixels of a screenshot, render's camera JSON, and one exported run of the bundled
-// draped-over-engine recording.
+// What the export-web tests share (export_web_test.cpp, export_web_gl_test.cpp): headless chromium
+// and one exported run of the bundled draped-over-engine recording.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -14,6 +13,7 @@
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
+#include "common/rope_projection.h"
 #include "common/run_command.h"
 #include "common/skip_unless_ci.h"
 
@@ -55,41 +55,9 @@ inline CommandResult chromium(const std::string& url, std::vector<std::string> a
   return r;
 }
 
-inline bool blue(const cv::Vec3b& bgr) {
-  return bgr[0] > bgr[2] + 60 && bgr[0] > bgr[1] + 60;
-}
-
-// The rope's pixels of a screenshot (the rope's blues; nothing else in the scene is blue).
-inline cv::Mat ropeMask(const cv::Mat& bgr) {
-  cv::Mat mask(bgr.size(), CV_8U, cv::Scalar(0));
-  for (int v = 0; v < bgr.rows; ++v) {
-    for (int u = 0; u < bgr.cols; ++u) mask.at<uint8_t>(v, u) = blue(bgr.at<cv::Vec3b>(v, u));
-  }
-  return mask;
-}
-
-struct PinholeCamera {
-  Eigen::Matrix3d K;
-  Eigen::Matrix4d X_CW;
-  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_W) const {
-    const Eigen::Vector3d p_C = (X_CW * p_W.homogeneous()).head<3>();
-    if (p_C.z() <= 0.01) return std::nullopt;
-    const Eigen::Vector3d uv = K * (p_C / p_C.z());
-    if (uv.x() < 0 || uv.y() < 0 || uv.x() > kWidth - 1 || uv.y() > kHeight - 1)
-      return std::nullopt;
-    return uv.head<2>();
-  }
-};
-
-inline PinholeCamera readCamera(const fs::path& file) {
-  const nlohmann::json cam = nlohmann::json::parse(slurp(file));
-  PinholeCamera c;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) c.K(i, j) = cam["K"][i][j];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) c.X_CW(i, j) = cam["X_CW"][i][j];
-  return c;
-}
+using testing_common::PinholeCamera;
+using testing_common::readCameraJson;
+using testing_common::ropeMask;
 
 // Everything but the rope and the scene hidden, panels off (the canvas fills the window).
 inline const std::string kRopeOnly =

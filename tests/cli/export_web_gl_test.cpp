@@ -35,7 +35,7 @@ TEST_F(ExportWeb, RopeLandsWhereRenderProjectsIt) {
                               "--camera-json", camera_json.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const cv::Mat render_mask = cv::imread(mask_png.string(), cv::IMREAD_UNCHANGED);
-  const PinholeCamera camera = readCamera(camera_json);
+  const PinholeCamera camera = readCameraJson(camera_json);
   const cv::Mat image = screenshot("aug=1&step=12" + kRopeOnly, "projection");
   ASSERT_EQ(image.size(), cv::Size(kWidth, kHeight));
   const cv::Mat page_rope = ropeMask(image);
@@ -104,7 +104,7 @@ TEST_F(ExportWeb, HashStepAndAugmentationMoveTheRope) {
                    "engine", "--size", "1280x720", "--out", (root_ / "cam.png").string(),
                    "--camera-json", (root_ / "cam.json").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const PinholeCamera camera = readCamera(root_ / "cam.json");
+  const PinholeCamera camera = readCameraJson(root_ / "cam.json");
   // Step 0 of aug 0, its result, and aug 2's result: where one has rope the other has none.
   const std::vector<std::pair<std::string, std::vector<Eigen::Vector3d>>> views = {
       {"aug=0&step=0", ropeAt(0, 0)},
@@ -197,7 +197,7 @@ TEST(ExportWebSideBySide, BothPanesShowTheSameStepOfTheirRun) {
                      cam.string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const cv::Mat mask = cv::imread(mask_png.string(), cv::IMREAD_UNCHANGED);
-    const PinholeCamera camera = readCamera(cam);
+    const PinholeCamera camera = readCameraJson(cam);
     const augment::AugmentationRun run =
         augment::loadAugmentations(root / solver / "augmentations.json");
     const augment::RigidTransform& X = run.augmentations.at(1).trace.steps.at(step).X;
