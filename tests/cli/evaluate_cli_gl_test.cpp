@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "common/run_command.h"
 #include "common/scene_copy.h"
@@ -18,6 +19,27 @@ using testing_common::slurp;
 using testing_common::sourceDir;
 
 using testing_common::testCacheDir;
+
+// Pixels of `image` within `rect` whose colour is `rgb` up to lighting: chromaticity (each
+// channel's share of the sum) within 0.06 of rgb's, and not too dark to tell.
+int pixelsOfColour(const cv::Mat& image, const cv::Rect& rect, const cv::Vec3i& rgb) {
+  const double sum = rgb[0] + rgb[1] + rgb[2];
+  int n = 0;
+  for (int v = rect.y; v < rect.y + rect.height; ++v) {
+    for (int u = rect.x; u < rect.x + rect.width; ++u) {
+      const cv::Vec3b bgr = image.at<cv::Vec3b>(v, u);
+      const double total = bgr[0] + bgr[1] + bgr[2];
+      if (total < 90) continue;
+      n += std::abs(bgr[2] / total - rgb[0] / sum) < 0.06 &&
+           std::abs(bgr[1] / total - rgb[1] / sum) < 0.06 &&
+           std::abs(bgr[0] / total - rgb[2] / sum) < 0.06;
+    }
+  }
+  return n;
+}
+
+// The methods' colours of viz/evaluation_figures.cpp, 8-bit.
+const cv::Vec3i kGaussian{217, 115, 26}, kContact{191, 38, 140};
 
 class EvaluateCommand : public ::testing::Test {
  protected:
@@ -76,8 +98,40 @@ TEST_F(EvaluateCommand, WritesTheTablePerMethodAndItsFigures) {
   EXPECT_GT(std::max(spread["spread_tx"]["value"].get<double>(),
                      spread["spread_ty"]["value"].get<double>()),
             0.01);
-  for (const char* f : {"evaluation.csv", "examples.csv", "resim_histogram.png", "map.png"})
+  for (const char* f : {"evaluation.csv", "examples.csv"})
     EXPECT_GT(fs::file_size(root_ / "eval" / f), 100u) << f;
+  // The histogram: one panel per method, stacked in the table's order, each method's bars in its
+  // colour and in its own panel only.
+  const cv::Mat histogram = cv::imread((root_ / "eval/resim_histogram.png").string());
+  ASSERT_FALSE(histogram.empty());
+  const int third = histogram.rows / 3;
+  const cv::Rect none_panel(0, 0, histogram.cols, third),
+      gaussian_panel(0, third, histogram.cols, third),
+      contact_panel(0, 2 * third, histogram.cols, histogram.rows - 2 * third);
+  EXPECT_GT(pixelsOfColour(histogram, gaussian_panel, kGaussian), 500);
+  EXPECT_GT(pixelsOfColour(histogram, contact_panel, kContact), 500);
+  EXPECT_EQ(pixelsOfColour(histogram, none_panel, kGaussian) +
+                pixelsOfColour(histogram, none_panel, kContact) +
+                pixelsOfColour(histogram, contact_panel, kGaussian) +
+                pixelsOfColour(histogram, gaussian_panel, kContact),
+            0);
+  // The map: panels none, gaussian (first row), contact (second row, left), each with its
+  // method's ropes over the originals.
+  const cv::Mat map = cv::imread((root_ / "eval/map.png").string());
+  ASSERT_FALSE(map.empty());
+  const cv::Rect top_right(map.cols / 2, 0, map.cols / 2, map.rows / 2),
+      bottom_left(0, map.rows / 2, map.cols / 2, map.rows / 2),
+      top_left(0, 0, map.cols / 2, map.rows / 2);
+  const int gaussian_ropes = pixelsOfColour(map, top_right, kGaussian),
+            contact_ropes = pixelsOfColour(map, bottom_left, kContact);
+  std::printf("map: %d gaussian and %d contact rope pixels in their panels\n", gaussian_ropes,
+              contact_ropes);
+  EXPECT_GT(gaussian_ropes, 1000);
+  EXPECT_GT(contact_ropes, 1000);
+  EXPECT_LT(pixelsOfColour(map, top_left, kGaussian) + pixelsOfColour(map, top_left, kContact) +
+                pixelsOfColour(map, top_right, kContact) +
+                pixelsOfColour(map, bottom_left, kGaussian),
+            100);
   // 1 header + 1 original + 12 augmentations.
   const std::string examples = slurp(root_ / "eval/examples.csv");
   EXPECT_EQ(std::count(examples.begin(), examples.end(), '\n'), 14);
