@@ -64,6 +64,16 @@ int main(int argc, char** argv) {
   for (const CommandEntry& command : kCommands) {
     runners[command.name] = command.setup(*cli.add_subcommand(command.name, command.help));
   }
+  // CLI11 would report an unknown command as a missing one.
+  if (argc > 1 && argv[1][0] != '-' && !runners.count(argv[1])) {
+    std::string names;
+    for (const CommandEntry& command : kCommands)
+      names += (names.empty() ? "" : ", ") + std::string(command.name);
+    std::fprintf(stderr,
+                 "augscope: error: '%s' is not a command; the commands are %s (see --help)\n",
+                 argv[1], names.c_str());
+    return 2;
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,8 @@
 // exit code 2, and no output file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "common/run_command.h"
 
 namespace {
@@ -43,9 +45,13 @@ TEST(InfoCommand, MalformedSceneNamesFileAndLine) {
   fs::remove_all(dir);
 }
 
-TEST(Cli, UnknownSubcommandFails) {
+TEST(Cli, UnknownSubcommandIsOneLineNamingItAndExitTwo) {
   const auto r = runAugscope({"frobnicate"});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("augscope: error: 'frobnicate' is not a command; the commands are info, "),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // exists; bad options exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "augment/augmentation_io.h"
@@ -128,14 +129,19 @@ TEST_F(InspectCommand, ReportLinksExistingFigures) {
   }
 }
 
-TEST_F(InspectCommand, BadOptionsExitTwo) {
-  EXPECT_EQ(inspect({"--sort", "colour"}).exit_code, 2);
-  EXPECT_EQ(inspect({"--only", "some"}).exit_code, 2);
-  EXPECT_EQ(runAugscope({"inspect", (root_ / "nothing").string()}).exit_code, 2);
+TEST_F(InspectCommand, BadOptionsExitTwoWithOneLineNamingThem) {
   fs::create_directories(root_ / "empty");
-  const auto empty = runAugscope({"inspect", (root_ / "empty").string()});
-  EXPECT_EQ(empty.exit_code, 2);
-  EXPECT_NE(empty.err.find("holds no augmentations.json"), std::string::npos) << empty.err;
+  const std::vector<std::pair<testing_common::CommandResult, std::string>> cases = {
+      {inspect({"--sort", "colour"}), "--sort is 'colour', expected index, status,"},
+      {inspect({"--only", "some"}), "--only is 'some', expected all, accepted or rejected"},
+      {runAugscope({"inspect", (root_ / "nothing").string()}), "nothing: does not exist"},
+      {runAugscope({"inspect", (root_ / "empty").string()}), "holds no augmentations.json"}};
+  for (const auto& [r, message] : cases) {
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("augscope: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
 }
 
 }  // namespace

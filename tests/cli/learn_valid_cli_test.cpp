@@ -64,16 +64,20 @@ TEST(LearnValidCommand, SameSeedSameBytesForAnyThreadCount) {
 TEST(LearnValidCommand, BadOptionsExit2WithOneLineAndWriteNothing) {
   const fs::path dir = testing_common::freshDir("learn_valid_bad");
   const fs::path out = dir / "model.json";
-  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--samples", "5"},
-                                                {"--states", "0"},
-                                                {"-j", "-1"},
-                                                {"--recordings", (dir / "nowhere").string()}}) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--samples", "5"}, "--samples must be at least 20, got 5"},
+      {{"--states", "0"}, "--states must be at least 1, got 0"},
+      {{"-j", "-1"}, "-j must be ≥ 0 (0: all cores), got -1"},
+      {{"--recordings", (dir / "nowhere").string()}, "nowhere: not a folder of recordings"}};
+  for (const auto& [extra, message] : cases) {
     std::vector<std::string> a = {"learn-valid", "--scene", engineBay().string(), "--out",
                                   out.string()};
     a.insert(a.end(), extra.begin(), extra.end());
     const auto r = runAugscope(a);
     EXPECT_EQ(r.exit_code, 2) << extra[0] << ": " << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("augscope: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
   }
   fs::remove_all(dir);

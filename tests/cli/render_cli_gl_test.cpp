@@ -299,29 +299,38 @@ TEST_F(RenderCommand, ScaleAndTransparency) {
 
 TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
   const fs::path target = out("bad.png");
-  const std::vector<std::vector<std::string>> cases = {
-      {"--layout", "poster"},
-      {"--step", "100000"},
-      {"--step", "halfway"},
-      {"--aug", "17"},
-      {"--camera", "drone"},
-      {"--layout", "sheet", "--depth", out("bad_depth.tiff").string()},
-      {"--objectives", "occupancy,friction"},
-      {"--sdf-slice", "w=3"},
-      {"--size", "12x"},
-      {"--example", (sourceDir() / "assets/examples/hanging_free.json").string()},
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--layout", "poster"}, "--layout is 'poster', expected step, objectives,"},
+      {{"--step", "100000"}, "step 100000 is out of range: augmentation 0 has steps 0.."},
+      {{"--step", "halfway"}, "step 'halfway' is not a number, first, middle, last or peak"},
+      {{"--aug", "17"}, "augmentations.json: has no augmentation 17 (it has 0.."},
+      {{"--camera", "drone"}, "engine_bay.json: has no camera 'drone'"},
+      {{"--layout", "sheet", "--depth", out("bad_depth.tiff").string()},
+       "--depth and --mask need --layout step (one view)"},
+      {{"--objectives", "occupancy,friction"}, "--objectives names 'friction', expected target,"},
+      {{"--sdf-slice", "w=3"}, "--sdf-slice is 'w=3', expected off, auto, or AXIS=OFFSET"},
+      {{"--size", "12x"}, "--size is '12x', expected WxH such as 1280x720"},
+      {{"--example", (sourceDir() / "assets/examples/hanging_free.json").string()},
+       "hanging_free.json: is example 'hanging_free', but "},
   };
-  for (std::vector<std::string> args : cases) {
+  for (const auto& [option, message] : cases) {
+    std::vector<std::string> args = option;
     args.insert(args.end(), {"--out", target.string()});
     const auto r = render(args);
     EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[1] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("augscope: error: " + message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(target)) << args[0];
   }
   // Not a .png; a missing run; a corrupt run; a run without a trace.
-  EXPECT_EQ(render({"--out", out("bad.jpg").string()}).exit_code, 2);
-  EXPECT_EQ(runAugscope({"render", out("missing").string(), "--out", target.string()}).exit_code,
-            2);
+  const auto jpg = render({"--out", out("bad.jpg").string()});
+  EXPECT_EQ(jpg.exit_code, 2);
+  EXPECT_NE(jpg.err.find("bad.jpg: --out must be a .png file or a gallery folder"),
+            std::string::npos)
+      << jpg.err;
+  const auto missing = runAugscope({"render", out("missing").string(), "--out", target.string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("missing: does not exist"), std::string::npos) << missing.err;
   fs::create_directories(out("corrupt"));
   std::ofstream(out("corrupt/augmentations.json")) << "{\"format\": \"augscope.augmentations\",";
   const auto corrupt = runAugscope({"render", out("corrupt").string(), "--out", target.string()});

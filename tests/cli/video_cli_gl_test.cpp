@@ -3,6 +3,7 @@
 // and bad inputs exit 2 and leave no file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
@@ -196,20 +197,24 @@ TEST_F(VideoCommand, LengthSetsTheFramesPerStep) {
 
 TEST_F(VideoCommand, BadInputsExitTwoAndWriteNothing) {
   const fs::path file = root_ / "bad.mp4";
-  for (const std::vector<std::string>& args :
-       std::vector<std::vector<std::string>>{{"--aug", "9"},
-                                             {"--fps", "0"},
-                                             {"--frames-per-step", "0"},
-                                             {"--length", "0.1"},
-                                             {"--camera", "nowhere"}}) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--aug", "9"}, "augmentations.json: has no augmentation 9 (it has 0..1)"},
+      {{"--fps", "0"}, "--fps must be in [1, 240]"},
+      {{"--frames-per-step", "0"}, "--frames-per-step must be in [1, 100]"},
+      {{"--length", "0.1"}, "leaves fewer frames than the"},
+      {{"--camera", "nowhere"}, "engine_bay.json: has no camera 'nowhere'"},
+      {{}, "bad.avi: --out must be an .mp4 file"}};
+  for (const auto& [args, message] : cases) {
     std::vector<std::string> a = args;
-    a.insert(a.end(), {"--out", file.string()});
+    const fs::path out = args.empty() ? root_ / "bad.avi" : file;
+    a.insert(a.end(), {"--out", out.string()});
     const auto r = video(a);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
-    EXPECT_FALSE(fs::exists(file)) << args[0];
+    EXPECT_EQ(r.exit_code, 2) << message << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("augscope: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << message;
   }
-  EXPECT_EQ(video({"--out", (root_ / "bad.avi").string()}).exit_code, 2);
-  EXPECT_FALSE(fs::exists(root_ / "bad.avi"));
   // No temporary files are left beside the output either.
   for (const auto& entry : fs::directory_iterator(root_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();

@@ -420,21 +420,21 @@ TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   EXPECT_NE(out.find("wrote " + shotPath(0).string()), std::string::npos) << out;
 }
 
-TEST_F(ViewUnderXvfb, BadInputsExitTwoWithOneLine) {
-  const std::vector<std::vector<std::string>> cases = {{"--step", "100000"},
-                                                       {"--aug", "17"},
-                                                       {"--camera", "drone"},
-                                                       {"--objectives", "friction"},
-                                                       {"--shots", (dir_ / "missing").string()}};
-  for (const std::vector<std::string>& args : cases) {
-    const auto r = run(testing_common::augscopeBinary(), viewArgs(args), env_, dir_);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args[0] << ": " << r.err;
+TEST_F(ViewUnderXvfb, BadInputsExitTwoWithOneLineNamingThem) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {viewArgs({"--step", "100000"}), "step 100000 is out of range"},
+      {viewArgs({"--aug", "17"}), "augmentations.json: has no augmentation 17"},
+      {viewArgs({"--camera", "drone"}), "engine_bay.json: has no camera 'drone'"},
+      {viewArgs({"--objectives", "friction"}), "--objectives names 'friction'"},
+      {viewArgs({"--shots", (dir_ / "missing").string()}), "missing: --shots is not a folder"},
+      {{"view", (dir_ / "nothing").string()}, "nothing: does not exist"}};
+  for (const auto& [args, message] : cases) {
+    const auto r = run(testing_common::augscopeBinary(), args, env_, dir_);
+    EXPECT_EQ(r.exit_code, 2) << message << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("augscope: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
   }
-  const auto missing =
-      run(testing_common::augscopeBinary(), {"view", (dir_ / "nothing").string()}, env_, dir_);
-  EXPECT_EQ(missing.exit_code, 2) << missing.err;
-  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
 }
 
 }  // namespace
