@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "augment/contact_solver.h"
@@ -62,6 +63,28 @@ TEST_F(SolverTest, FreeSpaceTargetIsReachedExactly) {
   }
 }
 
+// Measured from the recorded points with plain arithmetic, not the objectives' code: the rope's
+// closest approach to the box and floor (their exact distance) and its summed excess beyond the
+// workspace box, over every rope point of every state moved by X (p' = R (p − c) + c + t).
+std::vector<Eigen::Vector3d> movedRope(const AugmentationProblem& p, const RigidTransform& X) {
+  std::vector<Eigen::Vector3d> points;
+  for (const State& state : p.original.states)
+    for (const Eigen::Vector3d& q : state.rope) points.push_back(X.apply(q, p.moved.centroid));
+  return points;
+}
+double closestApproach(const std::vector<Eigen::Vector3d>& rope) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& q : rope) d = std::min(d, testing_common::syntheticDistance(q));
+  return d;
+}
+double workspaceExcess(const std::vector<Eigen::Vector3d>& rope, const Aabb& workspace) {
+  double total = 0;
+  for (const Eigen::Vector3d& q : rope) {
+    total += (q - workspace.max).cwiseMax(0).sum() + (workspace.min - q).cwiseMax(0).sum();
+  }
+  return total;
+}
+
 TEST_F(SolverTest, FreeSpaceKeepsTheClosestApproach) {
   scene_.workspace.min = Eigen::Vector3d(-0.8, 0.0, -0.1);
   scene_.workspace.max = Eigen::Vector3d(0.8, 1.6, 0.9);
@@ -69,9 +92,11 @@ TEST_F(SolverTest, FreeSpaceKeepsTheClosestApproach) {
   // Toward the box: its closest point would come 0.12 m closer without the term.
   const RigidTransform target = tangent(0.0, 0.0, -0.12, 0.0, 0.0, 0.2);
   const RigidTransform X = solveTransform(p, target, nullptr);
-  const double change = p.objectives.delta_min_distance.change(TransformedPoints(p.moved, X));
-  EXPECT_LT(std::abs(change), 0.02);
-  EXPECT_LT(std::abs(change), scene_.acceptance.max_delta_min_distance);
+  const double before = closestApproach(movedRope(p, RigidTransform())),
+               after = closestApproach(movedRope(p, X));
+  EXPECT_GT(before - closestApproach(movedRope(p, target)), 0.05) << "the target comes closer";
+  EXPECT_LT(std::abs(after - before), 0.02);
+  EXPECT_LT(std::abs(after - before), scene_.acceptance.max_delta_min_distance);
 }
 
 TEST_F(SolverTest, TiltBeyondTheThresholdIsProjectedBack) {
@@ -88,9 +113,9 @@ TEST_F(SolverTest, BboxProjectsTheRopeBackIntoTheWorkspace) {
   const AugmentationProblem p = problem(testing_common::syntheticExample(0.2));
   // +0.45 m in x would put points up to x = 0.85, beyond s+ = 0.7.
   const RigidTransform X = solveTransform(p, tangent(0.45, 0, 0, 0, 0, 0), nullptr);
-  double violation = 0;
-  p.objectives.bbox.evaluate(TransformedPoints(p.moved, X), &violation, nullptr, nullptr);
-  EXPECT_LT(violation, scene_.acceptance.max_bbox_violation);
+  EXPECT_GT(workspaceExcess(movedRope(p, tangent(0.45, 0, 0, 0, 0, 0)), scene_.workspace), 0.5);
+  EXPECT_LT(workspaceExcess(movedRope(p, X), scene_.workspace),
+            scene_.acceptance.max_bbox_violation);
   EXPECT_GT(X.t.x(), 0.2) << "moved toward the target as far as the workspace allows";
 }
 
@@ -107,9 +132,8 @@ TEST_F(SolverTest, ContactSolverSlidesAlongTheWorkspaceEdge) {
   const RigidTransform X_stop = solveTransformKeepingContacts(p, target, nullptr, stop);
   const RigidTransform X_slide = solveTransformKeepingContacts(p, target, nullptr, slide);
   for (const RigidTransform& X : {X_stop, X_slide}) {
-    double violation = 0;
-    p.objectives.bbox.evaluate(TransformedPoints(p.moved, X), &violation, nullptr, nullptr);
-    EXPECT_LE(violation, scene_.acceptance.max_bbox_violation);
+    EXPECT_LE(workspaceExcess(movedRope(p, X), scene_.workspace),
+              scene_.acceptance.max_bbox_violation);
     EXPECT_GT(X.t.x(), 0.25) << "as far toward +x as the workspace allows";
     EXPECT_LT(X.t.x(), 0.33);
   }
