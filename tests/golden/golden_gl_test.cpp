@@ -4,11 +4,13 @@
 // instead. On a mismatch the actual image and the diff are left in <build>/golden-failures/ and the
 // failure message names them.
 //
-// The perturbation tests prove the tolerances are tight enough: moving the camera by one degree,
-// changing the engine's colour, or dropping the rope must each fail the comparison.
+// The tolerance tests prove the tolerances are tight enough, for every case: rendered unmodified a
+// case passes, and changing the engine's colour or dropping the rope must fail; moving the camera
+// by one degree must fail too. Each prints its margin.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -140,23 +142,52 @@ std::vector<std::string> caseNames() {
 INSTANTIATE_TEST_SUITE_P(Cases, Golden, ::testing::ValuesIn(caseNames()),
                          [](const auto& test) { return test.param; });
 
-// Perturbations of the first case that must NOT match its golden image.
-class GoldenTolerance : public ::testing::Test {
- protected:
-  static render::CompareResult perturbed(const std::vector<std::string>& extra,
-                                         const std::string& tag) {
-    const json& c = caseNamed("step_draped_engine");
-    const fs::path out = testing_common::freshDir("golden_perturbed_" + tag) / "perturbed.png";
-    const auto r = renderCase(c, out, extra);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    const render::CompareResult result = compareWithGolden("step_draped_engine", out);
-    fs::remove_all(out.parent_path());
-    return result;
-  }
-};
+// How far a comparison is from the tolerance's limits, for the log: the share of pixels over the
+// threshold against max_fraction, and SSIM against min_ssim.
+std::string margin(const render::CompareResult& r) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%.5f of pixels over (limit %.5f), SSIM %.4f (limit %.4f)",
+                r.fraction_over, r.options.max_fraction, r.ssim, r.options.min_ssim.value_or(0));
+  return text;
+}
 
-TEST_F(GoldenTolerance, CameraMovedByOneDegreeFails) {
-  // The case's camera is the scene's "engine" preset; orbit it one degree further in azimuth.
+// A case rendered with extra arguments and compared with its golden image.
+render::CompareResult perturbed(const std::string& name, const std::vector<std::string>& extra,
+                                const std::string& tag) {
+  const fs::path out = testing_common::freshDir("golden_perturbed_" + name + "_" + tag) / "out.png";
+  const auto r = renderCase(caseNamed(name), out, extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const render::CompareResult result = compareWithGolden(name, out);
+  std::printf("%s, %s: %s %s\n", name.c_str(), tag.c_str(), result.passed ? "passes" : "fails",
+              margin(result).c_str());
+  fs::remove_all(out.parent_path());
+  return result;
+}
+
+// Every case, each size class among them (640x360, 480x270, 320x180): rendered unmodified it
+// passes (the control), and a real change must fail: the engine 32 levels less red, or no rope.
+class GoldenTolerance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GoldenTolerance, UnmodifiedPassesAndRealChangesFail) {
+  const std::string& name = GetParam();
+  EXPECT_TRUE(perturbed(name, {}, "control").passed);
+  const fs::path dir = testing_common::freshDir("golden_colour_" + name);
+  const fs::path scene = testing_common::writeSceneCopy(dir, [](json& s) {
+    for (json& m : s["environment"]) {
+      if (m["name"] == "engine") m["color"] = "#7c5b2e";
+    }
+  });
+  EXPECT_FALSE(perturbed(name, {"--scene", scene.string()}, "engine colour").passed);
+  fs::remove_all(dir);
+  EXPECT_FALSE(perturbed(name, {"--no-rope"}, "no rope").passed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, GoldenTolerance, ::testing::ValuesIn(caseNames()),
+                         [](const auto& test) { return test.param; });
+
+TEST(GoldenCamera, MovedByOneDegreeFails) {
+  // step_draped_engine's camera is the scene's "engine" preset: the same preset given as an orbit
+  // must match (the control), and one degree further in azimuth must not.
   const json scene = json::parse(slurp(sourceDir() / "scenes/engine_bay.json"));
   for (const json& cam : scene["cameras"]) {
     if (cam["name"] != "engine") continue;
@@ -164,35 +195,19 @@ TEST_F(GoldenTolerance, CameraMovedByOneDegreeFails) {
     const Eigen::Vector3d target(cam["target"][0], cam["target"][1], cam["target"][2]);
     const Eigen::Vector3d orbit = render::Camera::orbitParameters(eye, target, {0, 0, 1});
     const double deg = 180 / M_PI;
-    const auto exact = perturbed({"--azimuth", std::to_string(orbit[0] * deg), "--elevation",
+    const auto exact = perturbed("step_draped_engine",
+                                 {"--azimuth", std::to_string(orbit[0] * deg), "--elevation",
                                   std::to_string(orbit[1] * deg)},
-                                 "same");
+                                 "same orbit");
     EXPECT_TRUE(exact.passed) << "the orbit round trip itself must match: " << exact.explanation();
-    const auto moved = perturbed({"--azimuth", std::to_string(orbit[0] * deg + 1.0), "--elevation",
+    const auto moved = perturbed("step_draped_engine",
+                                 {"--azimuth", std::to_string(orbit[0] * deg + 1.0), "--elevation",
                                   std::to_string(orbit[1] * deg)},
-                                 "camera");
+                                 "azimuth + 1 degree");
     EXPECT_FALSE(moved.passed) << moved.explanation();
     return;
   }
   FAIL() << "no engine camera in the scene";
-}
-
-TEST_F(GoldenTolerance, EngineColourChangeFails) {
-  // A copy of the scene with the engine 32 levels less red.
-  const fs::path dir = testing_common::freshDir("golden_colour");
-  const fs::path scene = testing_common::writeSceneCopy(dir, [](json& s) {
-    for (json& m : s["environment"]) {
-      if (m["name"] == "engine") m["color"] = "#7c5b2e";
-    }
-  });
-  const auto result = perturbed({"--scene", scene.string()}, "colour");
-  EXPECT_FALSE(result.passed) << result.explanation();
-  fs::remove_all(dir);
-}
-
-TEST_F(GoldenTolerance, DroppingTheRopeFails) {
-  const auto result = perturbed({"--no-rope"}, "rope");
-  EXPECT_FALSE(result.passed) << result.explanation();
 }
 
 }  // namespace
