@@ -13,6 +13,8 @@ option(AUGSCOPE_WERROR "Treat warnings as errors" OFF)
 option(AUGSCOPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUGSCOPE_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(AUGSCOPE_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang; implies ASan+UBSan)" OFF)
+option(AUGSCOPE_UNITY_LIBRARIES
+       "Compile each library's sources in batches (CMake unity build): about half the CPU time" OFF)
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM by their targets).
 add_library(augscope_warnings INTERFACE)
@@ -56,6 +58,14 @@ add_subdirectory(render)
 add_subdirectory(pipeline)
 add_subdirectory(viz)
 add_subdirectory(cli)
+# The libraries share their heavy headers (Eigen, PCL, OpenCV, nlohmann-json), which a unity build
+# parses once per batch instead of once per file (docs/benchmarks.md). Files with their own compile
+# options (the -O3 hot path) stay out of the batches, so no result changes. Tests stay per file:
+# their file-local helpers share names.
+if(AUGSCOPE_UNITY_LIBRARIES)
+  set_target_properties(augment render augscope_pipeline augscope_viz augscope_cli
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)  # asset generators: no test runs them
   add_subdirectory(tools)
 endif()

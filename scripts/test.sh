@@ -14,8 +14,9 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # AUGSCOPE_SANITIZE_TESTS=0). It carries libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so the
 # libraries compile once for both the sanitized test suite and the fuzz targets. clang at -O1 with
 # line tables only (ASan's reports keep file:line) compiles much faster than GCC's -O2 -g ASan
-# build (docs/benchmarks.md). The build leaves out what this stage does not run (the Python
-# module, bench/, tools/, the *_gl_test.cpp binaries).
+# build (docs/benchmarks.md), and the libraries compile as a unity build (half the CPU time). The
+# build leaves out what this stage does not run (the Python module, bench/, tools/, the
+# *_gl_test.cpp binaries).
 # Tests that draw through OSMesa (ctest label RENDERS_GL: the *_gl_test.cpp files, see
 # tests/CMakeLists.txt) are left out of this stage, and not built: Debian's libOSMesa.so.8 carries
 # its own allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
@@ -25,7 +26,8 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-    -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF >/dev/null
+    -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF \
+    -DAUGSCOPE_UNITY_LIBRARIES=ON >/dev/null
   cmake --build build-asan -j"$(nproc)"
   echo "test.sh: sanitizer build took $(( $(date +%s) - start )) s"
   # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot free.
