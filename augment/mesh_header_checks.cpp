@@ -6,10 +6,13 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <system_error>
 
 #include "augment/input_error.h"
+#include "augment/ply_counts.h"
 
 namespace augment {
 namespace {
@@ -43,9 +46,13 @@ bool hasEndHeaderLine(const std::string& head) {
 // one first.
 void checkPlyHeader(const std::filesystem::path& path, const std::string& head) {
   const bool ply = lowercaseExtension(path) == ".ply" || head.rfind("ply", 0) == 0;
-  if (ply && !hasEndHeaderLine(head)) {
+  if (!ply) return;
+  if (!hasEndHeaderLine(head)) {
     throw InputError(path, "PLY header has no end_header (within its first 64 KiB)");
   }
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  checkPlyCounts(path, bytes);
 }
 
 // A cursor over an OFF header that moves the way assimp's OFF reader does: tokens are separated by

@@ -191,6 +191,46 @@ TEST_F(TempDir, OffCountsBeyondTheFileAreRefusedBeforeAssimpAllocatesThem) {
   expectInputError(write("headerless.off", tetrahedronOff("", "999 4 0\n")), "999 vertices");
 }
 
+// A tetrahedron in ASCII PLY, with `vertices` as the vertex count and `first_face` as the first
+// face's line.
+std::string tetrahedronPly(const std::string& vertices, const std::string& first_face) {
+  return "ply\nformat ascii 1.0\nelement vertex " + vertices +
+         "\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+         "property list uchar int vertex_indices\nend_header\n"
+         "0 0 0\n1 0 0\n0 1 0\n0 0 1\n" +
+         first_face + "\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+}
+
+TEST_F(TempDir, PlyCountsBeyondTheFileAreRefusedBeforeAssimpAllocatesThem) {
+  expectInputError(write("list.ply", tetrahedronPly("4", "300000000 0 2 1")),
+                   "PLY element 'face' 0 declares a list of 300000000 values, more than the rest");
+  expectInputError(write("vertices.ply", tetrahedronPly("4000000000", "3 0 2 1")),
+                   "PLY element 'vertex' declares 4000000000 entries, more than the file's");
+  // Binary: the first face's length byte says 200 indices where the file holds 4 faces of 3.
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 4\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  binary.append(reinterpret_cast<const char*>(corners), sizeof corners);
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (int f = 0; f < 4; ++f) {
+    binary.push_back(static_cast<char>(f == 0 ? 200 : 3));
+    binary.append(reinterpret_cast<const char*>(faces[f]), sizeof faces[f]);
+  }
+  expectInputError(write("binary.ply", binary), "PLY element 'face' 0 declares a list of 200");
+  binary[binary.size() - 4 * 13] = 3;
+  const TriangleMesh m = augment::loadMesh(write("binary_ok.ply", binary));
+  EXPECT_EQ(m.triangles.size(), 4u);
+}
+
+TEST_F(TempDir, PlyCountsWithinTheFileLoad) {
+  const TriangleMesh m =
+      augment::loadMesh(write("tetrahedron.ply", tetrahedronPly("4", "3 0 2 1")));
+  EXPECT_EQ(m.vertices.size(), 4u);
+  EXPECT_EQ(m.triangles.size(), 4u);
+}
+
 TEST_F(TempDir, OffCountsWithinTheFileLoad) {
   for (const std::string header : {"OFF\n", "# made by hand\nOFF\n", "OFF "}) {
     SCOPED_TRACE(header);
