@@ -51,21 +51,43 @@ uint32_t wrapped32(const std::string& digits) {
   return value;
 }
 
-// The header, or nothing when it is not one this check understands (assimp then reports it).
-std::optional<PlyHeader> readHeader(const std::string& bytes) {
+// A header line as it may appear in a one-line error: at most 40 characters, unprintable ones as
+// '?'.
+std::string shown(const std::string& line) {
+  std::string out;
+  for (const char c : line.substr(0, 40))
+    out.push_back(std::isprint(static_cast<unsigned char>(c)) ? c : '?');
+  return line.size() > 40 ? out + "..." : out;
+}
+
+bool allDigits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The header. Every line must be one of the PLY header's (ply, format, comment, obj_info, element,
+// property, end_header) with known types: on a malformed line assimp 5.2 reads on in its own way,
+// and a garbled header corrupted its heap (regressions/mesh/ply_garbled_header_corrupts_assimp).
+PlyHeader readHeader(const std::filesystem::path& path, const std::string& bytes) {
   PlyHeader h;
   std::istringstream in(bytes);
   std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return std::nullopt;
+  int number = 0;
+  const auto fail = [&](const std::string& why) {
+    throw InputError(
+        path, "PLY header line " + std::to_string(number) + " ('" + shown(line) + "') " + why);
+  };
   while (std::getline(in, line)) {
+    ++number;
     std::istringstream words(line);
     std::string word;
-    words >> word;
-    if (word == "end_header") {
+    if (!(words >> word)) continue;
+    if (number == 1) {
+      if (word != "ply") fail("is not 'ply'");
+    } else if (word == "end_header") {
       h.body = static_cast<size_t>(in.tellg() == -1 ? bytes.size() : size_t(in.tellg()));
       return h;
-    }
-    if (word == "format") {
+    } else if (word == "comment" || word == "obj_info") {
+    } else if (word == "format") {
       std::string format;
       words >> format;
       if (format == "ascii")
@@ -75,36 +97,37 @@ std::optional<PlyHeader> readHeader(const std::string& bytes) {
       else if (format == "binary_big_endian")
         h.format = PlyFormat::kBinaryBig;
       else
-        return std::nullopt;
+        fail("names no PLY format");
     } else if (word == "element") {
       std::string count;
       PlyElement e;
-      words >> e.name >> count;
+      if (!(words >> e.name >> count) || !allDigits(count)) fail("is not 'element NAME COUNT'");
       e.count = wrapped32(count);
       h.elements.push_back(e);
     } else if (word == "property") {
-      if (h.elements.empty()) return std::nullopt;
-      std::string type;
+      if (h.elements.empty()) fail("comes before any element");
+      std::string type, name;
       words >> type;
       PlyProperty p;
-      // assimp reads a value of a type it does not know as one ASCII token; its binary size is
-      // unknown, so such a binary file is left alone.
-      const bool ascii = h.format == PlyFormat::kAscii;
       if (type == "list") {
         std::string count_type, value_type;
-        words >> count_type >> value_type;
+        words >> count_type >> value_type >> name;
         const auto c = typeBytes(count_type), v = typeBytes(value_type);
-        if ((!c || !v) && !ascii) return std::nullopt;
-        p = {true, c.value_or(1), v.value_or(1)};
+        if (!c || !v || name.empty()) fail("is not 'property list TYPE TYPE NAME' of known types");
+        p = {true, *c, *v};
       } else {
         const auto v = typeBytes(type);
-        if (!v && !ascii) return std::nullopt;
-        p = {false, 0, v.value_or(1)};
+        words >> name;
+        if (!v || name.empty()) fail("is not 'property TYPE NAME' of a known type");
+        p = {false, 0, *v};
       }
       h.elements.back().properties.push_back(p);
+    } else {
+      fail("is not a PLY header line");
     }
   }
-  return std::nullopt;
+  fail("ends the file before end_header");
+  return h;
 }
 
 // Reads values of the body in order, as ASCII tokens or binary numbers.
@@ -167,8 +190,7 @@ class BodyReader {
 }  // namespace
 
 void checkPlyCounts(const std::filesystem::path& path, const std::string& bytes) {
-  const std::optional<PlyHeader> header = readHeader(bytes);
-  if (!header) return;
+  const std::optional<PlyHeader> header = readHeader(path, bytes);
   const uint64_t body = bytes.size() - std::min(bytes.size(), header->body);
   BodyReader reader(bytes, *header);
   for (const PlyElement& e : header->elements) {
@@ -188,6 +210,13 @@ void checkPlyCounts(const std::filesystem::path& path, const std::string& bytes)
         }
         const std::optional<uint64_t> n = reader.count(p.count_bytes);
         if (!n) return;
+        // assimp keeps a list's length in its declared type: a longer one overran its buffer.
+        if (p.count_bytes < 8 && *n >= (uint64_t(1) << (8 * p.count_bytes))) {
+          throw InputError(path, "PLY element '" + e.name + "' " + std::to_string(i) +
+                                     " declares a list of " + std::to_string(*n) +
+                                     " values, more than its " + std::to_string(p.count_bytes) +
+                                     "-byte length type holds");
+        }
         if (*n > reader.remaining() / reader.leastBytes(p.value_bytes)) {
           throw InputError(path, "PLY element '" + e.name + "' " + std::to_string(i) +
                                      " declares a list of " + std::to_string(*n) +

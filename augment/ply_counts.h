@@ -10,7 +10,8 @@ namespace augment {
 
 // `bytes` is the whole file. Throws InputError naming `path` when an element count or a list
 // length exceeds what the rest of the file can hold (every ASCII value takes at least two bytes, a
-// binary one its type's size). A header it cannot read is left for assimp to report.
+// binary one its type's size), a list length exceeds its length type, or a header line is not
+// one of PLY's.
 void checkPlyCounts(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace augment

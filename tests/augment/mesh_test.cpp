@@ -203,9 +203,19 @@ std::string tetrahedronPly(const std::string& vertices, const std::string& first
 
 TEST_F(TempDir, PlyCountsBeyondTheFileAreRefusedBeforeAssimpAllocatesThem) {
   expectInputError(write("list.ply", tetrahedronPly("4", "300000000 0 2 1")),
-                   "PLY element 'face' 0 declares a list of 300000000 values, more than the rest");
+                   "PLY element 'face' 0 declares a list of 300000000 values, more than");
   expectInputError(write("vertices.ply", tetrahedronPly("4000000000", "3 0 2 1")),
                    "PLY element 'vertex' declares 4000000000 entries, more than the file's");
+  // A length beyond its type (uchar) overran assimp's buffer.
+  std::string long_list = tetrahedronPly("4", "300 0 2 1");
+  for (int i = 0; i < 300; ++i) long_list += "0 ";
+  expectInputError(write("long_list.ply", long_list),
+                   "PLY element 'face' 0 declares a list of 300 values, more than its 1-byte");
+  // A garbled header line: assimp reads on in its own way.
+  std::string garbled = tetrahedronPly("4", "3 0 2 1");
+  garbled.replace(garbled.find("property float y"), 16, "propertY float y");
+  expectInputError(write("garbled.ply", garbled),
+                   "PLY header line 5 ('propertY float y') is not a PLY header line");
   // Binary: the first face's length byte says 200 indices where the file holds 4 faces of 3.
   std::string binary =
       "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
