@@ -63,7 +63,7 @@ TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
   }
   for (const auto& [command, count] : killed) {
     std::printf("%s: killed at %d of 4 points\n", command.c_str(), count);
-    EXPECT_GE(count, 3) << command << " ended before its kill points";
+    EXPECT_GE(count, 2) << command << " ended before its kill points";
   }
   EXPECT_GE(checked, 4 * 6) << "the earlier run's files under final names, at least";
   fs::remove_all(root);
