@@ -12,12 +12,14 @@
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
+#include "common/image_difference.h"
 #include "common/rope_projection.h"
 #include "common/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using testing_common::differingFraction;
 using testing_common::runAugscope;
 using testing_common::sourceDir;
 
@@ -70,16 +72,6 @@ TEST_F(VideoCommand, OneFramePerStepThenTheHold) {
   cv::Size size;
   EXPECT_EQ(decodedFrames(file, &size), steps_[1] + 5);
   EXPECT_EQ(size, cv::Size(320, 180));
-}
-
-// Fraction of pixels whose largest channel difference exceeds `threshold`.
-double differingFraction(const cv::Mat& a, const cv::Mat& b, int threshold) {
-  cv::Mat diff, channel_max;
-  cv::absdiff(a, b, diff);
-  std::vector<cv::Mat> channels;
-  cv::split(diff, channels);
-  channel_max = cv::max(cv::max(channels[0], channels[1]), channels[2]);
-  return cv::countNonZero(channel_max > threshold) / double(diff.total());
 }
 
 // A frame holds the figure of its step: it is what `render` draws for that step with the same view

@@ -22,6 +22,7 @@
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
+#include "common/image_difference.h"
 #include "common/run_command.h"
 #include "common/skip_unless_ci.h"
 #include "render/image_io.h"
@@ -30,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing_common::CommandResult;
+using testing_common::differingFraction;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
@@ -285,17 +287,6 @@ class ViewUnderXvfb : public ViewCommand {
   std::optional<Process> viewer_;
   int keys_sent_ = 0;
 };
-
-// Fraction of pixels whose largest channel difference exceeds `threshold`.
-double differingFraction(const cv::Mat& a, const cv::Mat& b, int threshold = 24) {
-  cv::Mat diff;
-  cv::absdiff(a, b, diff);
-  cv::Mat channel_max = cv::Mat::zeros(diff.size(), CV_8U);
-  std::vector<cv::Mat> channels;
-  cv::split(diff, channels);
-  for (const cv::Mat& c : channels) channel_max = cv::max(channel_max, c);
-  return cv::countNonZero(channel_max > threshold) / double(diff.total());
-}
 
 TEST_F(ViewUnderXvfb, KeysStepToggleSaveRecordAndQuit) {
   const fs::path shots = dir_ / "shots";
