@@ -11,6 +11,7 @@
 #include <string>
 #include <system_error>
 
+#include "augment/assimp_numbers.h"
 #include "augment/input_error.h"
 #include "augment/ply_counts.h"
 
@@ -76,13 +77,7 @@ struct OffCursor {
     at += n;
     return true;
   }
-  uint32_t number() {
-    uint32_t value = 0;
-    while (at < text.size() && text[at] >= '0' && text[at] <= '9') {
-      value = value * 10u + static_cast<uint32_t>(text[at++] - '0');
-    }
-    return value;
-  }
+  uint32_t number() { return assimpUnsigned(text, at); }
 };
 
 // assimp 5.2's OFF reader allocates the vertex and face arrays its header declares before it

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "augment/assimp_numbers.h"
 #include "augment/input_error.h"
 
 namespace augment {
@@ -40,15 +41,6 @@ std::optional<int> typeBytes(const std::string& type) {
     return 4;
   if (type == "double" || type == "float64") return 8;
   return std::nullopt;
-}
-
-uint32_t wrapped32(const std::string& digits) {
-  uint32_t value = 0;
-  for (const char c : digits) {
-    if (c < '0' || c > '9') break;
-    value = value * 10u + static_cast<uint32_t>(c - '0');
-  }
-  return value;
 }
 
 // A header line as it may appear in a one-line error: at most 40 characters, unprintable ones as
@@ -102,7 +94,8 @@ PlyHeader readHeader(const std::filesystem::path& path, const std::string& bytes
       std::string count;
       PlyElement e;
       if (!(words >> e.name >> count) || !allDigits(count)) fail("is not 'element NAME COUNT'");
-      e.count = wrapped32(count);
+      size_t at = 0;
+      e.count = assimpUnsigned(count, at);
       h.elements.push_back(e);
     } else if (word == "property") {
       if (h.elements.empty()) fail("comes before any element");
