@@ -382,6 +382,42 @@ bool windowClosed(const std::string& window) {
   }
 }
 
+// F12: the figure as shown (re-rendered if a drag moved the camera after it was drawn) to a PNG
+// in `shots`, with the view's provenance; returns the status-line note.
+std::string saveScreenshot(const pipeline::RunData& data, viz::FrameScene& frame_scene,
+                           viz::OffscreenSession& session, const viz::ViewerState& s,
+                           const ViewCommand& c, const std::string& preset_name, bool moved,
+                           cv::Mat& figure) {
+  const viz::FigureRequest r = stateRequest(s, c.view.scale);
+  if (moved) figure = viz::renderFigure(data, frame_scene, session.renderer(), r).image;
+  const std::filesystem::path path =
+      std::filesystem::path(c.shots) /
+      ("view_" + safeName(data.run.example_name) + "_aug" + std::to_string(r.augmentation) +
+       "_step" + std::to_string(s.step) + ".png");
+  render::writePng(path, figure, shotProvenance(data, s, r, preset_name));
+  std::printf("wrote %s\n", path.c_str());
+  std::fflush(stdout);
+  return "saved " + path.string();
+}
+
+// v: starts a recording of the window into `shots`, or stops the one running; returns the note.
+std::string toggleRecording(ScreenRecording& recording, const pipeline::RunData& data,
+                            const viz::ViewerState& s, const ViewCommand& c,
+                            const cv::Mat& figure) {
+  std::string note;
+  if (recording.active()) {
+    note = recording.stop();
+  } else {
+    recording.start(std::filesystem::path(c.shots) /
+                        ("view_" + safeName(data.run.example_name) + "_aug" +
+                         std::to_string(s.aug().index) + "_" + timestamp() + ".mp4"),
+                    figure.size());
+    note = "recording " + recording.path().string() + " (v stops)";
+  }
+  std::fflush(stdout);
+  return note;
+}
+
 int runView(const ViewCommand& c) {
   // Parse and validate everything that needs no file, then the display, then the run.
   const viz::ViewOptions view = viz::viewOptions(c.view);
@@ -446,28 +482,12 @@ int runView(const ViewCommand& c) {
     if (action == viz::ViewerAction::kQuit) break;
     if (action == viz::ViewerAction::kRedraw) dirty = true;
     if (action == viz::ViewerAction::kScreenshot) {
-      const viz::FigureRequest r = stateRequest(s, c.view.scale);
       // A drag in the same wait as the key moved the camera after the last frame was drawn.
-      if (mouse.moved) figure = viz::renderFigure(data, frame_scene, session.renderer(), r).image;
-      const std::filesystem::path path =
-          shots / ("view_" + safeName(data.run.example_name) + "_aug" +
-                   std::to_string(r.augmentation) + "_step" + std::to_string(s.step) + ".png");
-      render::writePng(path, figure, shotProvenance(data, s, r, preset_name));
-      std::printf("wrote %s\n", path.c_str());
-      std::fflush(stdout);
-      s.note = "saved " + path.string();
+      s.note = saveScreenshot(data, frame_scene, session, s, c, preset_name, mouse.moved, figure);
       dirty = true;
     }
     if (action == viz::ViewerAction::kToggleRecording) {
-      if (recording.active()) {
-        s.note = recording.stop();
-      } else {
-        recording.start(shots / ("view_" + safeName(data.run.example_name) + "_aug" +
-                                 std::to_string(s.aug().index) + "_" + timestamp() + ".mp4"),
-                        figure.size());
-        s.note = "recording " + recording.path().string() + " (v stops)";
-      }
-      std::fflush(stdout);
+      s.note = toggleRecording(recording, data, s, c, figure);
       dirty = true;
     }
     if (s.playing && !was_playing) next_step = Clock::now();
