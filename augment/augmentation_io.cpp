@@ -1,5 +1,6 @@
 #include "augment/augmentation_io.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -60,9 +61,24 @@ json objectiveGradients(const ObjectiveValues& values) {
   }
   return j;
 }
-void readObjectives(const JsonReader& costs, const JsonReader* weighted,
-                    const JsonReader* gradients, ObjectiveValues& values) {
+// The objectives a run file has numbers for: those its "objectives" list names. A run written
+// before an objective was added lacks that one, which then reads as cost 0, gradient 0 and its
+// default weight; names this build does not know are ignored.
+using ObjectiveMask = std::array<bool, kObjectiveCount>;
+ObjectiveMask listedObjectives(const JsonReader& list) {
+  ObjectiveMask listed{};
+  for (size_t i = 0; i < list.size(); ++i) {
+    const int id = objectiveId(list[i].string());
+    if (id >= 0) listed[id] = true;
+  }
+  return listed;
+}
+
+void readObjectives(const ObjectiveMask& listed, const JsonReader& costs,
+                    const JsonReader* weighted, const JsonReader* gradients,
+                    ObjectiveValues& values) {
   for (int id = 0; id < kObjectiveCount; ++id) {
+    if (!listed[id]) continue;
     const std::string name(kObjectiveNames[id]);
     values[id].cost = costs.at(name).number();
     if (weighted) values[id].weighted = weighted->at(name).number();
@@ -79,6 +95,8 @@ json weightsJson(const ObjectiveWeights& weights) {
 json settingsToJson(const RunSettings& s) {
   json solver = fieldsJson(s.solver, solverFields());
   solver["kind"] = std::string(solverKindName(s.solver.kind));
+  json valid = fieldsJson(s.valid, validFields());
+  valid["model"] = s.valid.model.generic_string();
   return {
       {"method", std::string(methodName(s.augment.method))},
       {"count", s.augment.count},
@@ -88,19 +106,16 @@ json settingsToJson(const RunSettings& s) {
       {"weights", weightsJson(s.weights)},
       {"solver", solver},
       {"occupancy", fieldsJson(s.occupancy, occupancyFields())},
-      {"valid",
-       {{"max_tilt", s.max_tilt},
-        {"model", s.valid_model.generic_string()},
-        {"threshold", s.valid_threshold}}},
+      {"valid", valid},
       {"acceptance", fieldsJson(s.acceptance, acceptanceFields())},
-      {"robot", {{"collision_margin", s.collision_margin}, {"ik_attempts", s.ik_attempts}}},
+      {"robot", fieldsJson(s.robot, robotFields())},
       {"transform_bounds", fieldsJson(s.transform_bounds, transformBoundsFields())},
       {"workspace", {{"min", vec(s.workspace.min)}, {"max", vec(s.workspace.max)}}},
       {"rope_radius", s.rope_radius},
   };
 }
 
-RunSettings settingsFromJson(const JsonReader& j) {
+RunSettings settingsFromJson(const JsonReader& j, const ObjectiveMask& listed) {
   RunSettings s;
   const std::string method = j.at("method").string();
   if (method != "optimize" && method != "gaussian")
@@ -112,7 +127,9 @@ RunSettings settingsFromJson(const JsonReader& j) {
   // Runs written before re-simulation and the contact solver existed: neither, the paper's solver.
   s.augment.resimulate = j.has("resimulate") && j.at("resimulate").boolean();
   const JsonReader w = j.at("weights");
-  for (const std::string& name : weightNames()) s.weights[objectiveId(name)] = w.at(name).number();
+  for (const std::string& name : weightNames()) {
+    if (listed[objectiveId(name)]) s.weights[objectiveId(name)] = w.at(name).number();
+  }
   const JsonReader so = j.at("solver");
   s.solver.kind = SolverKind::kPaper;
   if (so.has("kind") && !parseSolverKind(so.at("kind").string(), &s.solver.kind))
@@ -120,16 +137,13 @@ RunSettings settingsFromJson(const JsonReader& j) {
   s.augment.solver = s.solver.kind;
   readRunFields(so, s.solver, solverFields());
   readRunFields(j.at("occupancy"), s.occupancy, occupancyFields());
+  // Runs written before learned models existed have neither model nor threshold: the tilt rule.
   const JsonReader v = j.at("valid");
-  s.max_tilt = v.at("max_tilt").number();
-  // Runs written before learned models existed have neither key: the tilt rule.
-  if (v.has("model")) s.valid_model = v.at("model").string();
-  if (v.has("threshold")) s.valid_threshold = v.at("threshold").number();
+  readRunFields(v, s.valid, validFields());
+  if (v.has("model")) s.valid.model = v.at("model").string();
   readRunFields(j.at("acceptance"), s.acceptance, acceptanceFields());
-  if (j.has("robot")) {
-    j.at("robot").read("collision_margin", s.collision_margin);
-    j.at("robot").read("ik_attempts", s.ik_attempts);
-  }
+  // Runs written before the robot checks existed have no robot section.
+  if (j.has("robot")) readRunFields(j.at("robot"), s.robot, robotFields());
   readRunFields(j.at("transform_bounds"), s.transform_bounds, transformBoundsFields());
   s.workspace.min = j.at("workspace").at("min").vec3();
   s.workspace.max = j.at("workspace").at("max").vec3();
@@ -163,7 +177,7 @@ json stepToJson(const TraceStep& step, const Eigen::Vector3d& centroid) {
   };
 }
 
-TraceStep stepFromJson(const JsonReader& j, int point_count) {
+TraceStep stepFromJson(const JsonReader& j, int point_count, const ObjectiveMask& listed) {
   TraceStep step;
   step.iteration = j.at("iteration").integer();
   step.outer = j.at("outer").integer();
@@ -174,7 +188,7 @@ TraceStep stepFromJson(const JsonReader& j, int point_count) {
   step.phase = *p;
   step.X = RigidTransform::fromTangent(readVec6(j.at("tangent")));
   const JsonReader weighted = j.at("weighted_costs"), gradients = j.at("gradients");
-  readObjectives(j.at("costs"), &weighted, &gradients, step.objectives);
+  readObjectives(listed, j.at("costs"), &weighted, &gradients, step.objectives);
   step.robot_cost = readNumberOrNull(j.at("robot_cost"));
   step.update = readVec6(j.at("update"));
   step.gradient = readVec6(j.at("gradient"));
@@ -221,15 +235,13 @@ RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
   s.solver.kind = augment.solver.value_or(scene.solver.kind);
   s.augment.solver = s.solver.kind;
   s.occupancy = scene.occupancy;
-  s.max_tilt = scene.valid.max_tilt;
-  s.valid_model = scene.valid.model;
-  s.valid_threshold = scene.valid.threshold;
+  s.valid = scene.valid;
+  s.valid.learned.reset();
   s.acceptance = scene.acceptance;
   s.transform_bounds = scene.transform_bounds;
   s.workspace = scene.workspace;
   s.rope_radius = scene.rope.radius;
-  s.collision_margin = scene.robot.collision_margin;
-  s.ik_attempts = scene.robot.ik_attempts;
+  s.robot = scene.robot;
   return s;
 }
 
@@ -336,7 +348,8 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
   run.source = root.at("source").string();
   run.example_name = root.at("example").string();
   run.scene = root.at("scene").string();
-  run.settings = settingsFromJson(root.at("settings"));
+  const ObjectiveMask listed = listedObjectives(root.at("objectives"));
+  run.settings = settingsFromJson(root.at("settings"), listed);
   if (!root.at("seed").raw().is_number_unsigned())
     root.at("seed").fail("is not an unsigned integer");
   run.settings.augment.seed = root.at("seed").raw().get<std::uint64_t>();
@@ -377,7 +390,7 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
     r.target = RigidTransform::fromTangent(readVec6(a.at("target_tangent")));
     r.final = RigidTransform::fromTangent(readVec6(a.at("tangent")));
     const JsonReader weighted = a.at("weighted_costs");
-    readObjectives(a.at("costs"), &weighted, nullptr, r.final_costs);
+    readObjectives(listed, a.at("costs"), &weighted, nullptr, r.final_costs);
     r.robot_cost = a.at("costs").at("robot").number();
     const JsonReader c = a.at("check");
     r.check.occupancy.lost = c.at("occupancy_lost").integer();
@@ -399,7 +412,7 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
     r.augmented = exampleFromJson(a.at("example").raw(), file, run.layout.rope_points);
     const JsonReader trace = a.at("trace");
     for (size_t k = 0; k < trace.size(); ++k) {
-      r.trace.steps.push_back(stepFromJson(trace[k], run.layout.size()));
+      r.trace.steps.push_back(stepFromJson(trace[k], run.layout.size(), listed));
     }
     run.augmentations.push_back(std::move(r));
   }
@@ -423,7 +436,7 @@ std::string traceCsv(const AugmentationRun& run) {
     double descent = 0;
     for (int id = 0; id < kObjectiveCount; ++id) {
       csv << ',' << values[id].cost;
-      if (id != kTargetObjective) descent += values[id].weighted;
+      if (kObjectiveInDescent[id]) descent += values[id].weighted;
     }
     csv << ',';
     if (std::isfinite(robot)) csv << robot;

@@ -30,15 +30,12 @@ struct RunSettings {
   ObjectiveWeights weights = kDefaultWeights;
   SolverSettings solver;
   OccupancySettings occupancy;
-  double max_tilt = 0.35;
-  std::filesystem::path valid_model;  // the learned validity model used (empty: the tilt rule)
-  double valid_threshold = 0.1;
+  ValidSettings valid;  // the model's file (empty: the tilt rule), never the loaded model
   AcceptanceThresholds acceptance;
   TransformBounds transform_bounds;
   Aabb workspace;
   double rope_radius = 0.01;
-  double collision_margin = 0.005;  // scene robot.collision_margin
-  int ik_attempts = 8;              // scene robot.ik_attempts
+  RobotSettings robot;
 };
 RunSettings runSettings(const Scene& scene, const AugmentSettings& augment);
 

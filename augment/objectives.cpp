@@ -11,13 +11,12 @@ ObjectiveSet makeObjectives(const Scene& scene, const SignedDistanceField& sdf,
     throw InputError(scene.file, "valid.model is set (" + scene.valid.model.string() +
                                      ") but was not loaded (use loadScene or setValidModel)");
   }
+  const ObjectiveInputs inputs{scene, sdf, moved};
   ObjectiveSet set;
-  set.bbox = BboxObjective(scene.workspace);
-  set.valid = scene.valid.learned ? ValidObjective(scene.valid.learned, scene.valid.threshold)
-                                  : ValidObjective(scene.valid.max_tilt);
-  set.occupancy = OccupancyObjective(sdf, moved, scene.rope.radius + scene.occupancy.contact_margin,
-                                     scene.occupancy.penetration_tolerance);
-  set.delta_min_distance = DeltaMinDistanceObjective(sdf, moved);
+#define AUGMENT_OBJECTIVE_MAKE(Name, member, label, weight, in_descent, point_arrows) \
+  set.member = Name##Objective::make(inputs);
+  AUGMENT_OBJECTIVES(AUGMENT_OBJECTIVE_MAKE)
+#undef AUGMENT_OBJECTIVE_MAKE
   set.weights = scene.weights;
   return set;
 }

@@ -1,9 +1,10 @@
-// Objectives: THE one explicit list of the augmentation objectives of Problem (1) of the paper that
-// are functions of the transform (the robot term L_robot is part 2 of the solver, IK, see
-// solver.h). Each is a small struct in objectives/<name>.h with the fixed data in its constructor
-// and one evaluate(points, cost*, gradient*, contributions*) (null: not needed); gradients are in
-// the left-perturbation frame of se3.h. ObjectiveSet::forEach spells the list out once, in order;
-// the solver, the trace writer and the gradient test all iterate through it.
+// Objectives: the augmentation objectives of Problem (1) of the paper that are functions of the
+// transform (the robot term L_robot is part 2 of the solver, IK, see solver.h), as listed once in
+// objective_list.h. Each is a small struct in objectives/<name>.h with the fixed data in its
+// constructor, a static make(ObjectiveInputs) and one evaluate(points, cost*, gradient*,
+// contributions*) (null: not needed); gradients are in the left-perturbation frame of se3.h.
+// ObjectiveSet::forEach goes through the list in order; the solver, the trace writer and the
+// gradient test all iterate through it.
 #pragma once
 
 #include <array>
@@ -11,13 +12,8 @@
 #include <vector>
 
 #include "augment/moved_points.h"
+#include "augment/objective_headers.h"  // generated: every header of augment/objectives/
 #include "augment/objective_ids.h"
-#include "augment/objectives/bbox.h"
-#include "augment/objectives/contribution.h"
-#include "augment/objectives/delta_min_distance.h"
-#include "augment/objectives/occupancy.h"
-#include "augment/objectives/target.h"
-#include "augment/objectives/valid.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
 
@@ -31,28 +27,24 @@ struct ObjectiveValue {
 using ObjectiveValues = std::array<ObjectiveValue, kObjectiveCount>;
 
 struct ObjectiveSet {
-  TargetObjective target;
-  BboxObjective bbox;
-  ValidObjective valid;
-  OccupancyObjective occupancy;
-  DeltaMinDistanceObjective delta_min_distance;
+#define AUGMENT_OBJECTIVE_MEMBER(Name, member, label, weight, in_descent, point_arrows) \
+  Name##Objective member;
+  AUGMENT_OBJECTIVES(AUGMENT_OBJECTIVE_MEMBER)
+#undef AUGMENT_OBJECTIVE_MEMBER
   ObjectiveWeights weights = kDefaultWeights;
 
   // Calls f(id, objective, weight, in_descent) for every objective, in ObjectiveId order.
-  // in_descent: part of the inner gradient descent (the target is approached by geodesic steps).
   template <class F>
   void forEach(F&& f) const {
-    f(kTargetObjective, target, 1.0, false);
-    f(kBboxObjective, bbox, weights[kBboxObjective], true);
-    f(kValidObjective, valid, weights[kValidObjective], true);
-    f(kOccupancyObjective, occupancy, weights[kOccupancyObjective], true);
-    f(kDeltaMinDistanceObjective, delta_min_distance, weights[kDeltaMinDistanceObjective], true);
+#define AUGMENT_OBJECTIVE_CALL(Name, member, label, weight, in_descent, point_arrows) \
+  f(k##Name##Objective, member, weights[k##Name##Objective], in_descent);
+    AUGMENT_OBJECTIVES(AUGMENT_OBJECTIVE_CALL)
+#undef AUGMENT_OBJECTIVE_CALL
   }
 };
 
-// Builds the example-fixed objectives from the scene (θ = rope radius + contact margin) and the
-// original moved points; the target is identity until the solver sets it. The validity objective
-// is the scene's learned model when it has one (scene.valid.learned), else the tilt rule.
+// Builds the example-fixed objectives (each one's make) from the scene and the original moved
+// points; the target is identity until the solver sets it.
 ObjectiveSet makeObjectives(const Scene& scene, const SignedDistanceField& sdf,
                             const MovedPoints& moved);
 

@@ -142,7 +142,7 @@ void readFit(const JsonReader& j, FitThresholds& f) {
 }
 
 void readRobot(const JsonReader& j, RobotSpec& r, int rope_points) {
-  readFields(j, r, robotFields(), {"urdf", "base_pose", "grippers"});
+  readFields(j, static_cast<RobotSettings&>(r), robotFields(), {"urdf", "base_pose", "grippers"});
   r.urdf = resolve(j.file(), j.at("urdf").string());
   if (j.has("base_pose")) r.X_WB = j.at("base_pose").pose();
   if (r.collision_margin < 0) j.at("collision_margin").fail("must not be negative");

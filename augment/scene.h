@@ -98,12 +98,16 @@ struct Gripper {
   int rope_index = 0;
 };
 
-struct RobotSpec {
+// The robot section's settings (robotFields), which a run keeps; RobotSpec adds what it does not.
+struct RobotSettings {
+  double collision_margin = 0.005;  // metres every link keeps from the environment
+  int ik_attempts = 8;              // collision-avoiding IK starts per state before rejecting
+};
+
+struct RobotSpec : RobotSettings {
   std::filesystem::path urdf;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // robot base in world
   std::array<Gripper, 2> grippers;                         // [0] left, [1] right
-  double collision_margin = 0.005;  // metres every link keeps from the environment
-  int ik_attempts = 8;              // collision-avoiding IK starts per state before rejecting
 };
 
 struct RopeSpec {

@@ -41,7 +41,7 @@ std::span<const Field<ValidSettings>> validFields() {
   static const Field<S> fields[] = {
       {"max_tilt", &S::max_tilt,
        "rope tilt about horizontal axes that starts to cost, without a model (rad)"},
-      {"threshold", &S::threshold, "a learned model's cost is max(threshold, f(T)) (m)"},
+      {"threshold", &S::threshold, "a learned model's cost is max(threshold, f(T)) (m)", false},
   };
   return fields;
 }
@@ -83,12 +83,13 @@ std::span<const Field<RopeSpec>> ropeFields() {
   return fields;
 }
 
-std::span<const Field<RobotSpec>> robotFields() {
-  using S = RobotSpec;
+std::span<const Field<RobotSettings>> robotFields() {
+  using S = RobotSettings;
   static const Field<S> fields[] = {
       {"collision_margin", &S::collision_margin,
-       "every link keeps this distance from the environment, in IK and the final check (m)"},
-      {"ik_attempts", &S::ik_attempts, "IK starts per state before the state counts as colliding"},
+       "every link keeps this distance from the environment, in IK and the final check (m)", false},
+      {"ik_attempts", &S::ik_attempts, "IK starts per state before the state counts as colliding",
+       false},
   };
   return fields;
 }
@@ -121,7 +122,7 @@ std::span<const Field<FitThresholds>> fitFields() {
 std::vector<std::string> weightNames() {
   std::vector<std::string> names;
   for (int id = 0; id < kObjectiveCount; ++id) {
-    if (id != kTargetObjective) names.emplace_back(kObjectiveNames[id]);
+    if (kObjectiveInDescent[id]) names.emplace_back(kObjectiveNames[id]);
   }
   return names;
 }

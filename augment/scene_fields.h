@@ -16,7 +16,7 @@ std::span<const Field<ValidSettings>> validFields();  // without "model" (a path
 std::span<const Field<AcceptanceThresholds>> acceptanceFields();
 std::span<const Field<SdfSettings>> sdfFields();
 std::span<const Field<RopeSpec>> ropeFields();
-std::span<const Field<RobotSpec>> robotFields();  // without urdf, base_pose, grippers
+std::span<const Field<RobotSettings>> robotFields();  // without urdf, base_pose, grippers
 std::span<const Field<TransformBounds>> transformBoundsFields();
 std::span<const Field<FitThresholds>> fitFields();
 

@@ -63,8 +63,11 @@ struct Row {
 // The descent objective with the highest final weighted cost, and the step where it peaked.
 std::pair<std::string, int> worstPeak(const AugmentationResult& r) {
   int worst = augment::kBboxObjective;
-  for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
-    if (r.final_costs[id].weighted > r.final_costs[worst].weighted) worst = id;
+  for (int id = 0; id < augment::kObjectiveCount; ++id) {
+    if (augment::kObjectiveInDescent[id] &&
+        r.final_costs[id].weighted > r.final_costs[worst].weighted) {
+      worst = id;
+    }
   }
   int peak = 0;
   for (size_t i = 0; i < r.trace.steps.size(); ++i) {

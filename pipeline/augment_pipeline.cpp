@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "augment/example_checks.h"
 #include "augment/input_error.h"
@@ -129,6 +130,15 @@ augment::AugmentationRun runHeader(const std::filesystem::path& example_file,
   return run;
 }
 
+namespace {
+
+// A cost column is as wide as its label, and at least as a number printed with %.2e.
+int columnWidth(std::string_view label) {
+  return std::max(9, static_cast<int>(label.size()));
+}
+
+}  // namespace
+
 std::string summaryTable(const augment::AugmentationRun& run) {
   std::ostringstream out;
   char line[512];
@@ -139,18 +149,27 @@ std::string summaryTable(const augment::AugmentationRun& run) {
                 static_cast<unsigned long long>(run.settings.augment.seed),
                 run.scene.filename().string().c_str());
   out << line;
-  // The final costs weighted (β L), as inspect and the figures show them.
-  std::snprintf(line, sizeof line, "%5s %3s %-9s %9s %9s %9s %9s %9s %9s %8s\n", "aug", "try",
-                "status", "target", "bbox", "valid", "occupancy", "dmin", "robot", "ms");
+  // The final costs weighted (β L), as inspect and the figures show them: one column per
+  // objective, as wide as its label.
+  std::snprintf(line, sizeof line, "%5s %3s %-9s", "aug", "try", "status");
+  out << line;
+  for (const std::string_view label : augment::kObjectiveLabels) {
+    std::snprintf(line, sizeof line, " %*s", columnWidth(label), std::string(label).c_str());
+    out << line;
+  }
+  std::snprintf(line, sizeof line, " %9s %8s\n", "robot", "ms");
   out << line;
   std::map<std::string, int> reason_counts;
   for (const augment::AugmentationResult& r : run.augmentations) {
-    const augment::ObjectiveValues& c = r.final_costs;
-    std::snprintf(line, sizeof line, "%5d %3d %-9s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e %8.3f\n",
-                  r.index, r.attempt, std::string(augment::statusName(r.status)).c_str(),
-                  c[augment::kTargetObjective].weighted, c[augment::kBboxObjective].weighted,
-                  c[augment::kValidObjective].weighted, c[augment::kOccupancyObjective].weighted,
-                  c[augment::kDeltaMinDistanceObjective].weighted, r.robot_cost, r.seconds * 1e3);
+    std::snprintf(line, sizeof line, "%5d %3d %-9s", r.index, r.attempt,
+                  std::string(augment::statusName(r.status)).c_str());
+    out << line;
+    for (int id = 0; id < augment::kObjectiveCount; ++id) {
+      std::snprintf(line, sizeof line, " %*.2e", columnWidth(augment::kObjectiveLabels[id]),
+                    r.final_costs[id].weighted);
+      out << line;
+    }
+    std::snprintf(line, sizeof line, " %9.2e %8.3f\n", r.robot_cost, r.seconds * 1e3);
     out << line;
     if (!r.accepted()) {
       for (const std::string& reason : r.reasons) {

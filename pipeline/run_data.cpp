@@ -155,8 +155,8 @@ int resolveStep(const augment::AugmentationResult& r, const std::string& step) {
     double highest = -1;
     for (int i = 0; i < n; ++i) {
       double cost = 0;
-      for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
-        cost += r.trace.steps[i].objectives[id].weighted;
+      for (int id = 0; id < augment::kObjectiveCount; ++id) {
+        if (augment::kObjectiveInDescent[id]) cost += r.trace.steps[i].objectives[id].weighted;
       }
       if (cost > highest) highest = cost, peak = i;
     }

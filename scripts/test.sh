@@ -22,12 +22,14 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # its own allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting
 # alloc-dealloc-mismatch and double frees inside OSMesaDestroyContext on a trivial quad render; the
 # normal build runs them. Warnings stay warnings here (the normal build has them as errors).
+# This build also registers the weight-0 test objective (AUGSCOPE_TEST_OBJECTIVE,
+# docs/adding_an_objective.md), which the objective-list tests must then find everywhere.
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF \
-    -DAUGSCOPE_UNITY_LIBRARIES=ON >/dev/null
+    -DAUGSCOPE_UNITY_LIBRARIES=ON -DAUGSCOPE_TEST_OBJECTIVE=ON >/dev/null
   cmake --build build-asan -j"$(nproc)"
   echo "test.sh: sanitizer build took $(( $(date +%s) - start )) s"
   # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot free.

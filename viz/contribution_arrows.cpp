@@ -68,24 +68,33 @@ std::string arrowGroupNamesText(std::string_view separator, std::string_view las
 }
 
 std::string_view arrowGroupLabel(ArrowGroup group) {
-  static constexpr std::array<std::string_view, kArrowGroupCount> labels = {
-      "target", "bbox", "valid", "occupancy", "delta min dist", "robot (IK)", "total"};
-  return labels[static_cast<int>(group)];
+  if (const std::optional<augment::ObjectiveId> id = objectiveOf(group)) {
+    return augment::kObjectiveLabels[*id];
+  }
+  return group == ArrowGroup::kRobot ? "robot (IK)" : "total";
 }
 
 Eigen::Vector3f arrowGroupColor(ArrowGroup group) {
   // Tableau-like hues, chosen away from the rope's blues, the environment's brown and the
   // grippers' green.
-  static const std::array<Eigen::Vector3f, kArrowGroupCount> colors = {
-      render::hexColor("#7f7f7f"),  // target: grey (the target ghost is the rope's colour)
-      render::hexColor("#ff7f0e"),  // bbox: orange
-      render::hexColor("#9467bd"),  // valid: purple
-      render::hexColor("#d62728"),  // occupancy: red
-      render::hexColor("#17becf"),  // delta min dist: cyan
-      render::hexColor("#e377c2"),  // robot: pink
-      render::hexColor("#111111"),  // total: black
-  };
-  return colors[static_cast<int>(group)];
+  switch (group) {
+    case ArrowGroup::kTarget:
+      return render::hexColor("#7f7f7f");  // grey (the target ghost is the rope's colour)
+    case ArrowGroup::kBbox:
+      return render::hexColor("#ff7f0e");  // orange
+    case ArrowGroup::kValid:
+      return render::hexColor("#9467bd");  // purple
+    case ArrowGroup::kOccupancy:
+      return render::hexColor("#d62728");  // red
+    case ArrowGroup::kDeltaMinDistance:
+      return render::hexColor("#17becf");  // cyan
+    case ArrowGroup::kRobot:
+      return render::hexColor("#e377c2");  // pink
+    case ArrowGroup::kTotal:
+      return render::hexColor("#111111");  // black
+    default:
+      return render::hexColor("#bcbd22");  // olive: an objective without a colour of its own
+  }
 }
 
 Eigen::Vector3f contributionColor(ContributionKind kind) {
@@ -115,7 +124,7 @@ std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::Tra
 
   // Rigid groups: the motion field of a weighted 6-D gradient, on a subset of the rope.
   const augment::MovedPointLayout& layout = q.moved->layout;
-  for (ArrowGroup group : {ArrowGroup::kTarget, ArrowGroup::kValid, ArrowGroup::kTotal}) {
+  for (ArrowGroup group : rigidGroups()) {
     if (!contains(groups, group)) continue;
     const augment::Vector6d weighted_gradient = rigidGradient(step, group, weights);
     if (weighted_gradient.squaredNorm() == 0) continue;
@@ -134,21 +143,29 @@ std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::Tra
 
 augment::Vector6d rigidGradient(const augment::TraceStep& step, ArrowGroup group,
                                 const augment::ObjectiveWeights& weights) {
-  if (group == ArrowGroup::kTarget || group == ArrowGroup::kValid) {
-    return groupWeight(group, weights) * step.objectives[*objectiveOf(group)].gradient;
-  }
   augment::Vector6d total = augment::Vector6d::Zero();
-  if (group != ArrowGroup::kTotal) return total;
-  for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
-    // The first five groups are the objectives.
-    total += groupWeight(static_cast<ArrowGroup>(id), weights) * step.objectives[id].gradient;
+  if (isPointGroup(group)) return total;
+  if (const std::optional<augment::ObjectiveId> id = objectiveOf(group)) {
+    return weights[*id] * step.objectives[*id].gradient;
+  }
+  for (int id = 0; id < augment::kObjectiveCount; ++id) {
+    if (augment::kObjectiveInDescent[id]) total += weights[id] * step.objectives[id].gradient;
   }
   return total;
 }
 
 bool isPointGroup(ArrowGroup group) {
-  return group == ArrowGroup::kOccupancy || group == ArrowGroup::kBbox ||
-         group == ArrowGroup::kDeltaMinDistance || group == ArrowGroup::kRobot;
+  if (group == ArrowGroup::kRobot) return true;
+  const std::optional<augment::ObjectiveId> id = objectiveOf(group);
+  return id && augment::kObjectivePointArrows[*id];
+}
+
+std::vector<ArrowGroup> rigidGroups() {
+  std::vector<ArrowGroup> groups;
+  for (int g = 0; g < kArrowGroupCount; ++g) {
+    if (!isPointGroup(static_cast<ArrowGroup>(g))) groups.push_back(static_cast<ArrowGroup>(g));
+  }
+  return groups;
 }
 
 std::optional<ArrowGroup> groupOfContribution(augment::ContributionKind kind) {
@@ -172,8 +189,8 @@ double groupCost(const augment::TraceStep& step, ArrowGroup group) {
   if (group == ArrowGroup::kRobot) return step.robot_cost;
   if (group == ArrowGroup::kTotal) {
     double total = 0;
-    for (int id = augment::kBboxObjective; id < augment::kObjectiveCount; ++id) {
-      total += step.objectives[id].weighted;
+    for (int id = 0; id < augment::kObjectiveCount; ++id) {
+      if (augment::kObjectiveInDescent[id]) total += step.objectives[id].weighted;
     }
     return total;
   }

@@ -20,28 +20,35 @@
 #include <vector>
 
 #include "augment/moved_points.h"
+#include "augment/objective_ids.h"
 #include "augment/scene.h"
 #include "augment/trace.h"
 
 namespace viz {
 
+// The objectives' groups first, in ObjectiveId order (augment/objective_list.h), then robot and
+// total.
 enum class ArrowGroup : int {
-  kTarget,
-  kBbox,
-  kValid,
-  kOccupancy,
-  kDeltaMinDistance,
-  kRobot,
+#define VIZ_OBJECTIVE_GROUP(Name, member, label, weight, in_descent, point_arrows) k##Name,
+  AUGMENT_OBJECTIVES(VIZ_OBJECTIVE_GROUP)
+#undef VIZ_OBJECTIVE_GROUP
+      kRobot,
   kTotal
 };
-inline constexpr int kArrowGroupCount = 7;
-inline constexpr std::array<std::string_view, kArrowGroupCount> kArrowGroupNames = {
-    "target", "bbox", "valid", "occupancy", "delta_min_distance", "robot", "total"};
+inline constexpr int kArrowGroupCount = augment::kObjectiveCount + 2;
+inline constexpr std::array<std::string_view, kArrowGroupCount> kArrowGroupNames = [] {
+  std::array<std::string_view, kArrowGroupCount> names{};
+  for (int id = 0; id < augment::kObjectiveCount; ++id) names[id] = augment::kObjectiveNames[id];
+  names[static_cast<int>(ArrowGroup::kRobot)] = "robot";
+  names[static_cast<int>(ArrowGroup::kTotal)] = "total";
+  return names;
+}();
 std::optional<ArrowGroup> arrowGroupFromName(std::string_view name);
 std::string_view arrowGroupName(ArrowGroup group);
 // Every group's name in order, joined by separator (last_separator before the last name).
 std::string arrowGroupNamesText(std::string_view separator, std::string_view last_separator);
-// Short labels for legends and panel titles ("delta min dist").
+// Short labels for legends and panel titles (an objective's label in the list, "robot (IK)",
+// "total").
 std::string_view arrowGroupLabel(ArrowGroup group);
 Eigen::Vector3f arrowGroupColor(ArrowGroup group);
 
@@ -64,13 +71,15 @@ std::vector<Arrow> stepArrows(const augment::TraceStep& step, const augment::Tra
                               const augment::ObjectiveWeights& weights,
                               const std::vector<ArrowGroup>& groups, int rigid_stride = 3);
 
-// The weighted 6-D gradient whose motion field a rigid group (target, valid, total) draws at a
-// step; zero for the per-point groups.
+// The weighted 6-D gradient whose motion field a rigid group draws at a step (total: the sum over
+// the descent's objectives); zero for the per-point groups.
 augment::Vector6d rigidGradient(const augment::TraceStep& step, ArrowGroup group,
                                 const augment::ObjectiveWeights& weights);
-// The groups drawn as per-point arrows (occupancy, bbox, delta_min_distance, robot) and the one a
-// contribution kind belongs to.
+// The groups drawn as per-point arrows (the objectives with point_arrows in the list, and robot)
+// and the one a contribution kind belongs to; the rigid groups are the others (target, valid,
+// total), in group order.
 bool isPointGroup(ArrowGroup group);
+std::vector<ArrowGroup> rigidGroups();
 std::optional<ArrowGroup> groupOfContribution(augment::ContributionKind kind);
 
 // Metres of arrow per unit vector so that the longest arrow of that kind in `arrows` is max_length

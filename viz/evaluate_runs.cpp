@@ -26,7 +26,7 @@ using augment::ScoredExample;
 std::string methodOf(const augment::RunSettings& s) {
   if (s.augment.method == augment::Method::kGaussian) return "gaussian";
   const std::string solver(augment::solverKindName(s.solver.kind));
-  return s.valid_model.empty() ? solver : solver + "+learned";
+  return s.valid.model.empty() ? solver : solver + "+learned";
 }
 
 // A job: score one example against its original.

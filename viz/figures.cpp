@@ -8,6 +8,7 @@
 #include "augment/input_error.h"
 #include "augscope_version.h"
 #include "render/overlay.h"
+#include "viz/group_legend.h"
 
 namespace viz {
 namespace {
@@ -57,22 +58,6 @@ std::vector<render::PlotSeries> costSeries(const AugmentationResult& r,
     series.push_back(std::move(s));
   }
   return series;
-}
-
-std::vector<render::LegendEntry> legendEntries(const std::vector<ArrowGroup>& groups) {
-  std::vector<render::LegendEntry> entries;
-  for (ArrowGroup g : groups) {
-    if (g == ArrowGroup::kOccupancy) {
-      entries.push_back(
-          {"occupancy: attract", contributionColor(augment::ContributionKind::kAttract)});
-      entries.push_back({"occupancy: repel", contributionColor(augment::ContributionKind::kRepel)});
-      entries.push_back(
-          {"occupancy: penetration", contributionColor(augment::ContributionKind::kPenetration)});
-    } else {
-      entries.push_back({std::string(arrowGroupLabel(g)), arrowGroupColor(g)});
-    }
-  }
-  return entries;
 }
 
 // The legend entries of a frame's marks (contacts by support, the original's, penetrations),
@@ -168,7 +153,7 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
   if (p.legend) {
     // Only the groups this frame has arrows for (occupancy: only the kinds present).
     std::vector<render::LegendEntry> entries;
-    for (const render::LegendEntry& e : legendEntries(p.view.groups)) {
+    for (const render::LegendEntry& e : groupLegend(p.view.groups)) {
       for (const Arrow& a : scene.arrows()) {
         if (a.color == e.color) {
           entries.push_back(e);
@@ -432,7 +417,7 @@ cv::Mat objectivesFigure(const FigureContext& f, const AugmentationResult& r) {
   const int m = px(style, 12);
   render::drawInsetPlot(plot, {m, m, plot.cols - 2 * m, plot.rows * 3 / 5},
                         costSeries(r, plot_groups), options, style);
-  render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, legendEntries(plot_groups), style);
+  render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, groupLegend(plot_groups), style);
   tiles.push_back(plot);
   const int cols = static_cast<int>(std::ceil(tiles.size() / 2.0));
   return composeGrid(f.data, tiles, cols,

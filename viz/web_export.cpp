@@ -192,7 +192,7 @@ json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline
     for (int g = 0; g < kArrowGroupCount; ++g) {
       costs.push_back(static_cast<float>(groupCost(step, static_cast<ArrowGroup>(g))));
     }
-    for (ArrowGroup g : {ArrowGroup::kTarget, ArrowGroup::kValid, ArrowGroup::kTotal}) {
+    for (ArrowGroup g : rigidGroups()) {
       const augment::Vector6d gradient = rigidGradient(step, g, weights);
       for (int k = 0; k < 6; ++k) rigid.push_back(static_cast<float>(gradient[k]));
     }

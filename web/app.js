@@ -44,7 +44,8 @@ function main() {
   const radius = scene.rope_radius;
   const groups = header.groups;
   const kinds = header.contribution_kinds;
-  const kRigidGroups = ["target", "valid", "total"];  // rigid_gradient's order
+  // rigid_gradient holds these groups' gradients, 6 numbers each, in group order.
+  const kRigidGroups = groups.filter((g) => !g.per_point).map((g) => g.name);
   const kLayers = [
     ["rope", "rope"], ["original", "original ghost"], ["target_ghost", "target ghost"],
     ["robot_model", "robot"], ["grippers", "grippers"], ["workspace", "workspace"],
@@ -462,7 +463,8 @@ function main() {
         }
         const c = moved(new Float32Array(run.centroid), M, 0, 1)[0];
         kRigidGroups.forEach((name, g) => {
-          const G = a.rigid.subarray(18 * k + 6 * g, 18 * k + 6 * g + 6);
+          const stride = 6 * kRigidGroups.length;
+          const G = a.rigid.subarray(stride * k + 6 * g, stride * k + 6 * g + 6);
           if (G.every((x) => x === 0)) return;
           const color = groups.find((x) => x.name === name).color;
           for (let s = 0; s < S; ++s) {

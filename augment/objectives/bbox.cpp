@@ -1,6 +1,12 @@
 #include "augment/objectives/bbox.h"
 
+#include "augment/scene.h"
+
 namespace augment {
+
+BboxObjective BboxObjective::make(const ObjectiveInputs& in) {
+  return BboxObjective(in.scene.workspace);
+}
 
 void BboxObjective::evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                              std::vector<PointContribution>* contributions) const {

@@ -13,6 +13,7 @@
 #include "augment/mesh.h"
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/objectives/objective_inputs.h"
 
 namespace augment {
 
@@ -21,6 +22,7 @@ struct BboxObjective {
 
   BboxObjective() = default;
   explicit BboxObjective(const Aabb& bounds) : workspace(bounds) {}
+  static BboxObjective make(const ObjectiveInputs& in);  // the scene's workspace
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;
 };

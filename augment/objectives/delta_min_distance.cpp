@@ -3,7 +3,13 @@
 #include <cmath>
 #include <limits>
 
+#include "augment/scene.h"
+
 namespace augment {
+
+DeltaMinDistanceObjective DeltaMinDistanceObjective::make(const ObjectiveInputs& in) {
+  return DeltaMinDistanceObjective(in.sdf, in.moved);
+}
 
 DeltaMinDistanceObjective::DeltaMinDistanceObjective(const SignedDistanceField& field,
                                                      const MovedPoints& moved)

@@ -9,6 +9,7 @@
 
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/objectives/objective_inputs.h"
 #include "augment/sdf.h"
 
 namespace augment {
@@ -20,6 +21,7 @@ struct DeltaMinDistanceObjective {
 
   DeltaMinDistanceObjective() = default;
   DeltaMinDistanceObjective(const SignedDistanceField& field, const MovedPoints& moved);
+  static DeltaMinDistanceObjective make(const ObjectiveInputs& in);
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;
   double change(const TransformedPoints& q) const;  // SDF(q_d) − SDF(p_d), signed

@@ -4,9 +4,16 @@
 #include <cmath>
 #include <limits>
 
+#include "augment/scene.h"
 #include "augment/simd_points.h"
 
 namespace augment {
+
+OccupancyObjective OccupancyObjective::make(const ObjectiveInputs& in) {
+  const Scene& s = in.scene;
+  return OccupancyObjective(in.sdf, in.moved, s.rope.radius + s.occupancy.contact_margin,
+                            s.occupancy.penetration_tolerance);
+}
 
 namespace {
 

@@ -25,6 +25,7 @@
 
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/objectives/objective_inputs.h"
 #include "augment/sdf.h"
 
 namespace augment {
@@ -48,6 +49,8 @@ struct OccupancyObjective {
   OccupancyObjective() = default;
   OccupancyObjective(const SignedDistanceField& field, const MovedPoints& moved, double theta,
                      double penetration_tolerance);
+  // θ = rope radius + contact margin.
+  static OccupancyObjective make(const ObjectiveInputs& in);
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;
   OccupancyCounts count(const TransformedPoints& q) const;

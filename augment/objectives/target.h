@@ -14,6 +14,7 @@
 
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/objectives/objective_inputs.h"
 #include "augment/se3.h"
 
 namespace augment {
@@ -22,6 +23,8 @@ struct TargetObjective {
   RigidTransform target;
 
   TargetObjective() = default;
+  // Identity until the solver sets the target.
+  static TargetObjective make(const ObjectiveInputs&) { return {}; }
   explicit TargetObjective(const RigidTransform& X_target) : target(X_target) {}
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;

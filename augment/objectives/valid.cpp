@@ -4,7 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "augment/scene.h"
+
 namespace augment {
+
+ValidObjective ValidObjective::make(const ObjectiveInputs& in) {
+  const ValidSettings& v = in.scene.valid;
+  return v.learned ? ValidObjective(v.learned, v.threshold) : ValidObjective(v.max_tilt);
+}
 
 void ValidObjective::evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                               std::vector<PointContribution>* /*contributions*/) const {

@@ -19,6 +19,7 @@
 
 #include "augment/moved_points.h"
 #include "augment/objectives/contribution.h"
+#include "augment/objectives/objective_inputs.h"
 #include "augment/valid_model.h"
 
 namespace augment {
@@ -32,6 +33,8 @@ struct ValidObjective {
   explicit ValidObjective(double max_tilt_rad) : max_tilt(max_tilt_rad) {}
   ValidObjective(std::shared_ptr<const ValidModel> learned, double threshold_m)
       : model(std::move(learned)), threshold(threshold_m) {}
+  // The scene's learned model when it has one (scene.valid.learned), else the tilt rule.
+  static ValidObjective make(const ObjectiveInputs& in);
   void evaluate(const TransformedPoints& q, double* cost, Vector6d* gradient,
                 std::vector<PointContribution>* contributions) const;
 };

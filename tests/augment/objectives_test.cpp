@@ -1,4 +1,4 @@
-// objectives: every objective of the one list (objectives.h) against central differences, plus
+// objectives: every objective of the one list (objective_list.h) against central differences, plus
 // the values of each objective in situations whose answer is known by hand, on the synthetic
 // box-on-a-floor task with an analytic SDF (tests/common/synthetic_scene.h).
 #include "augment/objectives.h"

@@ -22,7 +22,13 @@ using testing_common::sourceDir;
 
 TEST(SettingsReference, DocsSettingsMdIsTheFieldTables) {
   const fs::path doc = sourceDir() / "docs/settings.md";
-  const std::string expected = augment::settingsReferenceMarkdown();
+  std::string expected = augment::settingsReferenceMarkdown();
+#ifdef AUGSCOPE_TEST_OBJECTIVE
+  // The probe's weight (augment/objective_list.h) is the one row the shipped reference lacks.
+  const size_t probe_row = expected.find("| `weights.probe` | ");
+  ASSERT_NE(probe_row, std::string::npos) << "the test objective's weight is not documented";
+  expected.erase(probe_row, expected.find('\n', probe_row) + 1 - probe_row);
+#endif
   if (std::getenv("AUGSCOPE_UPDATE_DOCS")) std::ofstream(doc, std::ios::binary) << expected;
   ASSERT_TRUE(fs::exists(doc)) << doc << " is missing: run with AUGSCOPE_UPDATE_DOCS=1";
   EXPECT_EQ(slurp(doc), expected) << "docs/settings.md differs from the field tables: run "
@@ -31,6 +37,10 @@ TEST(SettingsReference, DocsSettingsMdIsTheFieldTables) {
 
 // Every table key with a value other than its default, in a scene file; the loaded scene and a
 // run's settings written and read back carry those values.
+// GCC 12 sees the Vector3d branch, instantiated for every struct, read past a struct that has no
+// Vector3d member (RobotSettings) and warns; that branch never runs for such a struct.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
 template <class S>
 void setEveryField(nlohmann::json& section, std::span<const augment::Field<S>> fields, int* count) {
   static const S defaults{};
@@ -51,6 +61,7 @@ void setEveryField(nlohmann::json& section, std::span<const augment::Field<S>> f
     ++*count;
   }
 }
+#pragma GCC diagnostic pop
 
 template <class S>
 void expectEveryField(const S& got, const nlohmann::json& section,
@@ -71,10 +82,11 @@ TEST(SettingsReference, EveryTableKeyIsReadFromTheSceneAndKeptByARun) {
   setEveryField(j["transform_bounds"], augment::transformBoundsFields(), &count);
   setEveryField(j["rope"], augment::ropeFields(), &count);
   setEveryField(j["robot"], augment::robotFields(), &count);
+  setEveryField(j["valid"], augment::validFields(), &count);
   // The rope's point count must stay what the grippers' indices and the recordings need.
   j["rope"]["points"] = 25;
   j["robot"]["ik_attempts"] = 3;
-  EXPECT_EQ(count, 11 + 3 + 6 + 4 + 3 + 2);
+  EXPECT_EQ(count, 11 + 3 + 6 + 4 + 3 + 2 + 2);
   // Absolute paths: the copy lives elsewhere.
   const fs::path dir = fs::temp_directory_path() / "augscope_settings_reference";
   fs::create_directories(dir);
@@ -94,7 +106,9 @@ TEST(SettingsReference, EveryTableKeyIsReadFromTheSceneAndKeptByARun) {
   expectEveryField(scene.transform_bounds, j["transform_bounds"], augment::transformBoundsFields(),
                    "scene");
   expectEveryField(scene.rope, j["rope"], augment::ropeFields(), "scene");
-  expectEveryField(scene.robot, j["robot"], augment::robotFields(), "scene");
+  expectEveryField(static_cast<const augment::RobotSettings&>(scene.robot), j["robot"],
+                   augment::robotFields(), "scene");
+  expectEveryField(scene.valid, j["valid"], augment::validFields(), "scene");
 
   // A run's header written and read back.
   augment::AugmentationRun run;
@@ -109,6 +123,9 @@ TEST(SettingsReference, EveryTableKeyIsReadFromTheSceneAndKeptByARun) {
   expectEveryField(back.settings.acceptance, j["acceptance"], augment::acceptanceFields(), "run");
   expectEveryField(back.settings.transform_bounds, j["transform_bounds"],
                    augment::transformBoundsFields(), "run");
+  expectEveryField(back.settings.robot, j["robot"], augment::robotFields(), "run");
+  expectEveryField(back.settings.valid, j["valid"], augment::validFields(), "run");
+  EXPECT_EQ(back.settings.valid.model, scene.valid.model);
   EXPECT_EQ(back.settings.weights, scene.weights);
   fs::remove_all(dir);
 }

@@ -90,10 +90,10 @@ TEST(ValidModelOption, AugmentRecordsTheModelItUsed) {
                    "--valid-model", bundledModel().string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const augment::AugmentationRun run = augment::loadAugmentations(dir / "out/augmentations.json");
-  EXPECT_EQ(run.settings.valid_model, bundledModel());
+  EXPECT_EQ(run.settings.valid.model, bundledModel());
   // A learned cost is at least the threshold (0.1 by default): the rule's would be 0 here.
   for (const augment::AugmentationResult& a : run.augmentations)
-    EXPECT_GE(a.final_costs[augment::kValidObjective].cost, run.settings.valid_threshold);
+    EXPECT_GE(a.final_costs[augment::kValidObjective].cost, run.settings.valid.threshold);
 
   // The same through a scene file that names the model.
   const fs::path scene = testing_common::writeSceneCopy(dir / "scene", [](nlohmann::json& s) {
@@ -109,8 +109,8 @@ TEST(ValidModelOption, AugmentRecordsTheModelItUsed) {
     if (!fs::exists(entry.path() / "augmentations.json")) continue;
     const augment::AugmentationRun br =
         augment::loadAugmentations(entry.path() / "augmentations.json");
-    EXPECT_EQ(br.settings.valid_model, bundledModel());
-    EXPECT_EQ(br.settings.valid_threshold, 0.02);
+    EXPECT_EQ(br.settings.valid.model, bundledModel());
+    EXPECT_EQ(br.settings.valid.threshold, 0.02);
     found = true;
   }
   EXPECT_TRUE(found);

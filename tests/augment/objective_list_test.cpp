@@ -1,0 +1,168 @@
+// The objective list (augment/objective_list.h) is the one place an objective is registered. A
+// normal build holds exactly the paper's five. A build with AUGSCOPE_TEST_OBJECTIVE (the sanitizer
+// stage) adds the weight-0 probe (objectives/probe.h) through one line of the list, and the probe
+// must then reach the scene's weights, the trace (in memory and in augmentations.json), the trace
+// CSV and the gradient test, while every other number stays what the five give.
+// tests/cli/objective_groups_test.cpp checks the figures' side (arrow groups, legend, tables).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "augment/augmentation_io.h"
+#include "augment/objectives.h"
+#include "augment/scene_fields.h"
+#include "common/synthetic_scene.h"
+
+namespace augment {
+namespace {
+
+struct Expected {
+  std::string name;
+  double weight;
+  bool in_descent;
+  bool point_arrows;
+};
+
+std::vector<Expected> expectedObjectives() {
+  std::vector<Expected> e = {{"target", 1.0, false, false},
+                             {"bbox", 0.05, true, true},
+                             {"valid", 1.0, true, false},
+                             {"occupancy", 1.0, true, true},
+                             {"delta_min_distance", 0.1, true, true}};
+#ifdef AUGSCOPE_TEST_OBJECTIVE
+  e.push_back({"probe", 0.0, true, false});
+#endif
+  return e;
+}
+
+TEST(ObjectiveList, HoldsThePapersObjectivesAndTheirWeights) {
+  const std::vector<Expected> expected = expectedObjectives();
+  ASSERT_EQ(static_cast<size_t>(kObjectiveCount), expected.size());
+  for (int id = 0; id < kObjectiveCount; ++id) {
+    EXPECT_EQ(kObjectiveNames[id], expected[id].name);
+    EXPECT_EQ(objectiveId(expected[id].name), id);
+    EXPECT_EQ(kDefaultWeights[id], expected[id].weight) << expected[id].name;
+    EXPECT_EQ(kObjectiveInDescent[id], expected[id].in_descent) << expected[id].name;
+    EXPECT_EQ(kObjectivePointArrows[id], expected[id].point_arrows) << expected[id].name;
+  }
+  std::vector<std::string> weight_keys;
+  for (const Expected& e : expected) {
+    if (e.in_descent) weight_keys.push_back(e.name);
+  }
+  EXPECT_EQ(weightNames(), weight_keys);
+}
+
+TEST(ObjectiveList, EveryObjectiveHasAGradientTest) {
+  // The gradient test of objectives_test.cpp is instantiated over the list; find each instance in
+  // this binary's registry.
+  std::set<std::string> instances;
+  const ::testing::UnitTest& unit = *::testing::UnitTest::GetInstance();
+  for (int s = 0; s < unit.total_test_suite_count(); ++s) {
+    const ::testing::TestSuite& suite = *unit.GetTestSuite(s);
+    if (std::string(suite.name()) != "EveryObjective/ObjectiveGradientTest") continue;
+    for (int t = 0; t < suite.total_test_count(); ++t) instances.insert(suite.GetTestInfo(t)->name());
+  }
+  EXPECT_EQ(instances.size(), static_cast<size_t>(kObjectiveCount));
+  for (const Expected& e : expectedObjectives()) {
+    EXPECT_TRUE(instances.count("MatchesCentralDifferences/" + e.name)) << e.name;
+  }
+}
+
+TEST(ObjectiveList, EveryObjectiveIsInTheTraceAndTheRunFile) {
+  const SignedDistanceField sdf = testing_common::syntheticSdf();
+  Scene scene = testing_common::syntheticScene();
+  scene.file = "synthetic.json";
+  const AugmentationProblem problem(scene, sdf, nullptr, testing_common::syntheticExample());
+  AugmentSettings settings;
+  settings.count = 3;
+  settings.seed = 4;
+  AugmentationRun run;
+  run.source = "synthetic_drape.json";
+  run.scene = scene.file;
+  run.example_name = problem.original.name;
+  run.settings = runSettings(scene, settings);
+  run.layout = problem.moved.layout;
+  run.centroid = problem.moved.centroid;
+  run.augmentations = augmentExample(problem, settings);
+
+  const std::string last_name(kObjectiveNames[kObjectiveCount - 1]);
+  const nlohmann::json j = augmentationsToJson(run, ".");
+  const std::vector<std::string> names = j.at("objectives").get<std::vector<std::string>>();
+  ASSERT_EQ(names.size(), static_cast<size_t>(kObjectiveCount));
+  EXPECT_EQ(names.back(), last_name);
+  EXPECT_TRUE(j.at("settings").at("weights").contains(last_name));
+
+  int steps = 0, moved_steps = 0;
+  ASSERT_EQ(j.at("augmentations").size(), run.augmentations.size());
+  for (size_t a = 0; a < run.augmentations.size(); ++a) {
+    const AugmentationResult& r = run.augmentations[a];
+    const nlohmann::json& ja = j.at("augmentations")[a];
+    ASSERT_EQ(ja.at("trace").size(), r.trace.steps.size());
+    for (size_t k = 0; k < r.trace.steps.size(); ++k) {
+      const ObjectiveValue& v = r.trace.steps[k].objectives[kObjectiveCount - 1];
+      const nlohmann::json& js = ja.at("trace")[k];
+      EXPECT_EQ(js.at("costs").at(last_name).get<double>(), v.cost);
+      EXPECT_EQ(js.at("weighted_costs").at(last_name).get<double>(), v.weighted);
+      EXPECT_EQ(js.at("gradients").at(last_name).size(), 6u);
+      ++steps;
+      moved_steps += v.cost > 0;
+    }
+  }
+  // The rope moves in every augmentation, so each objective is seen at work, not only present.
+  EXPECT_GE(steps, 30);
+  EXPECT_GE(moved_steps, steps / 2);
+  const std::string csv = traceCsv(run);
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find("," + last_name), std::string::npos);
+
+  // A run written before the last objective was added (its name and numbers removed) still
+  // reads: that objective's costs are 0 and its weight the default; the rest is unchanged.
+  nlohmann::json older = j;
+  older["objectives"].erase(older["objectives"].size() - 1);
+  older["settings"]["weights"].erase(last_name);
+  for (nlohmann::json& a : older["augmentations"]) {
+    for (const char* key : {"costs", "weighted_costs"}) a[key].erase(last_name);
+    for (nlohmann::json& step : a["trace"]) {
+      for (const char* key : {"costs", "weighted_costs", "gradients"}) step[key].erase(last_name);
+    }
+  }
+  const AugmentationRun back = augmentationsFromJson(older, "older.json");
+  EXPECT_EQ(back.settings.weights[kObjectiveCount - 1], kDefaultWeights[kObjectiveCount - 1]);
+  ASSERT_EQ(back.augmentations.size(), run.augmentations.size());
+  for (size_t a = 0; a < run.augmentations.size(); ++a) {
+    const AugmentationResult& r = run.augmentations[a];
+    const AugmentationResult& b = back.augmentations[a];
+    EXPECT_EQ(b.final_costs[kObjectiveCount - 1].cost, 0.0);
+    EXPECT_EQ(b.final_costs[kObjectiveCount - 2].cost, r.final_costs[kObjectiveCount - 2].cost);
+    ASSERT_EQ(b.trace.steps.size(), r.trace.steps.size());
+    for (size_t k = 0; k < r.trace.steps.size(); ++k) {
+      EXPECT_EQ(b.trace.steps[k].objectives[kObjectiveCount - 1].gradient, Vector6d::Zero());
+      EXPECT_EQ(b.trace.steps[k].objectives[0].cost, r.trace.steps[k].objectives[0].cost);
+    }
+  }
+
+#ifdef AUGSCOPE_TEST_OBJECTIVE
+  // Weight 0: the probe changes no result (its weighted cost is zero at every step). Its cost is
+  // what its header says, recomputed here from the recorded ropes moved by each step's transform.
+  for (const AugmentationResult& r : run.augmentations) {
+    for (const TraceStep& s : r.trace.steps) {
+      const Example moved = transformExample(problem.original, s.X, problem.moved.centroid);
+      double sum = 0;
+      int n = 0;
+      for (size_t t = 0; t < moved.states.size(); ++t) {
+        for (size_t i = 0; i < moved.states[t].rope.size(); ++i) {
+          sum += (moved.states[t].rope[i] - problem.original.states[t].rope[i]).squaredNorm();
+          ++n;
+        }
+      }
+      EXPECT_NEAR(s.objectives[kProbeObjective].cost, 0.5 * sum / n, 1e-12);
+      EXPECT_EQ(s.objectives[kProbeObjective].weighted, 0.0);
+    }
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace augment
