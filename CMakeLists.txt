@@ -55,6 +55,7 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio highg
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/augscope_version.h @ONLY)
 
+add_subdirectory(core)
 add_subdirectory(augment)
 add_subdirectory(render)
 add_subdirectory(pipeline)

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/scene_fields.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -457,7 +457,8 @@ std::string traceCsv(const AugmentationRun& run) {
 void writeAugmentationOutputs(const AugmentationRun& run, const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
+  if (ec)
+    throw core::InputError(dir.string() + ": cannot create the output folder: " + ec.message());
   // augmentations.json is written last and marks DIR complete (batch --resume trusts it): drop an
   // earlier run's first, so a write killed half-way never leaves it beside this run's files.
   std::filesystem::remove(dir / "augmentations.json", ec);

@@ -54,7 +54,7 @@ struct AugmentationRun {
 
 nlohmann::json augmentationsToJson(const AugmentationRun& run, const std::filesystem::path& dir);
 // Reads augmentations.json (file is its path; inline examples resolve their scene from its folder).
-// Throws InputError naming the file and key path for anything malformed.
+// Throws core::InputError naming the file and key path for anything malformed.
 AugmentationRun augmentationsFromJson(const nlohmann::json& j, const std::filesystem::path& file);
 AugmentationRun loadAugmentations(const std::filesystem::path& file);
 

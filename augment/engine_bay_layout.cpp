@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {

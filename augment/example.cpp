@@ -4,9 +4,9 @@
 #include <cmath>
 #include <set>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/pcd_reader.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -20,7 +20,7 @@ Points readRope(const JsonReader& rope, int expected_points) {
     const std::filesystem::path pcd = rel.is_absolute() ? rel : rope.file().parent_path() / rel;
     try {
       return readPcdPoints(pcd, expected_points);
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       rope.fail(std::string("(") + pcd.string() + "): " + e.what());
     }
   }
@@ -150,10 +150,11 @@ void checkJointNames(const Example& example, const std::vector<std::string>& rob
   const std::set<std::string> robot(robot_joints.begin(), robot_joints.end());
   for (const std::string& n : example.joint_names)
     if (!robot.count(n))
-      throw InputError(file, "states[0].joints." + n + " is not a joint of the robot");
+      throw core::InputError(file, "states[0].joints." + n + " is not a joint of the robot");
   const std::set<std::string> mine(example.joint_names.begin(), example.joint_names.end());
   for (const std::string& n : robot_joints)
-    if (!mine.count(n)) throw InputError(file, "states[0].joints lacks the robot's joint " + n);
+    if (!mine.count(n))
+      throw core::InputError(file, "states[0].joints lacks the robot's joint " + n);
 }
 
 }  // namespace augment

@@ -34,7 +34,7 @@ struct Example {
 };
 
 // Reads a recording. `rope` is inline [[x,y,z],...] or a PCD path relative to the file. Throws
-// InputError for fewer than two states, wrong point counts, non-finite numbers, bad actions.
+// core::InputError for fewer than two states, wrong point counts, non-finite numbers, bad actions.
 // expected_points: the scene's rope point count (25 by default).
 Example loadExample(const std::filesystem::path& path, int expected_points = 25);
 Example exampleFromJson(const nlohmann::json& j, const std::filesystem::path& file,
@@ -49,8 +49,8 @@ std::filesystem::path scenePathOf(const Example& example, const std::filesystem:
 }  // namespace augment
 
 namespace augment {
-// Checks that the example's joints are exactly the robot's (any order); throws InputError naming
-// the file and the first unknown or missing joint.
+// Checks that the example's joints are exactly the robot's (any order); throws core::InputError
+// naming the file and the first unknown or missing joint.
 void checkJointNames(const Example& example, const std::vector<std::string>& robot_joints,
                      const std::filesystem::path& file);
 }  // namespace augment

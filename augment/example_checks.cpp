@@ -4,9 +4,9 @@
 #include <map>
 #include <string>
 
-#include "augment/input_error.h"
 #include "augment/robot.h"
 #include "augment/text_format.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -33,22 +33,22 @@ void checkExampleFitsScene(const Example& example, const Scene& scene, const Rob
     const std::string where = "states[" + std::to_string(k) + "]";
     for (size_t i = 0; i < s.rope.size(); ++i) {
       if (!insideGrownBox(s.rope[i], scene.sdf, grow)) {
-        throw InputError(file, where + ".rope[" + std::to_string(i) + "] " + point(s.rope[i]) +
-                                   " is outside " + box);
+        throw core::InputError(file, where + ".rope[" + std::to_string(i) + "] " +
+                                         point(s.rope[i]) + " is outside " + box);
       }
       if (i == 0) continue;
       const double length = (s.rope[i] - s.rope[i - 1]).norm();
       if (!(std::abs(length / h - 1) <= kMaxSegmentStrain)) {
-        throw InputError(file,
-                         format("%s.rope segment %zu-%zu is %.4g m long; the scene's rope has "
-                                "segments of %.4g m (within %.0f%%)",
-                                where.c_str(), i - 1, i, length, h, 100 * kMaxSegmentStrain));
+        throw core::InputError(
+            file, format("%s.rope segment %zu-%zu is %.4g m long; the scene's rope has "
+                         "segments of %.4g m (within %.0f%%)",
+                         where.c_str(), i - 1, i, length, h, 100 * kMaxSegmentStrain));
       }
     }
     for (int g = 0; g < 2; ++g) {
       if (!insideGrownBox(s.grippers[g], scene.sdf, grow)) {
-        throw InputError(file, where + ".grippers[" + std::to_string(g) + "] " +
-                                   point(s.grippers[g]) + " is outside " + box);
+        throw core::InputError(file, where + ".grippers[" + std::to_string(g) + "] " +
+                                         point(s.grippers[g]) + " is outside " + box);
       }
     }
   }
@@ -56,8 +56,9 @@ void checkExampleFitsScene(const Example& example, const Scene& scene, const Rob
     for (int g = 0; g < 2; ++g) {
       const Eigen::Vector3d& p = example.actions[k].grippers[g];
       if (!insideGrownBox(p, scene.sdf, grow)) {
-        throw InputError(file, "actions[" + std::to_string(k) + "].grippers[" + std::to_string(g) +
-                                   "] " + point(p) + " is outside " + box);
+        throw core::InputError(file, "actions[" + std::to_string(k) + "].grippers[" +
+                                         std::to_string(g) + "] " + point(p) + " is outside " +
+                                         box);
       }
     }
   }
@@ -72,7 +73,8 @@ void checkExampleFitsScene(const Example& example, const Scene& scene, const Rob
       if (it == limits.end()) continue;  // checkJointNames names it
       const JointInfo& j = *it->second;
       if (!(s.joints[i] >= j.lower - kSlack && s.joints[i] <= j.upper + kSlack)) {
-        throw InputError(file, format("states[%zu].joints.%s is %.6g rad, outside its URDF limits "
+        throw core::InputError(file,
+                               format("states[%zu].joints.%s is %.6g rad, outside its URDF limits "
                                       "[%.6g, %.6g]",
                                       k, j.name.c_str(), s.joints[i], j.lower, j.upper));
       }

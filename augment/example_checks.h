@@ -1,6 +1,6 @@
 // What a recording must satisfy in its scene before anything is computed from it: finite is not
-// enough (a rope point at 1e308 m is finite). Each failure is an InputError naming the file, the
-// state and the value.
+// enough (a rope point at 1e308 m is finite). Each failure is an core::InputError naming the file,
+// the state and the value.
 #pragma once
 
 #include <filesystem>

@@ -6,8 +6,8 @@
 #include <functional>
 #include <limits>
 
-#include "augment/input_error.h"
 #include "augment/polyline.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {

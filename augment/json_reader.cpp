@@ -10,39 +10,40 @@
 #include <fstream>
 #include <sstream>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 
 nlohmann::json readJsonFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
-    throw InputError(path, "file not found (" + path.string() + ")");
+    throw core::InputError(path, "file not found (" + path.string() + ")");
   if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, "is a directory, expected a JSON file");
+    throw core::InputError(path, "is a directory, expected a JSON file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open: " + std::string(std::strerror(errno)));
+  if (!in) throw core::InputError(path, "cannot open: " + std::string(std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw InputError(path, "file is empty");
+    throw core::InputError(path, "file is empty");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3, ...".
     std::string what = e.what();
     const size_t pos = what.find("parse error");
-    throw InputError(path,
-                     "malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    throw core::InputError(
+        path, "malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
   } catch (const nlohmann::json::exception& e) {
     // E.g. out_of_range.406 "number overflow parsing '1E999'" (found by tests/fuzz).
-    throw InputError(path, std::string("malformed JSON: ") + e.what());
+    throw core::InputError(path, std::string("malformed JSON: ") + e.what());
   }
 }
 
 void JsonReader::fail(const std::string& problem) const {
-  throw InputError(*file_, (path_.empty() ? std::string("top level") : path_) + " " + problem);
+  throw core::InputError(*file_,
+                         (path_.empty() ? std::string("top level") : path_) + " " + problem);
 }
 
 const char* JsonReader::typeName() const {
@@ -57,7 +58,7 @@ JsonReader JsonReader::at(const std::string& key) const {
   const std::string child = path_.empty() ? key : path_ + "." + key;
   if (!node_->is_object()) fail(std::string("is ") + typeName() + ", expected an object");
   auto it = node_->find(key);
-  if (it == node_->end()) throw InputError(*file_, child + " is missing (required)");
+  if (it == node_->end()) throw core::InputError(*file_, child + " is missing (required)");
   return JsonReader(*it, *file_, child);
 }
 
@@ -73,8 +74,8 @@ void JsonReader::allowOnly(const std::vector<std::string>& keys) const {
     if (!known) {
       std::string list;
       for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(*file_, (path_.empty() ? key : path_ + "." + key) +
-                                   " is an unknown key (expected one of: " + list + ")");
+      throw core::InputError(*file_, (path_.empty() ? key : path_ + "." + key) +
+                                         " is an unknown key (expected one of: " + list + ")");
     }
   }
 }
@@ -192,7 +193,7 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   std::string tmpl = (dir / name).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0)
-    throw InputError(
+    throw core::InputError(
         path, "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno));
   size_t written = 0;
   while (written < contents.size()) {
@@ -202,7 +203,7 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
       const std::string err = std::strerror(errno);
       ::close(fd);
       ::unlink(tmpl.c_str());
-      throw InputError(path, "write failed: " + err);
+      throw core::InputError(path, "write failed: " + err);
     }
     written += static_cast<size_t>(n);
   }
@@ -210,13 +211,13 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const std::string err = std::strerror(errno);
     ::unlink(tmpl.c_str());
-    throw InputError(path, "write failed: " + err);
+    throw core::InputError(path, "write failed: " + err);
   }
   ::chmod(tmpl.c_str(), 0644);
   if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
     const std::string err = std::strerror(errno);
     ::unlink(tmpl.c_str());
-    throw InputError(path, "cannot rename the temporary file into place: " + err);
+    throw core::InputError(path, "cannot rename the temporary file into place: " + err);
   }
 }
 

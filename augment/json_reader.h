@@ -14,7 +14,8 @@
 
 namespace augment {
 
-// Parses a JSON file; throws InputError naming the file for missing/unreadable/malformed files.
+// Parses a JSON file; throws core::InputError naming the file for missing/unreadable/malformed
+// files.
 nlohmann::json readJsonFile(const std::filesystem::path& path);
 
 class JsonReader {
@@ -63,7 +64,7 @@ class JsonReader {
 };
 
 // Writes text to `path` through a temporary file in the same folder and a rename, so no reader ever
-// sees a half-written file. Throws InputError naming the file on failure (e.g. a full disk).
+// sees a half-written file. Throws core::InputError naming the file on failure (e.g. a full disk).
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
 
 }  // namespace augment

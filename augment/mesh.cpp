@@ -19,8 +19,8 @@
 #include <system_error>
 #include <unordered_map>
 
-#include "augment/input_error.h"
 #include "augment/mesh_header_checks.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -105,7 +105,7 @@ void compact(TriangleMesh& mesh) {
 TriangleMesh loadMesh(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(
+    throw core::InputError(
         path, std::filesystem::exists(path, ec) ? "is not a regular file" : "mesh file not found");
   }
   checkMeshHeader(path);
@@ -121,7 +121,8 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
       for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) {
         if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
-          throw InputError(path, "malformed mesh: face " + std::to_string(f) + " has no vertices");
+          throw core::InputError(path,
+                                 "malformed mesh: face " + std::to_string(f) + " has no vertices");
       }
     }
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
@@ -129,20 +130,20 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown error";
-    throw InputError(path, "cannot parse mesh: " + why);
+    throw core::InputError(path, "cannot parse mesh: " + why);
   }
   TriangleMesh mesh;
   try {
     collectNode(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
   } catch (const std::out_of_range& e) {
-    throw InputError(path, std::string("malformed mesh: ") + e.what());
+    throw core::InputError(path, std::string("malformed mesh: ") + e.what());
   }
   dropDegenerateAndRepeated(mesh);
-  if (mesh.triangles.empty()) throw InputError(path, "mesh has no triangles");
+  if (mesh.triangles.empty()) throw core::InputError(path, "mesh has no triangles");
   compact(mesh);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!mesh.vertices[v].allFinite()) {
-      throw InputError(path, "vertex " + std::to_string(v) + " is not finite");
+      throw core::InputError(path, "vertex " + std::to_string(v) + " is not finite");
     }
   }
   return mesh;
@@ -152,7 +153,8 @@ void saveObj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   const std::filesystem::path tmp =
       path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
   std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+  if (f == nullptr)
+    throw core::InputError(path, std::string("cannot write: ") + std::strerror(errno));
   std::fprintf(f, "# %zu vertices, %zu triangles\n", mesh.vertices.size(), mesh.triangles.size());
   for (const Eigen::Vector3d& v : mesh.vertices) {
     std::fprintf(f, "v %.9g %.9g %.9g\n", v.x(), v.y(), v.z());
@@ -163,13 +165,13 @@ void saveObj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   const bool ok = std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) {
     std::remove(tmp.c_str());
-    throw InputError(path, "write failed");
+    throw core::InputError(path, "write failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw InputError(path, "cannot rename temporary file: " + ec.message());
+    throw core::InputError(path, "cannot rename temporary file: " + ec.message());
   }
 }
 

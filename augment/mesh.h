@@ -31,7 +31,7 @@ struct WatertightReport {
 
 // Loads any format assimp reads (OBJ/STL/PLY/DAE...), all sub-meshes merged, identical vertices
 // joined, triangles of exactly zero area and repeated triangles (same corners) dropped. Throws
-// InputError naming the file for unreadable or empty meshes and non-finite vertices.
+// core::InputError naming the file for unreadable or empty meshes and non-finite vertices.
 TriangleMesh loadMesh(const std::filesystem::path& path);
 
 // Writes a Wavefront OBJ (used by the asset generator); goes through a temporary file and rename.

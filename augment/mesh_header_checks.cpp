@@ -12,8 +12,8 @@
 #include <system_error>
 
 #include "augment/assimp_numbers.h"
-#include "augment/input_error.h"
 #include "augment/ply_counts.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -49,7 +49,7 @@ void checkPlyHeader(const std::filesystem::path& path, const std::string& head) 
   const bool ply = lowercaseExtension(path) == ".ply" || head.rfind("ply", 0) == 0;
   if (!ply) return;
   if (!hasEndHeaderLine(head)) {
-    throw InputError(path, "PLY header has no end_header (within its first 64 KiB)");
+    throw core::InputError(path, "PLY header has no end_header (within its first 64 KiB)");
   }
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -106,9 +106,10 @@ void checkOffCounts(const std::filesystem::path& path, const std::string& head,
   const uint32_t faces = c.number();
   const uintmax_t most = file_bytes / 2;
   if (vertices > most || faces > most) {
-    throw InputError(path, "OFF header declares " + std::to_string(vertices) + " vertices and " +
-                               std::to_string(faces) + " faces, more than its " +
-                               std::to_string(file_bytes) + " bytes can hold");
+    throw core::InputError(path, "OFF header declares " + std::to_string(vertices) +
+                                     " vertices and " + std::to_string(faces) +
+                                     " faces, more than its " + std::to_string(file_bytes) +
+                                     " bytes can hold");
   }
 }
 

@@ -6,8 +6,8 @@
 
 namespace augment {
 
-// Throws InputError naming `path` when its header would hang assimp or make it allocate more than
-// the file can describe. A file assimp cannot open is left for assimp to report.
+// Throws core::InputError naming `path` when its header would hang assimp or make it allocate more
+// than the file can describe. A file assimp cannot open is left for assimp to report.
 void checkMeshHeader(const std::filesystem::path& path);
 
 }  // namespace augment

@@ -1,6 +1,6 @@
 #include "augment/moved_points.h"
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 #include "augment/simd_points.h"
 

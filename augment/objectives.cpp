@@ -1,15 +1,15 @@
 #include "augment/objectives.h"
 
-#include "augment/input_error.h"
 #include "augment/valid_model.h"
+#include "core/input_error.h"
 
 namespace augment {
 
 ObjectiveSet makeObjectives(const Scene& scene, const SignedDistanceField& sdf,
                             const MovedPoints& moved) {
   if (!scene.valid.model.empty() && !scene.valid.learned) {
-    throw InputError(scene.file, "valid.model is set (" + scene.valid.model.string() +
-                                     ") but was not loaded (use loadScene or setValidModel)");
+    throw core::InputError(scene.file, "valid.model is set (" + scene.valid.model.string() +
+                                           ") but was not loaded (use loadScene or setValidModel)");
   }
   const ObjectiveInputs inputs{scene, sdf, moved};
   ObjectiveSet set;

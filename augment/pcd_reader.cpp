@@ -14,7 +14,7 @@
 #include <sstream>
 #include <vector>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -37,20 +37,22 @@ void validateAsciiBody(const std::filesystem::path& path, size_t data_idx, size_
       const double v = std::strtod(token.c_str(), &end);
       // Compared with the token's end, not its first NUL: PCL would read "0.5\0\0" as 0.5.
       if (end == token.c_str() || end != token.c_str() + token.size())
-        throw InputError(
+        throw core::InputError(
             path, "point " + std::to_string(line_no) + ": \"" + token + "\" is not a number");
       if (!std::isfinite(v))
-        throw InputError(path, "point " + std::to_string(line_no) + " has a non-finite value");
+        throw core::InputError(path,
+                               "point " + std::to_string(line_no) + " has a non-finite value");
       ++count;
     }
     if (count != values_per_point)
-      throw InputError(path, "point " + std::to_string(line_no) + " has " + std::to_string(count) +
-                                 " values, expected " + std::to_string(values_per_point));
+      throw core::InputError(path, "point " + std::to_string(line_no) + " has " +
+                                       std::to_string(count) + " values, expected " +
+                                       std::to_string(values_per_point));
     ++line_no;
   }
   if (line_no != points)
-    throw InputError(path, "has " + std::to_string(line_no) + " data lines, header says " +
-                               std::to_string(points) + " points");
+    throw core::InputError(path, "has " + std::to_string(line_no) + " data lines, header says " +
+                                     std::to_string(points) + " points");
 }
 
 bool startsWith(const std::string& s, const char* prefix) {
@@ -86,9 +88,9 @@ void preflightHeader(const std::filesystem::path& path, size_t file_size) {
             token.size() <= 10 && token.find_first_not_of("0123456789") == std::string::npos;
         const unsigned long long v = digits ? std::strtoull(token.c_str(), nullptr, 10) : 0;
         if (!digits || v < lo || v > hi)
-          throw InputError(path, "PCD header " + key.substr(0, 16) + ": \"" + token.substr(0, 16) +
-                                     "\" is not a whole number from " + std::to_string(lo) +
-                                     " to " + std::to_string(hi));
+          throw core::InputError(path, "PCD header " + key.substr(0, 16) + ": \"" +
+                                           token.substr(0, 16) + "\" is not a whole number from " +
+                                           std::to_string(lo) + " to " + std::to_string(hi));
         values.push_back(static_cast<size_t>(v));
       }
     };
@@ -98,7 +100,8 @@ void preflightHeader(const std::filesystem::path& path, size_t file_size) {
       readValues(1, 8);
       for (const size_t v : values)
         if (v != 1 && v != 2 && v != 4 && v != 8)
-          throw InputError(path, "PCD header SIZE " + std::to_string(v) + " is not 1, 2, 4 or 8");
+          throw core::InputError(path,
+                                 "PCD header SIZE " + std::to_string(v) + " is not 1, 2, 4 or 8");
       sizes = values;
       sum_sizes = 0;
       for (const size_t v : values) sum_sizes += v;
@@ -110,16 +113,16 @@ void preflightHeader(const std::filesystem::path& path, size_t file_size) {
     } else if (startsWith(key, "WIDTH") || startsWith(key, "HEIGHT") || startsWith(key, "POINTS")) {
       readValues(0, 0xffffffffu);
       if (values.size() != 1)
-        throw InputError(path, "PCD header " + key.substr(0, 16) + " needs one value");
+        throw core::InputError(path, "PCD header " + key.substr(0, 16) + " needs one value");
       if (startsWith(key, "POINTS")) points = std::max(points, values[0]);
     }
   }
   // The largest point step PCL can hold when it reads POINTS: from FIELDS, SIZE or COUNT.
   const size_t step = std::max({4 * fields, sum_sizes, sum_steps, size_t{1}});
   if (points > kMaxBodyRatio * file_size / step)
-    throw InputError(path, "PCD header says " + std::to_string(points) + " points of " +
-                               std::to_string(step) + " bytes, more than a file of " +
-                               std::to_string(file_size) + " bytes holds");
+    throw core::InputError(path, "PCD header says " + std::to_string(points) + " points of " +
+                                     std::to_string(step) + " bytes, more than a file of " +
+                                     std::to_string(file_size) + " bytes holds");
 }
 
 // PCL's readHeader takes each field's offset from SIZE and COUNT but its type from TYPE (float when
@@ -133,17 +136,20 @@ void validateFields(const std::filesystem::path& path, const pcl::PCLPointCloud2
   for (const auto& field : header.fields) {
     const int size = pcl::getFieldSize(field.datatype);
     if (size == 0 || field.count < 1)
-      throw InputError(path, "PCD field \"" + field.name + "\" has an invalid SIZE, TYPE or COUNT");
+      throw core::InputError(path,
+                             "PCD field \"" + field.name + "\" has an invalid SIZE, TYPE or COUNT");
     if (field.offset != offset)
-      throw InputError(path, "PCD field \"" + field.name + "\": SIZE disagrees with TYPE");
+      throw core::InputError(path, "PCD field \"" + field.name + "\": SIZE disagrees with TYPE");
     offset += static_cast<size_t>(field.count) * static_cast<size_t>(size);
     const bool coordinate = field.name == "x" || field.name == "y" || field.name == "z";
     if (coordinate && (field.datatype != pcl::PCLPointField::FLOAT32 || field.count != 1))
-      throw InputError(path, "PCD field \"" + field.name + "\" must be TYPE F, SIZE 4, COUNT 1");
+      throw core::InputError(path,
+                             "PCD field \"" + field.name + "\" must be TYPE F, SIZE 4, COUNT 1");
   }
   if (offset != header.point_step)
-    throw InputError(path, "PCD point size " + std::to_string(header.point_step) +
-                               " disagrees with its fields (" + std::to_string(offset) + " bytes)");
+    throw core::InputError(path, "PCD point size " + std::to_string(header.point_step) +
+                                     " disagrees with its fields (" + std::to_string(offset) +
+                                     " bytes)");
 }
 
 }  // namespace
@@ -151,9 +157,9 @@ void validateFields(const std::filesystem::path& path, const pcl::PCLPointCloud2
 Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "PCD file not found (" + path.string() + ")");
+    throw core::InputError(path, "PCD file not found (" + path.string() + ")");
   const auto file_size = std::filesystem::file_size(path, ec);
-  if (ec || file_size == 0) throw InputError(path, "PCD file is empty");
+  if (ec || file_size == 0) throw core::InputError(path, "PCD file is empty");
 
   preflightHeader(path, file_size);
   // PCL prints its own diagnostics to stderr; ours are the one-line errors below.
@@ -170,31 +176,31 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
     header_status =
         reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx);
   } catch (const std::exception& e) {
-    throw InputError(path, std::string("not a valid PCD file (") + e.what() + ")");
+    throw core::InputError(path, std::string("not a valid PCD file (") + e.what() + ")");
   }
-  if (header_status < 0) throw InputError(path, "not a valid PCD file (unreadable header)");
+  if (header_status < 0) throw core::InputError(path, "not a valid PCD file (unreadable header)");
   bool has[3] = {false, false, false};
   size_t values_per_point = 0;
   for (const auto& field : header.fields) {
     values_per_point += field.count;
     for (int a = 0; a < 3; ++a) has[a] = has[a] || field.name == std::string(1, "xyz"[a]);
   }
-  if (!has[0] || !has[1] || !has[2]) throw InputError(path, "PCD file lacks x, y, z fields");
+  if (!has[0] || !has[1] || !has[2]) throw core::InputError(path, "PCD file lacks x, y, z fields");
   validateFields(path, header);
   const size_t points = static_cast<size_t>(header.width) * header.height;
-  if (points == 0) throw InputError(path, "PCD file has no points");
+  if (points == 0) throw core::InputError(path, "PCD file has no points");
   if (expected_points >= 0 && points != static_cast<size_t>(expected_points))
-    throw InputError(path, "has " + std::to_string(points) + " points, expected " +
-                               std::to_string(expected_points));
-  if (data_idx > file_size) throw InputError(path, "PCD body is missing");
+    throw core::InputError(path, "has " + std::to_string(points) + " points, expected " +
+                                     std::to_string(expected_points));
+  if (data_idx > file_size) throw core::InputError(path, "PCD body is missing");
   if (data_type == 0) {
     validateAsciiBody(path, data_idx, points, values_per_point);
   } else if (data_type == 1) {
     if ((file_size - data_idx) / header.point_step < points)
-      throw InputError(path, "PCD binary body is truncated");
+      throw core::InputError(path, "PCD binary body is truncated");
   } else {
     // binary_compressed: the body starts with compressed/uncompressed sizes that PCL checks.
-    if (file_size < data_idx + 8) throw InputError(path, "PCD compressed body is truncated");
+    if (file_size < data_idx + 8) throw core::InputError(path, "PCD compressed body is truncated");
   }
 
   pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -202,16 +208,16 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   try {
     read_status = reader.read(path.string(), cloud);
   } catch (const std::exception& e) {
-    throw InputError(path, std::string("PCD body could not be read (") + e.what() + ")");
+    throw core::InputError(path, std::string("PCD body could not be read (") + e.what() + ")");
   }
   if (read_status < 0 || cloud.size() != points)
-    throw InputError(path, "PCD body could not be read");
+    throw core::InputError(path, "PCD body could not be read");
   Points out;
   out.reserve(points);
   for (size_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InputError(path, "point " + std::to_string(i) + " has a non-finite coordinate");
+      throw core::InputError(path, "point " + std::to_string(i) + " has a non-finite coordinate");
     out.emplace_back(p.x, p.y, p.z);
   }
   return out;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "augment/assimp_numbers.h"
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -65,7 +65,7 @@ PlyHeader readHeader(const std::filesystem::path& path, const std::string& bytes
   std::string line;
   int number = 0;
   const auto fail = [&](const std::string& why) {
-    throw InputError(
+    throw core::InputError(
         path, "PLY header line " + std::to_string(number) + " ('" + shown(line) + "') " + why);
   };
   while (std::getline(in, line)) {
@@ -191,9 +191,9 @@ void checkPlyCounts(const std::filesystem::path& path, const std::string& bytes)
     for (const PlyProperty& p : e.properties)
       least += reader.leastBytes(p.list ? p.count_bytes : p.value_bytes);
     if (least > 0 && e.count > body / least) {
-      throw InputError(path, "PLY element '" + e.name + "' declares " + std::to_string(e.count) +
-                                 " entries, more than the file's " + std::to_string(body) +
-                                 " body bytes can hold");
+      throw core::InputError(path, "PLY element '" + e.name + "' declares " +
+                                       std::to_string(e.count) + " entries, more than the file's " +
+                                       std::to_string(body) + " body bytes can hold");
     }
     for (uint32_t i = 0; i < e.count && !reader.done(); ++i) {
       for (const PlyProperty& p : e.properties) {
@@ -205,15 +205,15 @@ void checkPlyCounts(const std::filesystem::path& path, const std::string& bytes)
         if (!n) return;
         // assimp keeps a list's length in its declared type: a longer one overran its buffer.
         if (p.count_bytes < 8 && *n >= (uint64_t(1) << (8 * p.count_bytes))) {
-          throw InputError(path, "PLY element '" + e.name + "' " + std::to_string(i) +
-                                     " declares a list of " + std::to_string(*n) +
-                                     " values, more than its " + std::to_string(p.count_bytes) +
-                                     "-byte length type holds");
+          throw core::InputError(
+              path, "PLY element '" + e.name + "' " + std::to_string(i) + " declares a list of " +
+                        std::to_string(*n) + " values, more than its " +
+                        std::to_string(p.count_bytes) + "-byte length type holds");
         }
         if (*n > reader.remaining() / reader.leastBytes(p.value_bytes)) {
-          throw InputError(path, "PLY element '" + e.name + "' " + std::to_string(i) +
-                                     " declares a list of " + std::to_string(*n) +
-                                     " values, more than the rest of the file can hold");
+          throw core::InputError(path, "PLY element '" + e.name + "' " + std::to_string(i) +
+                                           " declares a list of " + std::to_string(*n) +
+                                           " values, more than the rest of the file can hold");
         }
         if (!reader.skip(*n, p.value_bytes)) return;
       }

@@ -8,7 +8,7 @@
 
 namespace augment {
 
-// `bytes` is the whole file. Throws InputError naming `path` when an element count or a list
+// `bytes` is the whole file. Throws core::InputError naming `path` when an element count or a list
 // length exceeds what the rest of the file can hold (every ASCII value takes at least two bytes, a
 // binary one its type's size), a list length exceeds its length type, or a header line is not
 // one of PLY's.

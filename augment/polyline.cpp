@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 

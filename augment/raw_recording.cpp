@@ -1,8 +1,8 @@
 #include "augment/raw_recording.h"
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/pcd_reader.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -24,7 +24,7 @@ RawRecording loadRawRecording(const std::filesystem::path& path, int expected_po
       const std::filesystem::path pcd = rel.is_absolute() ? rel : path.parent_path() / rel;
       try {
         raw.clouds.push_back(readPcdPoints(pcd, -1));
-      } catch (const InputError& e) {
+      } catch (const core::InputError& e) {
         rope.at("cloud").fail(std::string("(") + name + "): " + e.what());
       }
       raw.cloud_names.push_back(name);

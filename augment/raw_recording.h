@@ -19,8 +19,8 @@ struct RawRecording {
   std::vector<std::string> cloud_names;  // as written in the file
 };
 
-// Throws InputError naming the file and the state (states[k].rope.cloud) for a missing, empty or
-// malformed PCD file and a non-finite coordinate, and everything exampleFromJson rejects.
+// Throws core::InputError naming the file and the state (states[k].rope.cloud) for a missing, empty
+// or malformed PCD file and a non-finite coordinate, and everything exampleFromJson rejects.
 RawRecording loadRawRecording(const std::filesystem::path& path, int expected_points);
 
 }  // namespace augment

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "augment/input_error.h"
 #include "augment/text_format.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -45,8 +45,8 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
     for (int k = 0; k < n; ++k) filter(k);
   }
   const auto fail = [&](int k, const std::string& why) {
-    throw InputError(raw.file, "states[" + std::to_string(k) + "].rope.cloud (" +
-                                   raw.cloud_names[k] + "): " + why);
+    throw core::InputError(raw.file, "states[" + std::to_string(k) + "].rope.cloud (" +
+                                         raw.cloud_names[k] + "): " + why);
   };
   for (int k = 0; k < n; ++k) {
     if (!fits[k].filtered.error.empty()) fail(k, fits[k].filtered.error);

@@ -2,8 +2,8 @@
 // state's cloud is filtered (cloud_filter.h, with cloud_exclusion.h's predicate for its joints);
 // then the states are fitted in order (rope_fit.h), each with the previous state's fit as its
 // prior. A cloud that gives no rope (empty, no rope-sized cluster, far from both grippers) is bad
-// input: InputError "FILE: states[k].rope.cloud (NAME): why". A state whose diagnostics pass a
-// scene threshold (Scene::fit) is an outcome: its reasons are listed, one phrase each.
+// input: core::InputError "FILE: states[k].rope.cloud (NAME): why". A state whose diagnostics pass
+// a scene threshold (Scene::fit) is an outcome: its reasons are listed, one phrase each.
 #pragma once
 
 #include <functional>

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <random>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/text_format.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -90,13 +90,13 @@ RecordingScript loadRecordingScript(const std::filesystem::path& path) {
 
 Points ropeFromPolyline(const Points& via, int points, double length) {
   if (via.size() < 2) {
-    throw InputError("rope polyline has " + std::to_string(via.size()) +
-                     " via points, expected at least 2");
+    throw core::InputError("rope polyline has " + std::to_string(via.size()) +
+                           " via points, expected at least 2");
   }
   AUGSCOPE_CHECK(points >= 2 && length > 0, "points %d, length %g", points, length);
   std::vector<double> arc(via.size(), 0.0);
   for (size_t i = 1; i < via.size(); ++i) arc[i] = arc[i - 1] + (via[i] - via[i - 1]).norm();
-  if (arc.back() <= 0) throw InputError("rope polyline has zero length");
+  if (arc.back() <= 0) throw core::InputError("rope polyline has zero length");
 
   Points rope(points);
   size_t segment = 0;  // via[segment] .. via[segment + 1] holds the arc length s
@@ -161,16 +161,17 @@ Example simulateRecording(const RecordingScript& original, const Scene& scene,
     const size_t index = example.states.size();
     const std::string where = "state " + std::to_string(index);
     if (sim.stats.max_strain > limits.max_strain) {
-      throw InputError(script.file, where + ": rope stretched by " +
-                                        format("%.1f%% (limit %.1f%%)", 100 * sim.stats.max_strain,
-                                               100 * limits.max_strain) +
-                                        "; are the grippers farther apart than the rope allows?");
+      throw core::InputError(
+          script.file,
+          where + ": rope stretched by " +
+              format("%.1f%% (limit %.1f%%)", 100 * sim.stats.max_strain, 100 * limits.max_strain) +
+              "; are the grippers farther apart than the rope allows?");
     }
     if (sim.stats.min_sdf < limits.min_sdf) {
-      throw InputError(script.file, where + ": rope point " +
-                                        std::to_string(sim.stats.min_sdf_index) +
-                                        format(" is %.1f mm inside the environment (limit %.1f mm)",
-                                               -1e3 * sim.stats.min_sdf, -1e3 * limits.min_sdf));
+      throw core::InputError(script.file,
+                             where + ": rope point " + std::to_string(sim.stats.min_sdf_index) +
+                                 format(" is %.1f mm inside the environment (limit %.1f mm)",
+                                        -1e3 * sim.stats.min_sdf, -1e3 * limits.min_sdf));
     }
     State state;
     state.rope = rope;
@@ -180,21 +181,21 @@ Example simulateRecording(const RecordingScript& original, const Scene& scene,
                              scene.robot.collision_margin, scene.robot.ik_attempts, ik_options);
     const IkResult& ik = solved.ik;
     if (ik.success && !solved.collisions.empty()) {
-      throw InputError(script.file,
-                       where + ": no collision-free IK in " + std::to_string(solved.starts) +
-                           " starts: robot " +
-                           solved.collisions.front().describe(collision->environment(),
-                                                              scene.robot.collision_margin));
+      throw core::InputError(script.file,
+                             where + ": no collision-free IK in " + std::to_string(solved.starts) +
+                                 " starts: robot " +
+                                 solved.collisions.front().describe(collision->environment(),
+                                                                    scene.robot.collision_margin));
     }
     if (!ik.success) {
       const Eigen::Vector3d& l = state.grippers[0];
       const Eigen::Vector3d& r = state.grippers[1];
-      throw InputError(script.file, where + ": IK failed for grippers left " +
-                                        format("(%.3f, %.3f, %.3f)", l.x(), l.y(), l.z()) +
-                                        " right " +
-                                        format("(%.3f, %.3f, %.3f)", r.x(), r.y(), r.z()) +
-                                        format(": tool errors %.4f, %.4f m > tolerance %.4f m",
-                                               ik.error[0], ik.error[1], limits.ik_tolerance));
+      throw core::InputError(
+          script.file, where + ": IK failed for grippers left " +
+                           format("(%.3f, %.3f, %.3f)", l.x(), l.y(), l.z()) + " right " +
+                           format("(%.3f, %.3f, %.3f)", r.x(), r.y(), r.z()) +
+                           format(": tool errors %.4f, %.4f m > tolerance %.4f m", ik.error[0],
+                                  ik.error[1], limits.ik_tolerance));
     }
     seed = ik.joints;
     state.joints = ik.joints;

@@ -52,11 +52,11 @@ struct RecordingScript {
   std::vector<Action> waypoints;  // commanded gripper positions, one action each
 };
 
-// Reads and validates a script; throws InputError naming the file and the key path.
+// Reads and validates a script; throws core::InputError naming the file and the key path.
 RecordingScript loadRecordingScript(const std::filesystem::path& path);
 
 // `points` points spaced equally along the first `length` metres of the polyline (see the rule
-// above). Throws InputError when the polyline has fewer than 2 points or zero length.
+// above). Throws core::InputError when the polyline has fewer than 2 points or zero length.
 Points ropeFromPolyline(const Points& via, int points, double length);
 
 // The script with its jitter applied (identity when jitter is 0).
@@ -74,7 +74,7 @@ struct RecordingReport {
   double seconds = 0;
 };
 
-// Limits beyond which a simulated state rejects the script (InputError naming the script).
+// Limits beyond which a simulated state rejects the script (core::InputError naming the script).
 struct RecordingLimits {
   double ik_tolerance = 5e-4;  // metres between tool and gripper
   double max_strain = 0.05;    // relative segment length error
@@ -84,10 +84,10 @@ struct RecordingLimits {
 // Simulates the script (jitter applied) in the scene and returns the recording. `scene_ref` is
 // written to Example::scene (the scene's path as seen from the recording's folder). The label holds
 // category, description, script name, seed, jitter, the simulator settings and per-state numbers.
-// Throws InputError naming the script when IK fails for a state or a state breaks the limits.
+// Throws core::InputError naming the script when IK fails for a state or a state breaks the limits.
 // With a RobotCollision, IK is collision-free (solveIkCollisionFree with the scene's
 // robot.collision_margin and robot.ik_attempts), and a state whose robot cannot reach the grippers
-// without a link too close to the environment is an InputError naming the state and the link.
+// without a link too close to the environment is an core::InputError naming the state and the link.
 Example simulateRecording(const RecordingScript& script, const Scene& scene,
                           const SignedDistanceField& sdf, const RobotModel& robot,
                           const RopeSimSettings& settings, const std::string& scene_ref,

@@ -23,7 +23,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -34,7 +34,7 @@ constexpr int kMaxArmJoints = 16;  // IK works on fixed-capacity vectors: no hea
 using ArmVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmJoints, 1>;
 using ArmJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxArmJoints>;
 
-// Collects urdfdom's console_bridge errors while parsing, so they can go into the InputError.
+// Collects urdfdom's console_bridge errors while parsing, so they can go into the core::InputError.
 class CapturingOutput : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
@@ -107,16 +107,16 @@ VisualGeometry geometryOf(const urdf::Geometry& geometry, const std::string& lin
       std::string name = mesh.filename;
       if (name.rfind("file://", 0) == 0) name = name.substr(7);
       if (name.find("://") != std::string::npos) {
-        throw InputError(file, "link '" + link + "' mesh '" + mesh.filename +
-                                   "': only plain or file:// paths are supported");
+        throw core::InputError(file, "link '" + link + "' mesh '" + mesh.filename +
+                                         "': only plain or file:// paths are supported");
       }
       std::filesystem::path p = name;
       if (p.is_relative()) p = folder / p;
       p = std::filesystem::absolute(p).lexically_normal();
       std::error_code ec;
       if (!std::filesystem::is_regular_file(p, ec)) {
-        throw InputError(file, "link '" + link + "' mesh '" + mesh.filename + "' not found (" +
-                                   p.string() + ")");
+        throw core::InputError(file, "link '" + link + "' mesh '" + mesh.filename +
+                                         "' not found (" + p.string() + ")");
       }
       g.kind = VisualGeometry::Kind::kMesh;
       g.mesh = p;
@@ -231,12 +231,12 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
   const std::filesystem::path& file = spec.urdf;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file, "cannot open URDF file " + file.string());
+    throw core::InputError(file, "cannot open URDF file " + file.string());
   }
   std::ifstream in(file, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  if (!in) throw InputError(file, "cannot read URDF file " + file.string());
+  if (!in) throw core::InputError(file, "cannot read URDF file " + file.string());
   const std::string xml = text.str();
 
   urdf::ModelInterfaceSharedPtr model;
@@ -257,10 +257,12 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
     parse_error = capture.first_error;
   }
   if (!model) {
-    throw InputError(file, "URDF parse failed" + (parse_error.empty() ? "" : ": " + parse_error));
+    throw core::InputError(file,
+                           "URDF parse failed" + (parse_error.empty() ? "" : ": " + parse_error));
   }
-  if (!model->getRoot()) throw InputError(file, "URDF has no root link");
-  if (!spec.X_WB.matrix().allFinite()) throw InputError(file, "robot base pose is not finite");
+  if (!model->getRoot()) throw core::InputError(file, "URDF has no root link");
+  if (!spec.X_WB.matrix().allFinite())
+    throw core::InputError(file, "robot base pose is not finite");
 
   RobotModel robot;
   Impl& m = *robot.impl_;
@@ -274,7 +276,7 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
     a.tool = spec.grippers[arm].link;
     urdf::LinkConstSharedPtr link = model->getLink(a.tool);
     if (!link) {
-      throw InputError(
+      throw core::InputError(
           file, std::string(kArmName[arm]) + " tool link '" + a.tool + "' not found in the URDF");
     }
     std::vector<urdf::JointConstSharedPtr> path;  // tool up to the root
@@ -287,26 +289,27 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
         // The cycle's links own each other (child_links are shared pointers): break it, or the
         // whole model leaks.
         for (auto& [name, l] : model->links_) l->child_links.clear();
-        throw InputError(file, "the links above '" + a.tool + "' form a cycle");
+        throw core::InputError(file, "the links above '" + a.tool + "' form a cycle");
       }
     }
     std::reverse(path.begin(), path.end());
     a.offset = static_cast<int>(m.joints.size());
     for (const auto& joint : path) {
       if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR) {
-        throw InputError(file, "joint '" + joint->name + "' on the chain to '" + a.tool +
-                                   "' is floating or planar (unsupported)");
+        throw core::InputError(file, "joint '" + joint->name + "' on the chain to '" + a.tool +
+                                         "' is floating or planar (unsupported)");
       }
       if (movable(joint->type)) {
         if (joint->type == urdf::Joint::CONTINUOUS || !joint->limits ||
             !std::isfinite(joint->limits->lower) || !std::isfinite(joint->limits->upper) ||
             !(joint->limits->lower < joint->limits->upper)) {
-          throw InputError(file,
-                           "joint '" + joint->name + "' has no finite limits (lower < upper)");
+          throw core::InputError(
+              file, "joint '" + joint->name + "' has no finite limits (lower < upper)");
         }
         if (m.joint_index.count(joint->name)) {
-          throw InputError(file, "joint '" + joint->name +
-                                     "' is on both tool chains; the arms must be independent");
+          throw core::InputError(
+              file,
+              "joint '" + joint->name + "' is on both tool chains; the arms must be independent");
         }
         m.joint_index[joint->name] = static_cast<int>(m.joints.size());
         m.joints.push_back({joint->name, joint->limits->lower, joint->limits->upper});
@@ -318,12 +321,12 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
     }
     a.count = static_cast<int>(m.joints.size()) - a.offset;
     if (a.count > kMaxArmJoints) {
-      throw InputError(file, "chain to '" + a.tool + "' has " + std::to_string(a.count) +
-                                 " movable joints, at most " + std::to_string(kMaxArmJoints) +
-                                 " are supported");
+      throw core::InputError(file, "chain to '" + a.tool + "' has " + std::to_string(a.count) +
+                                       " movable joints, at most " + std::to_string(kMaxArmJoints) +
+                                       " are supported");
     }
     if (a.count == 0) {
-      throw InputError(
+      throw core::InputError(
           file, "no chain with movable joints from '" + root + "' to tool link '" + a.tool + "'");
     }
     AUGSCOPE_CHECK(static_cast<int>(a.chain.getNrOfJoints()) == a.count, "%u vs %d",

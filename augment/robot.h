@@ -108,8 +108,8 @@ struct VisualGeometry {
 
 class RobotModel {
  public:
-  // Throws InputError naming the URDF for a missing file, parse errors, missing tool links, no
-  // chain to a tool link, movable joints without finite limits, chains sharing a movable joint.
+  // Throws core::InputError naming the URDF for a missing file, parse errors, missing tool links,
+  // no chain to a tool link, movable joints without finite limits, chains sharing a movable joint.
   static RobotModel load(const RobotSpec& spec);
 
   const std::vector<JointInfo>& joints() const;  // all movable joints of both chains

@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "augment/exact_check.h"
-#include "augment/input_error.h"
 #include "augment/mesh_shapes.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -161,12 +161,12 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
         for (Eigen::Vector3d& v : mesh_G.vertices) v = v.cwiseProduct(g.size);
         const WatertightReport report = checkWatertight(mesh_G);
         if (!report.watertight()) {
-          throw InputError(robot.urdfPath(),
-                           "link '" + g.link + "' mesh " + g.mesh.string() +
-                               " is not watertight (" + std::to_string(report.boundary_edges) +
-                               " boundary, " + std::to_string(report.nonmanifold_edges) +
-                               " non-manifold, " + std::to_string(report.misoriented_edges) +
-                               " misoriented edges)");
+          throw core::InputError(
+              robot.urdfPath(), "link '" + g.link + "' mesh " + g.mesh.string() +
+                                    " is not watertight (" + std::to_string(report.boundary_edges) +
+                                    " boundary, " + std::to_string(report.nonmanifold_edges) +
+                                    " non-manifold, " + std::to_string(report.misoriented_edges) +
+                                    " misoriented edges)");
         }
         break;
       }

@@ -5,9 +5,9 @@
 // Conventions:
 // - A link's collision geometry is its URDF <collision> elements, else its visual ones
 //   (RobotModel::collisionGeometry). Meshes load with loadMesh and must be watertight (closed):
-//   otherwise inside tests are meaningless, and loading fails with an InputError naming the URDF,
-//   the link and the mesh. Boxes, cylinders (mesh_shapes.h) and spheres (kPrimitiveSegments sides)
-//   become meshes.
+//   otherwise inside tests are meaningless, and loading fails with an core::InputError naming the
+//   URDF, the link and the mesh. Boxes, cylinders (mesh_shapes.h) and spheres (kPrimitiveSegments
+//   sides) become meshes.
 // - A link collides when its distance to the environment is below the margin (the scene's
 //   robot.collision_margin). Distances are exact while positive; for overlapping meshes the
 //   reported depth is the deepest vertex of either mesh inside the other.
@@ -44,7 +44,7 @@ struct LinkCollision {
 
 class RobotCollision {
  public:
-  // Throws InputError for a link mesh that is missing, empty or not watertight.
+  // Throws core::InputError for a link mesh that is missing, empty or not watertight.
   // `grid`, when given, must be the SDF grid of this same environment (sceneSdf of the scene `env`
   // was built from, within gridErrorBound of its exact distance) and outlive this object. Then
   // collisions() runs FCL only on the links the grid cannot certify clear (robot_collision.cpp):

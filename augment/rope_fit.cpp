@@ -7,9 +7,9 @@
 #include <map>
 #include <tuple>
 
-#include "augment/input_error.h"
 #include "augment/polyline.h"
 #include "augment/text_format.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 

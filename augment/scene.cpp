@@ -2,10 +2,10 @@
 
 #include <chrono>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/scene_fields.h"
 #include "augment/valid_model.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -36,7 +36,7 @@ EnvironmentMesh readEnvironmentMesh(const JsonReader& e) {
   const auto start = std::chrono::steady_clock::now();
   try {
     m.mesh = transformed(loadMesh(m.path), m.X_WM);
-  } catch (const InputError& error) {
+  } catch (const core::InputError& error) {
     mesh.fail("(" + m.path.string() + "): " + error.what());
   }
   m.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -162,11 +162,11 @@ struct Scene {
   std::vector<const TriangleMesh*> meshes() const;
 };
 
-// Reads and validates a scene file; throws InputError naming the file, the key path and the
+// Reads and validates a scene file; throws core::InputError naming the file, the key path and the
 // problem.
 Scene loadScene(const std::filesystem::path& path);
 // Makes the scene use the learned validity model in `model_file` (as given, e.g. from
-// --valid-model) instead of what its file says; loads it (InputError naming the model file).
+// --valid-model) instead of what its file says; loads it (core::InputError naming the model file).
 void setValidModel(Scene& scene, const std::filesystem::path& model_file);
 
 }  // namespace augment

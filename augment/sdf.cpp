@@ -15,7 +15,7 @@
 #include <map>
 #include <system_error>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -47,7 +47,7 @@ struct Grid {
 
 Grid makeGrid(const SdfSettings& s) {
   if (!(s.resolution > 0) || !std::isfinite(s.resolution)) {
-    throw InputError("sdf.resolution must be positive, got " + std::to_string(s.resolution));
+    throw core::InputError("sdf.resolution must be positive, got " + std::to_string(s.resolution));
   }
   Grid g;
   g.h = s.resolution;
@@ -55,12 +55,12 @@ Grid makeGrid(const SdfSettings& s) {
   for (int a = 0; a < 3; ++a) {
     const double cells = std::round((s.max[a] - s.min[a]) / s.resolution);
     if (!(cells >= 2) || cells > 1e5) {
-      throw InputError("sdf extent along " + std::string(1, "xyz"[a]) +
-                       " must span 2 to 100000 voxels, got " + std::to_string(cells));
+      throw core::InputError("sdf extent along " + std::string(1, "xyz"[a]) +
+                             " must span 2 to 100000 voxels, got " + std::to_string(cells));
     }
     g.dims[a] = static_cast<int>(cells);
   }
-  if (g.count() > (int64_t(1) << 30)) throw InputError("sdf grid has more than 2^30 voxels");
+  if (g.count() > (int64_t(1) << 30)) throw core::InputError("sdf grid has more than 2^30 voxels");
   return g;
 }
 

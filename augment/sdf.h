@@ -43,9 +43,9 @@
 #include <string>
 #include <vector>
 
-#include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "augment/scene.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -158,7 +158,7 @@ inline double lipschitzRadius(const SdfSampler& sdf, const SdfLipschitz& bounds,
 }
 
 // Builds the SDF of the union of the meshes (world frame) over the settings' extent.
-// Throws InputError for a non-positive resolution or an extent narrower than two voxels.
+// Throws core::InputError for a non-positive resolution or an extent narrower than two voxels.
 SignedDistanceField buildSdf(const std::vector<const TriangleMesh*>& meshes,
                              const SdfSettings& settings, SdfBuildStats* stats = nullptr);
 

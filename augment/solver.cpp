@@ -8,9 +8,9 @@
 
 #include "augment/contact_solver.h"
 #include "augment/gaussian.h"
-#include "augment/input_error.h"
 #include "augment/seeds.h"
 #include "augment/text_format.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -57,17 +57,17 @@ AugmentationProblem::AugmentationProblem(const Scene& scene_in, const SignedDist
   for (int k = 0; k < 2; ++k) {
     held[k] = scene->robot.grippers[k].rope_index;
     if (held[k] < 0 || held[k] >= static_cast<int>(original.states.front().rope.size())) {
-      throw InputError(who + ": gripper " + std::to_string(k) + " holds rope point " +
-                       std::to_string(held[k]) + ", but the rope has " +
-                       std::to_string(original.states.front().rope.size()) + " points");
+      throw core::InputError(who + ": gripper " + std::to_string(k) + " holds rope point " +
+                             std::to_string(held[k]) + ", but the rope has " +
+                             std::to_string(original.states.front().rope.size()) + " points");
     }
   }
   moved = collectMovedPoints(original, scene->occupancy.points_per_segment);
   objectives = makeObjectives(*scene, *sdf, moved);
   if (!robot) {
     if (!original.joint_names.empty()) {
-      throw InputError(who + ": has joints but scene " + scene->file.filename().string() +
-                       " has no robot to re-solve them");
+      throw core::InputError(who + ": has joints but scene " + scene->file.filename().string() +
+                             " has no robot to re-solve them");
     }
     return;
   }
@@ -76,7 +76,7 @@ AugmentationProblem::AugmentationProblem(const Scene& scene_in, const SignedDist
     const auto it = std::find(original.joint_names.begin(), original.joint_names.end(), name);
     if (it == original.joint_names.end()) {
       if (!original.joint_names.empty()) {
-        throw InputError(who + ": joint_names lacks the robot's joint '" + name + "'");
+        throw core::InputError(who + ": joint_names lacks the robot's joint '" + name + "'");
       }
       joint_from_example.push_back(-1);
     } else {
@@ -94,9 +94,9 @@ void AugmentationProblem::enableExactChecks(const EnvironmentGeometry& g,
 
 void AugmentationProblem::enableResimulation() {
   if (original.states.size() < 2 || original.actions.size() + 1 != original.states.size()) {
-    throw InputError("example " + original.name + ": re-simulation needs " +
-                     std::to_string(original.states.size() - 1) + " actions, it has " +
-                     std::to_string(original.actions.size()));
+    throw core::InputError("example " + original.name + ": re-simulation needs " +
+                           std::to_string(original.states.size() - 1) + " actions, it has " +
+                           std::to_string(original.actions.size()));
   }
   resimulate = true;
   resim_floor = resimulationError(*sdf, ropeSimSettings(*scene), held, original);

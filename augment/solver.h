@@ -89,15 +89,15 @@ struct AugmentationProblem {
   bool resimulate = false;
   ResimulationError resim_floor;
 
-  // Throws InputError naming the example for joints the robot lacks, joints without a robot, or a
-  // rope shorter than the scene's grasp indices.
+  // Throws core::InputError naming the example for joints the robot lacks, joints without a robot,
+  // or a rope shorter than the scene's grasp indices.
   AugmentationProblem(const Scene& scene, const SignedDistanceField& sdf, const RobotModel* robot,
                       Example example);
   // Decides occupancy and penetration on `geometry` and checks the robot's links (when
   // robot_collision is given; it must be built on the same geometry and robot).
   void enableExactChecks(const EnvironmentGeometry& geometry, const RobotCollision* collision);
   // Re-simulates every candidate that passes the other checks; measures the floor once here.
-  // Needs states.size() − 1 actions (InputError otherwise).
+  // Needs states.size() − 1 actions (core::InputError otherwise).
   void enableResimulation();
   // The re-simulation limit: max(acceptance.max_resim_error, the floor).
   double resimLimit() const;

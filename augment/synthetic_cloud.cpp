@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/seeds.h"
+#include "core/input_error.h"
 
 namespace augment {
 

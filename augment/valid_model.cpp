@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "core/input_error.h"
 
 namespace augment {
 
@@ -137,7 +137,7 @@ nlohmann::json validModelToJson(const ValidModel& model) {
 }
 
 ValidModel loadValidModel(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path, "validity model file not found");
+  if (!std::filesystem::exists(path)) throw core::InputError(path, "validity model file not found");
   const nlohmann::json doc = readJsonFile(path);
   const JsonReader root(doc, path);
   if (!doc.is_object()) root.fail("is not a JSON object, expected a validity model");

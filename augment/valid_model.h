@@ -80,8 +80,8 @@ ValidModel fitValidModel(const std::vector<Vector6d>& inputs, const std::vector<
                          const ValidModelHyper& hyper, int centers);
 
 nlohmann::json validModelToJson(const ValidModel& model);
-// Reads a model file; throws InputError naming the file: missing, malformed JSON, another format
-// or version, input_size ≠ 6, another parameterization, non-finite or inconsistent numbers.
+// Reads a model file; throws core::InputError naming the file: missing, malformed JSON, another
+// format or version, input_size ≠ 6, another parameterization, non-finite or inconsistent numbers.
 ValidModel loadValidModel(const std::filesystem::path& path);
 // Writes through a temporary file and rename.
 void saveValidModel(const ValidModel& model, const std::filesystem::path& path);

@@ -13,9 +13,9 @@
 #include <mutex>
 #include <set>
 
-#include "augment/input_error.h"
 #include "cli/augment_options.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/batch_resume.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
@@ -46,7 +46,7 @@ int runBatch(const BatchCommand& c) {
   // Parse and validate everything first.
   const augment::AugmentSettings settings = pipeline::augmentSettings(c.options);
   if (c.threads < 0)
-    throw augment::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
+    throw core::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
   const std::filesystem::path folder = c.folder;
   std::vector<std::filesystem::path> files = pipeline::recordingFiles(folder);
   const pipeline::Shard shard = pipeline::parseShard(c.shard);
@@ -69,11 +69,10 @@ int runBatch(const BatchCommand& c) {
     augment::Example example = pipeline::loadExampleFor(job.file, *resources);
     if (example.name.find('/') != std::string::npos || example.name == "." ||
         example.name == "..") {
-      throw augment::InputError(job.file, "name '" + example.name + "' cannot be a folder name");
+      throw core::InputError(job.file, "name '" + example.name + "' cannot be a folder name");
     }
     if (!names.insert(example.name).second) {
-      throw augment::InputError(job.file,
-                                "name '" + example.name + "' is used by another recording");
+      throw core::InputError(job.file, "name '" + example.name + "' is used by another recording");
     }
     job.problem = std::make_unique<augment::AugmentationProblem>(
         pipeline::makeProblem(*resources, std::move(example), settings));

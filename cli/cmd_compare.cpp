@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "render/image_compare.h"
 #include "render/image_io.h"
 
@@ -41,14 +41,14 @@ double parseNumber(const char* option, const std::string& text) {
   errno = 0;
   const double v = std::strtod(begin, &end);
   if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(v))
-    throw augment::InputError(std::string(option) + ": \"" + text + "\" is not a number");
+    throw core::InputError(std::string(option) + ": \"" + text + "\" is not a number");
   return v;
 }
 
 int parseInteger(const char* option, const std::string& text) {
   const double v = parseNumber(option, text);
   if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw augment::InputError(std::string(option) + ": \"" + text + "\" is not an integer");
+    throw core::InputError(std::string(option) + ": \"" + text + "\" is not an integer");
   return static_cast<int>(v);
 }
 
@@ -72,7 +72,7 @@ int runCompare(const CompareCliOptions& o) {
   const fs::path diff_path = o.diff.empty() ? defaultDiffPath(o.actual) : fs::path(o.diff);
   if (fs::absolute(diff_path).lexically_normal() == fs::absolute(o.expected).lexically_normal() ||
       fs::absolute(diff_path).lexically_normal() == fs::absolute(o.actual).lexically_normal())
-    throw augment::InputError(diff_path, "the diff image would overwrite an input image");
+    throw core::InputError(diff_path, "the diff image would overwrite an input image");
 
   const render::CompareResult r = render::compareImageFiles(o.expected, o.actual, options);
 
@@ -101,7 +101,7 @@ int runCompare(const CompareCliOptions& o) {
 
   std::error_code ec;
   if (diff_path.has_parent_path()) fs::create_directories(diff_path.parent_path(), ec);
-  if (ec) throw augment::InputError(diff_path, "cannot create its folder: " + ec.message());
+  if (ec) throw core::InputError(diff_path, "cannot create its folder: " + ec.message());
   render::writePng(diff_path, r.diff,
                    {{"Software", "augscope compare"},
                     {"augscope:expected", o.expected},

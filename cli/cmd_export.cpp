@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <memory>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/seed_option.h"
+#include "core/input_error.h"
 #include "pipeline/dataset.h"
 #include "pipeline/hdf5_dataset.h"
 #include "pipeline/progress.h"
@@ -45,11 +45,11 @@ std::string counts(const pipeline::Dataset& d) {
 int runExport(const ExportCommand& c) {
   // Parse and validate.
   if (c.format != "hdf5" && c.format != "recordings") {
-    throw augment::InputError("--format is '" + c.format + "', expected hdf5 or recordings");
+    throw core::InputError("--format is '" + c.format + "', expected hdf5 or recordings");
   }
   const fs::path out = c.out;
   if (fs::exists(out) && !c.force) {
-    throw augment::InputError(out, "exists; pass --force to replace it");
+    throw core::InputError(out, "exists; pass --force to replace it");
   }
   const auto start = std::chrono::steady_clock::now();
 
@@ -64,8 +64,8 @@ int runExport(const ExportCommand& c) {
     pipeline::Hdf5DatasetWriter().write(dataset, out);
   } else {
     if (c.inputs.size() != 1) {
-      throw augment::InputError("--format recordings reads one HDF5 file, got " +
-                                std::to_string(c.inputs.size()) + " inputs");
+      throw core::InputError("--format recordings reads one HDF5 file, got " +
+                             std::to_string(c.inputs.size()) + " inputs");
     }
     dataset = pipeline::readHdf5Dataset(c.inputs.front());
     pipeline::RecordingsWriter().write(dataset, out);

@@ -11,9 +11,9 @@
 #include <fstream>
 #include <memory>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/web_assets.h"
+#include "core/input_error.h"
 #include "pipeline/progress.h"
 #include "pipeline/run_data.h"
 #include "pipeline/staged_directory.h"
@@ -45,7 +45,7 @@ constexpr std::pair<const char*, const char*> kThreeFiles[] = {
 void writeText(const fs::path& file, std::string_view text) {
   std::ofstream out(file, std::ios::binary);
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out.good()) throw augment::InputError(file.string() + ": cannot write");
+  if (!out.good()) throw core::InputError(file.string() + ": cannot write");
 }
 
 int runExportWeb(const ExportWebCommand& c) {
@@ -54,9 +54,9 @@ int runExportWeb(const ExportWebCommand& c) {
   // replaced.
   for (const auto& [source, name] : kThreeFiles) {
     if (!fs::is_regular_file(threeDir() / source)) {
-      throw augment::InputError((threeDir() / source).string() +
-                                ": not found (three.js from Debian's libjs-three, which "
-                                "scripts/install_deps.sh installs; or set AUGSCOPE_THREE_DIR)");
+      throw core::InputError((threeDir() / source).string() +
+                             ": not found (three.js from Debian's libjs-three, which "
+                             "scripts/install_deps.sh installs; or set AUGSCOPE_THREE_DIR)");
     }
   }
   pipeline::StagedDirectory::checkReplaceable(c.out, "data.js");
@@ -93,7 +93,7 @@ int runExportWeb(const ExportWebCommand& c) {
     std::error_code ec;
     fs::copy_file(threeDir() / source, dir.path() / name, ec);  // follows Debian's symlinks
     if (ec)
-      throw augment::InputError((threeDir() / source).string() + ": cannot copy: " + ec.message());
+      throw core::InputError((threeDir() / source).string() + ": cannot copy: " + ec.message());
   }
   writeText(dir.path() / "data.js", data);
   dir.commit();

@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/raw_recording.h"
 #include "augment/recording_fit.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/augment_pipeline.h"
 #include "pipeline/parallel_for.h"
 #include "viz/fit_figure.h"
@@ -52,9 +52,9 @@ int runFitRope(const FitRopeOptions& o) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
   // Parse and validate.
-  if (o.threads < 0) throw augment::InputError("--threads is negative, expected >= 0");
+  if (o.threads < 0) throw core::InputError("--threads is negative, expected >= 0");
   if (!o.figure.empty() && fs::path(o.figure).extension() != ".png")
-    throw augment::InputError("--figure " + o.figure + ": expected a .png file");
+    throw core::InputError("--figure " + o.figure + ": expected a .png file");
   const fs::path raw_file = o.raw;
   const fs::path scene_file = pipeline::sceneFileFor(raw_file, o.scene);
   const auto resources = pipeline::loadSceneResources(scene_file, o.cache);
@@ -62,12 +62,11 @@ int runFitRope(const FitRopeOptions& o) {
   augment::RawRecording raw = augment::loadRawRecording(raw_file, scene.rope.points);
   const augment::RobotSpec& spec = scene.robot;
   if (spec.grippers[0].rope_index != 0 || spec.grippers[1].rope_index != scene.rope.points - 1)
-    throw augment::InputError(scene.file, "robot.grippers hold rope points " +
-                                              std::to_string(spec.grippers[0].rope_index) +
-                                              " and " +
-                                              std::to_string(spec.grippers[1].rope_index) +
-                                              ", fit-rope needs the rope's ends (0 and " +
-                                              std::to_string(scene.rope.points - 1) + ")");
+    throw core::InputError(scene.file, "robot.grippers hold rope points " +
+                                           std::to_string(spec.grippers[0].rope_index) + " and " +
+                                           std::to_string(spec.grippers[1].rope_index) +
+                                           ", fit-rope needs the rope's ends (0 and " +
+                                           std::to_string(scene.rope.points - 1) + ")");
   std::vector<std::vector<double>> joints;
   const augment::RobotModel* robot = resources->robot ? &*resources->robot : nullptr;
   if (robot != nullptr) {
@@ -77,8 +76,8 @@ int runFitRope(const FitRopeOptions& o) {
   }
   const int states = static_cast<int>(raw.example.states.size());
   if (o.figure_state < -states || o.figure_state >= states)
-    throw augment::InputError("--figure-state " + std::to_string(o.figure_state) +
-                              " is out of range for " + std::to_string(states) + " states");
+    throw core::InputError("--figure-state " + std::to_string(o.figure_state) +
+                           " is out of range for " + std::to_string(states) + " states");
 
   // Compute.
   const augment::RecordingFitOptions options;

@@ -21,12 +21,12 @@
 
 #include "augment/example.h"
 #include "augment/generated_scripts.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/robot.h"
 #include "augment/scene_generator.h"
 #include "augscope_version.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/recording_simulation.h"
 #include "pipeline/staged_directory.h"
 
@@ -49,10 +49,10 @@ struct GenerateSceneOptions {
 
 std::string readBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in.is_open()) throw augment::InputError(file, "cannot open");
+  if (!in.is_open()) throw core::InputError(file, "cannot open");
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw augment::InputError(file, "cannot read");
+  if (in.bad()) throw core::InputError(file, "cannot read");
   return text.str();
 }
 
@@ -71,8 +71,8 @@ RobotFiles readRobotFiles(const fs::path& urdf) {
     if (geometry.mesh.empty()) continue;
     const fs::path rel = geometry.mesh.lexically_normal().lexically_relative(folder);
     if (rel.empty() || *rel.begin() == "..") {
-      throw augment::InputError(urdf, "mesh " + geometry.mesh.string() +
-                                          " is outside the URDF's folder; cannot copy the robot");
+      throw core::InputError(urdf, "mesh " + geometry.mesh.string() +
+                                       " is outside the URDF's folder; cannot copy the robot");
     }
     bool seen = false;
     for (const auto& f : files) seen = seen || f.first == rel;
@@ -84,7 +84,7 @@ RobotFiles readRobotFiles(const fs::path& urdf) {
 void makeFolder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw augment::InputError(dir.string() + ": cannot create the folder: " + ec.message());
+  if (ec) throw core::InputError(dir.string() + ": cannot create the folder: " + ec.message());
 }
 
 // Writes the scene's files that need no simulation: scene.json, layout.json, meshes, robot.
@@ -127,7 +127,7 @@ std::optional<Recorded> recordScript(const augment::GeneratedScene& g,
         augment::Example example =
             pipeline::simulateScript(context, *script, kSceneRef, /*print_states=*/false, note);
         return Recorded{*script, std::move(example)};
-      } catch (const augment::InputError& e) {
+      } catch (const core::InputError& e) {
         *reason = e.what();  // rejected by the simulator
       }
     }
@@ -184,11 +184,11 @@ bool generateOne(std::uint64_t seed, const fs::path& final_dir, const RobotFiles
 
 int runGenerateScene(const GenerateSceneOptions& o) {
   // Validate everything before any work.
-  if (o.seed < 0) throw augment::InputError("--seed must be >= 0, got " + std::to_string(o.seed));
+  if (o.seed < 0) throw core::InputError("--seed must be >= 0, got " + std::to_string(o.seed));
   if (o.count && *o.count < 1) {
-    throw augment::InputError("--count must be at least 1, got " + std::to_string(*o.count));
+    throw core::InputError("--count must be at least 1, got " + std::to_string(*o.count));
   }
-  if (o.out.empty()) throw augment::InputError("--out is empty, expected a folder");
+  if (o.out.empty()) throw core::InputError("--out is empty, expected a folder");
   const int count = o.count.value_or(1);
   std::vector<std::pair<std::uint64_t, fs::path>> scenes;
   for (int i = 0; i < count; ++i) {

@@ -9,12 +9,12 @@
 
 #include "augment/example.h"
 #include "augment/example_checks.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/progress.h"
 
 namespace cli {

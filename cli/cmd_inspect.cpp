@@ -15,10 +15,10 @@
 #include <optional>
 #include <sstream>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
@@ -153,14 +153,14 @@ std::string tableText(const std::vector<Row>& rows) {
 int runInspect(const InspectCommand& c) {
   // Parse and validate.
   if (c.only != "all" && c.only != "accepted" && c.only != "rejected") {
-    throw augment::InputError("--only is '" + c.only + "', expected all, accepted or rejected");
+    throw core::InputError("--only is '" + c.only + "', expected all, accepted or rejected");
   }
   const bool by_index = c.sort == "index", by_status = c.sort == "status";
   if (!by_index && !by_status && !viz::arrowGroupFromName(c.sort)) {
-    throw augment::InputError("--sort is '" + c.sort + "', expected index, status, " +
-                              viz::arrowGroupNamesText(", ", " or "));
+    throw core::InputError("--sort is '" + c.sort + "', expected index, status, " +
+                           viz::arrowGroupNamesText(", ", " or "));
   }
-  if (c.max < 0) throw augment::InputError("--max must be ≥ 0");
+  if (c.max < 0) throw core::InputError("--max must be ≥ 0");
   const viz::ViewOptions view = viz::viewOptions(c.view, "auto");
   std::vector<std::unique_ptr<pipeline::RunData>> runs;
   pipeline::SceneCache scenes;  // a batch folder's runs share their scene: loaded once
@@ -204,7 +204,7 @@ int runInspect(const InspectCommand& c) {
   const fs::path dir = c.report;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw augment::InputError(dir, "cannot create the report folder: " + ec.message());
+  if (ec) throw core::InputError(dir, "cannot create the report folder: " + ec.message());
   std::optional<viz::OffscreenSession> session;
   std::ostringstream html;
   html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>augscope inspect</title>\n"

@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <exception>
 
-#include "augment/input_error.h"
 #include "augment/valid_labels.h"
 #include "cli/commands.h"
 #include "cli/seed_option.h"
+#include "core/input_error.h"
 #include "pipeline/augment_pipeline.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/progress.h"
@@ -43,19 +43,19 @@ std::vector<augment::Example> loadRecordings(const std::filesystem::path& folder
 int runLearnValid(const LearnValidCommand& c) {
   // Parse and validate.
   if (c.samples < 20)
-    throw augment::InputError("--samples must be at least 20, got " + std::to_string(c.samples));
+    throw core::InputError("--samples must be at least 20, got " + std::to_string(c.samples));
   if (c.states < 1)
-    throw augment::InputError("--states must be at least 1, got " + std::to_string(c.states));
+    throw core::InputError("--states must be at least 1, got " + std::to_string(c.states));
   if (c.centers < 1)
-    throw augment::InputError("--centers must be at least 1, got " + std::to_string(c.centers));
+    throw core::InputError("--centers must be at least 1, got " + std::to_string(c.centers));
   if (c.threads < 0)
-    throw augment::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
-  if (c.out.empty()) throw augment::InputError("--out is empty, expected a model file");
+    throw core::InputError("-j must be ≥ 0 (0: all cores), got " + std::to_string(c.threads));
+  if (c.out.empty()) throw core::InputError("--out is empty, expected a model file");
   const augment::Scene scene = augment::loadScene(c.scene);
   const std::filesystem::path folder =
       c.recordings.empty() ? scene.examples_dir : std::filesystem::path(c.recordings);
   if (folder.empty()) {
-    throw augment::InputError(scene.file, "names no examples folder; pass --recordings DIR");
+    throw core::InputError(scene.file, "names no examples folder; pass --recordings DIR");
   }
   const std::vector<augment::Example> examples = loadRecordings(folder, scene.rope.points);
 
@@ -69,7 +69,7 @@ int runLearnValid(const LearnValidCommand& c) {
   const std::array<int, 2> held = augment::heldIndices(scene);
   const std::vector<augment::ValidTestState> states =
       augment::validTestStates(free, sim, held, examples, c.states);
-  if (states.empty()) throw augment::InputError(folder.string() + ": recordings have no actions");
+  if (states.empty()) throw core::InputError(folder.string() + ": recordings have no actions");
   const std::vector<augment::RigidTransform> transforms =
       augment::sampleValidTransforms(c.seed, c.samples);
   const int k_states = static_cast<int>(states.size());

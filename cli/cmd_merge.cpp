@@ -17,9 +17,9 @@
 #include <memory>
 #include <set>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/evaluation_scores.h"
 #include "pipeline/shard.h"
 #include "viz/evaluate_runs.h"
@@ -56,8 +56,8 @@ ShardOutput readShard(const fs::path& dir) {
   s.dir = dir;
   s.manifest_file = dir / pipeline::kShardManifestName;
   if (!fs::is_regular_file(s.manifest_file)) {
-    throw augment::InputError(dir.string() + ": has no " + pipeline::kShardManifestName +
-                              " (not an output of augscope batch, render or evaluate --shard)");
+    throw core::InputError(dir.string() + ": has no " + pipeline::kShardManifestName +
+                           " (not an output of augscope batch, render or evaluate --shard)");
   }
   const nlohmann::json doc = augment::readJsonFile(s.manifest_file);
   const augment::JsonReader root(doc, s.manifest_file);
@@ -96,7 +96,7 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b) {
 
 int runMerge(const MergeCommand& c) {
   // Parse and validate every shard before writing anything.
-  if (c.shards.empty()) throw augment::InputError("merge needs at least one shard folder");
+  if (c.shards.empty()) throw core::InputError("merge needs at least one shard folder");
   std::vector<ShardOutput> shards;
   for (const std::string& dir : c.shards) shards.push_back(readShard(dir));
   const fs::path out = c.out;
@@ -106,50 +106,49 @@ int runMerge(const MergeCommand& c) {
   std::set<std::string> items;
   for (const ShardOutput& s : shards) {
     if (fs::exists(out) && fs::equivalent(out, s.dir)) {
-      throw augment::InputError("--out " + out.string() + " is one of the shards");
+      throw core::InputError("--out " + out.string() + " is one of the shards");
     }
     if (s.kind != first.kind) {
-      throw augment::InputError(s.manifest_file.string() + ": is a shard of augscope " + s.kind +
-                                ", but " + first.manifest_file.string() + " is of augscope " +
-                                first.kind + " (shards of different kinds)");
+      throw core::InputError(s.manifest_file.string() + ": is a shard of augscope " + s.kind +
+                             ", but " + first.manifest_file.string() + " is of augscope " +
+                             first.kind + " (shards of different kinds)");
     }
     if (s.count != first.count) {
-      throw augment::InputError(s.manifest_file.string() + ": shard " + std::to_string(s.index) +
-                                "/" + std::to_string(s.count) + ", but " +
-                                first.manifest_file.string() + " is one of " +
-                                std::to_string(first.count));
+      throw core::InputError(s.manifest_file.string() + ": shard " + std::to_string(s.index) + "/" +
+                             std::to_string(s.count) + ", but " + first.manifest_file.string() +
+                             " is one of " + std::to_string(first.count));
     }
     if (s.run != first.run) {
       const std::string key = firstDifference(first.run, s.run);
-      throw augment::InputError(s.manifest_file.string() + ": run." + key + " is " +
-                                (s.run.contains(key) ? s.run.at(key).dump() : "missing") +
-                                ", but " + first.manifest_file.string() + " has " +
-                                (first.run.contains(key) ? first.run.at(key).dump() : "none") +
-                                " (shards of different runs)");
+      throw core::InputError(s.manifest_file.string() + ": run." + key + " is " +
+                             (s.run.contains(key) ? s.run.at(key).dump() : "missing") + ", but " +
+                             first.manifest_file.string() + " has " +
+                             (first.run.contains(key) ? first.run.at(key).dump() : "none") +
+                             " (shards of different runs)");
     }
     for (const auto& [scene, fingerprint] : s.scenes) {
       const auto [seen, inserted] = scenes.emplace(scene, std::make_pair(fingerprint, &s));
       if (!inserted && seen->second.first != fingerprint) {
-        throw augment::InputError(
+        throw core::InputError(
             s.manifest_file.string() + ": scene " + scene + " differs from the one " +
             seen->second.second->manifest_file.string() + " used (shards of different scenes)");
       }
     }
     if (!by_index.emplace(s.index, &s).second) {
-      throw augment::InputError(s.dir.string() + ": shard " + std::to_string(s.index) + "/" +
-                                std::to_string(s.count) + " is given twice (also " +
-                                by_index.at(s.index)->dir.string() + ")");
+      throw core::InputError(s.dir.string() + ": shard " + std::to_string(s.index) + "/" +
+                             std::to_string(s.count) + " is given twice (also " +
+                             by_index.at(s.index)->dir.string() + ")");
     }
     const char* what = s.kind == "evaluate" ? "run" : "example";
     for (const std::string& name : s.items) {
       if (!items.insert(name).second) {
-        throw augment::InputError(s.dir.string() + ": " + what + " '" + name +
-                                  "' is also in another shard");
+        throw core::InputError(s.dir.string() + ": " + what + " '" + name +
+                               "' is also in another shard");
       }
       const fs::path file = itemPath(s, name);
       if (!fs::is_regular_file(file)) {
-        throw augment::InputError(s.dir.string() + ": " + fs::relative(file, s.dir).string() +
-                                  " is missing");
+        throw core::InputError(s.dir.string() + ": " + fs::relative(file, s.dir).string() +
+                               " is missing");
       }
     }
   }
@@ -158,27 +157,27 @@ int runMerge(const MergeCommand& c) {
     if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
   }
   if (!missing.empty()) {
-    throw augment::InputError("merge: shard(s) " + missing + " of " + std::to_string(first.count) +
-                              " are missing");
+    throw core::InputError("merge: shard(s) " + missing + " of " + std::to_string(first.count) +
+                           " are missing");
   }
   const size_t expected = first.run.contains("files") ? first.run.at("files").size() : 0;
   if (items.size() != expected) {
     const char* had = first.kind == "batch" ? " recordings" : " runs";
-    throw augment::InputError("merge: the shards hold " + std::to_string(items.size()) +
-                              (first.kind == "evaluate" ? " runs" : " examples") +
-                              ", but the list had " + std::to_string(expected) + had);
+    throw core::InputError("merge: the shards hold " + std::to_string(items.size()) +
+                           (first.kind == "evaluate" ? " runs" : " examples") +
+                           ", but the list had " + std::to_string(expected) + had);
   }
 
   if (first.kind == "evaluate") {
     // One scene (evaluate checked each shard's runs; here across shards), unchanged since.
     if (scenes.size() != 1) {
-      throw augment::InputError("merge: the evaluate shards' runs are of " +
-                                std::to_string(scenes.size()) +
-                                " scenes; evaluate compares runs of one scene");
+      throw core::InputError("merge: the evaluate shards' runs are of " +
+                             std::to_string(scenes.size()) +
+                             " scenes; evaluate compares runs of one scene");
     }
     const auto& [scene_file, seen] = *scenes.begin();
     if (pipeline::fileFingerprint(scene_file) != seen.first) {
-      throw augment::InputError(scene_file, "changed since the shards were scored");
+      throw core::InputError(scene_file, "changed since the shards were scored");
     }
     std::vector<fs::path> score_files;
     for (const auto& [index, s] : by_index)

@@ -26,9 +26,9 @@
 #include <optional>
 #include <set>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
+#include "core/input_error.h"
 #include "pipeline/progress.h"
 #include "pipeline/shard.h"
 #include "render/image_io.h"
@@ -73,10 +73,10 @@ RunFigure prepareFigure(const RenderCommand& c, const viz::ViewOptions& view,
 // Runs side by side must show the same draws: one example, one scene, one run seed.
 void checkComparable(const pipeline::RunData& a, const pipeline::RunData& b) {
   const auto fail = [&](const std::string& what) {
-    throw augment::InputError(b.file, what +
-                                          " (--with needs a run of the same example, scene and "
-                                          "seed as " +
-                                          a.file.string() + ")");
+    throw core::InputError(b.file, what +
+                                       " (--with needs a run of the same example, scene and "
+                                       "seed as " +
+                                       a.file.string() + ")");
   };
   if (b.run.example_name != a.run.example_name) {
     fail("is of example '" + b.run.example_name + "', not '" + a.run.example_name + "'");
@@ -115,12 +115,12 @@ int renderGallery(const RenderCommand& c, const viz::ViewOptions& view,
                   const pipeline::Shard& shard) {
   // Validate: every run of the shard loaded and its figure resolved before anything is drawn.
   if (!c.depth.empty() || !c.mask.empty() || !c.camera_json.empty()) {
-    throw augment::InputError(
+    throw core::InputError(
         "--depth, --mask and --camera-json are for one run (--out FILE.png), not a gallery");
   }
   const fs::path dir = c.out;
   if (fs::exists(dir) && !fs::is_directory(dir)) {
-    throw augment::InputError(dir, "--out of a gallery must be a folder");
+    throw core::InputError(dir, "--out of a gallery must be a folder");
   }
   const std::vector<fs::path> all = pipeline::runFilesIn(c.view.source.run);
   std::vector<RunFigure> figures;
@@ -131,14 +131,14 @@ int renderGallery(const RenderCommand& c, const viz::ViewOptions& view,
     source.run = file.string();
     try {
       figures.push_back(prepareFigure(c, view, source, scenes));
-    } catch (const augment::InputError& e) {
-      throw augment::InputError(file.string() + ": " + e.what());  // which run of the gallery
+    } catch (const core::InputError& e) {
+      throw core::InputError(file.string() + ": " + e.what());  // which run of the gallery
     }
     const std::string& name = figures.back().data->run.example_name;
     const auto [seen, inserted] = names.emplace(name, file);
     if (!inserted) {
-      throw augment::InputError(file.string() + ": example '" + name + "' is also the run " +
-                                seen->second.string() + " (a gallery has one figure per example)");
+      throw core::InputError(file.string() + ": example '" + name + "' is also the run " +
+                             seen->second.string() + " (a gallery has one figure per example)");
     }
   }
 
@@ -146,7 +146,7 @@ int renderGallery(const RenderCommand& c, const viz::ViewOptions& view,
   const auto start = std::chrono::steady_clock::now();
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw augment::InputError(dir, "cannot create the gallery folder: " + ec.message());
+  if (ec) throw core::InputError(dir, "cannot create the gallery folder: " + ec.message());
   std::optional<viz::OffscreenSession> session;
   if (!figures.empty()) session.emplace(figures.front().data->resources->scene, c.view);
   std::vector<std::string> written;
@@ -181,42 +181,42 @@ int runRender(const RenderCommand& c) {
       viz::viewOptions(c.view, layout == viz::Layout::kObjectives ? "auto" : "off");
   for (const char* image : {".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".exr"}) {
     if (hasExtension(c.out, image)) {  // surely meant as an image, not a gallery folder
-      throw augment::InputError(c.out, "--out must be a .png file or a gallery folder");
+      throw core::InputError(c.out, "--out must be a .png file or a gallery folder");
     }
   }
   if (!hasExtension(c.out, ".png")) {
     if (layout == viz::Layout::kCompare || !c.with.empty()) {
-      throw augment::InputError(c.out, "--layout compare draws one figure: --out must be a .png");
+      throw core::InputError(c.out, "--layout compare draws one figure: --out must be a .png");
     }
     return renderGallery(c, view, shard);
   }
   if (shard.enabled) {
-    throw augment::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
+    throw core::InputError(c.out, "--shard draws a gallery: --out must be a folder, not a .png");
   }
   pipeline::RunSource source = c.view.source;
   if (!fs::is_regular_file(source.run) &&
       !fs::exists(fs::path(source.run) / "augmentations.json")) {
     const std::vector<fs::path> runs = pipeline::runFilesIn(source.run);  // a batch folder
     if (runs.size() > 1) {
-      throw augment::InputError(source.run + " holds " + std::to_string(runs.size()) +
-                                " runs; --out FILE.png draws one (give a folder for a gallery)");
+      throw core::InputError(source.run + " holds " + std::to_string(runs.size()) +
+                             " runs; --out FILE.png draws one (give a folder for a gallery)");
     }
     source.run = runs.front().string();
   }
   if (layout != viz::Layout::kStep && (!c.depth.empty() || !c.mask.empty())) {
-    throw augment::InputError("--depth and --mask need --layout step (one view)");
+    throw core::InputError("--depth and --mask need --layout step (one view)");
   }
   if (!c.depth.empty() && !hasExtension(c.depth, ".tiff") && !hasExtension(c.depth, ".tif") &&
       !hasExtension(c.depth, ".png")) {
-    throw augment::InputError(c.depth, "--depth must be a .tiff (float metres) or .png (mm)");
+    throw core::InputError(c.depth, "--depth must be a .tiff (float metres) or .png (mm)");
   }
   if (!c.mask.empty() && !hasExtension(c.mask, ".png")) {
-    throw augment::InputError(c.mask, "--mask must be a .png file");
+    throw core::InputError(c.mask, "--mask must be a .png file");
   }
   if ((layout == viz::Layout::kCompare) != !c.with.empty()) {
-    throw augment::InputError(layout == viz::Layout::kCompare
-                                  ? "--layout compare needs the runs to compare: --with RUN"
-                                  : "--with is for --layout compare");
+    throw core::InputError(layout == viz::Layout::kCompare
+                               ? "--layout compare needs the runs to compare: --with RUN"
+                               : "--with is for --layout compare");
   }
   pipeline::SceneCache scenes;
   RunFigure f = prepareFigure(c, view, source, scenes);

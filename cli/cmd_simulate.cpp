@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/recording_script.h"
 #include "augment/sdf.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 #include "pipeline/recording_simulation.h"
 
 namespace cli {
@@ -40,16 +40,15 @@ int runSimulate(const SimulateOptions& o) {
   for (const std::string& file : o.scripts) {
     augment::RecordingScript script = augment::loadRecordingScript(file);
     if (o.seed) {
-      if (*o.seed < 0) throw augment::InputError("--seed is negative, expected >= 0");
+      if (*o.seed < 0) throw core::InputError("--seed is negative, expected >= 0");
       script.seed = static_cast<std::uint64_t>(*o.seed);
     }
     if (!o.scene.empty()) script.scene = o.scene;
     if (script.scene.empty()) {
-      throw augment::InputError(script.file, "has no \"scene\" and no --scene was given");
+      throw core::InputError(script.file, "has no \"scene\" and no --scene was given");
     }
     if (!names.insert(script.name).second) {
-      throw augment::InputError(script.file,
-                                "name \"" + script.name + "\" is used by another script");
+      throw core::InputError(script.file, "name \"" + script.name + "\" is used by another script");
     }
     scripts.push_back(std::move(script));
   }

@@ -14,9 +14,9 @@
 #include <memory>
 #include <numeric>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figures.h"
@@ -61,17 +61,17 @@ class ProgressBar {
 int runVideo(const VideoCommand& c) {
   // Parse and validate.
   if (std::filesystem::path(c.out).extension() != ".mp4") {
-    throw augment::InputError(c.out, "--out must be an .mp4 file");
+    throw core::InputError(c.out, "--out must be an .mp4 file");
   }
-  if (!(c.fps >= 1 && c.fps <= 240)) throw augment::InputError("--fps must be in [1, 240]");
+  if (!(c.fps >= 1 && c.fps <= 240)) throw core::InputError("--fps must be in [1, 240]");
   if (c.frames_per_step < 1 || c.frames_per_step > 100) {
-    throw augment::InputError("--frames-per-step must be in [1, 100]");
+    throw core::InputError("--frames-per-step must be in [1, 100]");
   }
-  if (!(c.hold >= 0 && c.hold <= 60)) throw augment::InputError("--hold must be in [0, 60] s");
+  if (!(c.hold >= 0 && c.hold <= 60)) throw core::InputError("--hold must be in [0, 60] s");
   if (!(c.length >= 0 && c.length <= 3600)) {
-    throw augment::InputError("--length must be in [0, 3600] s");
+    throw core::InputError("--length must be in [0, 3600] s");
   }
-  if (!std::isfinite(c.orbit_deg)) throw augment::InputError("--orbit must be a number");
+  if (!std::isfinite(c.orbit_deg)) throw core::InputError("--orbit must be a number");
   const viz::ViewOptions base_view = viz::viewOptions(c.view);
   viz::ViewOptions view = base_view;  // per augmentation: base_view with its arrow scales
   const pipeline::RunData data = pipeline::loadRunData(c.view.source);
@@ -93,9 +93,9 @@ int runVideo(const VideoCommand& c) {
     const int budget =
         static_cast<int>(std::lround(c.length * c.fps)) - hold_frames * int(augs.size());
     if (budget < steps) {
-      throw augment::InputError("--length " + std::to_string(c.length) + " s at " +
-                                std::to_string(c.fps) + " fps leaves fewer frames than the " +
-                                std::to_string(steps) + " steps (shorten --hold or raise --fps)");
+      throw core::InputError("--length " + std::to_string(c.length) + " s at " +
+                             std::to_string(c.fps) + " fps leaves fewer frames than the " +
+                             std::to_string(steps) + " steps (shorten --hold or raise --fps)");
     }
     per_step = budget / steps;
   }

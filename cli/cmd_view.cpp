@@ -22,9 +22,9 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "augment/input_error.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
@@ -422,15 +422,15 @@ int runView(const ViewCommand& c) {
   // Parse and validate everything that needs no file, then the display, then the run.
   const viz::ViewOptions view = viz::viewOptions(c.view);
   if (!(c.video_fps >= 1 && c.video_fps <= 120)) {
-    throw augment::InputError("--video-fps must be in [1, 120]");
+    throw core::InputError("--video-fps must be in [1, 120]");
   }
   const std::filesystem::path shots = c.shots;
   if (!std::filesystem::is_directory(shots)) {
-    throw augment::InputError(shots, "--shots is not a folder");
+    throw core::InputError(shots, "--shots is not a folder");
   }
   if (const std::string reason = noDisplayReason(); !reason.empty()) {
-    throw augment::InputError("no display for 'view' (" + reason +
-                              "); use 'augscope render' or 'augscope video' for offscreen output");
+    throw core::InputError("no display for 'view' (" + reason +
+                           "); use 'augscope render' or 'augscope video' for offscreen output");
   }
   const pipeline::RunData data = pipeline::loadRunData(c.view.source);
   const std::string preset_name = viz::cameraName(c.view, data.resources->scene);

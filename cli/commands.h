@@ -1,7 +1,7 @@
 // The subcommands of `augscope`. Each one is a single function pair in its own cmd_<name>.cpp:
 // setup registers the subcommand's options on `sub` (storing them in a struct the returned runner
 // captures) and returns the runner, which reads top to bottom: parse, validate, compute, write.
-// A runner returns the process exit code; bad input is thrown as augment::InputError and becomes
+// A runner returns the process exit code; bad input is thrown as core::InputError and becomes
 // exit code 2 with a one-line message in main.cpp.
 #pragma once
 

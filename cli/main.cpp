@@ -5,9 +5,9 @@
 #include <map>
 #include <string>
 
-#include "augment/input_error.h"
 #include "augscope_version.h"
 #include "cli/commands.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     for (const CommandEntry& command : kCommands) {
       if (cli.got_subcommand(command.name)) return runners[command.name]();
     }
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     std::fprintf(stderr, "augscope: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -7,22 +7,21 @@
 #include <string_view>
 
 #include "augment/example_checks.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/mesh.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 
 augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
-  if (o.count <= 0)
-    throw augment::InputError("-n must be at least 1, got " + std::to_string(o.count));
+  if (o.count <= 0) throw core::InputError("-n must be at least 1, got " + std::to_string(o.count));
   if (o.attempts <= 0) {
-    throw augment::InputError("--attempts must be at least 1, got " + std::to_string(o.attempts));
+    throw core::InputError("--attempts must be at least 1, got " + std::to_string(o.attempts));
   }
   if (o.method != "optimize" && o.method != "gaussian") {
-    throw augment::InputError("--method is '" + o.method + "', expected optimize or gaussian");
+    throw core::InputError("--method is '" + o.method + "', expected optimize or gaussian");
   }
-  if (o.out.empty()) throw augment::InputError("--out is empty, expected an output folder");
+  if (o.out.empty()) throw core::InputError("--out is empty, expected an output folder");
   augment::AugmentSettings s;
   s.count = o.count;
   s.attempts = o.attempts;
@@ -33,7 +32,7 @@ augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
   if (!o.solver.empty()) {
     augment::SolverKind kind;
     if (!augment::parseSolverKind(o.solver, &kind)) {
-      throw augment::InputError("--solver is '" + o.solver + "', expected paper or contact");
+      throw core::InputError("--solver is '" + o.solver + "', expected paper or contact");
     }
     s.solver = kind;
   }
@@ -82,7 +81,7 @@ std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
 
 std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& folder) {
   if (!std::filesystem::is_directory(folder)) {
-    throw augment::InputError(folder.string() + ": not a folder of recordings");
+    throw core::InputError(folder.string() + ": not a folder of recordings");
   }
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
@@ -90,7 +89,7 @@ std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& f
       files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw augment::InputError(folder.string() + ": contains no *.json recordings");
+  if (files.empty()) throw core::InputError(folder.string() + ": contains no *.json recordings");
   return files;
 }
 
@@ -102,7 +101,7 @@ augment::Example loadExampleFor(const std::filesystem::path& example_file,
   }
   augment::checkExampleFitsScene(example, resources.scene,
                                  resources.robot ? &*resources.robot : nullptr, example_file);
-  if (example.name.empty()) throw augment::InputError(example_file, "name is empty");
+  if (example.name.empty()) throw core::InputError(example_file, "name is empty");
   return example;
 }
 

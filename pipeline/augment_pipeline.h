@@ -34,7 +34,7 @@ struct AugmentOptions {
   bool no_resim = false;    // skip the re-simulation check
 };
 
-// Validates the shared options (throws InputError) and converts them.
+// Validates the shared options (throws core::InputError) and converts them.
 augment::AugmentSettings augmentSettings(const AugmentOptions& o);
 
 struct SceneResources {
@@ -52,12 +52,12 @@ std::shared_ptr<const SceneResources> loadSceneResources(const std::filesystem::
                                                          const std::string& valid_model = "");
 
 // The scene file for an example: `scene_override` if set, else the one the example names
-// (resolved from the example's folder). Throws InputError naming the example file.
+// (resolved from the example's folder). Throws core::InputError naming the example file.
 std::filesystem::path sceneFileFor(const std::filesystem::path& example_file,
                                    const std::string& scene_override);
 
-// The recordings (*.json) of a folder, sorted by name. Throws InputError for a missing folder or
-// one without recordings.
+// The recordings (*.json) of a folder, sorted by name. Throws core::InputError for a missing folder
+// or one without recordings.
 std::vector<std::filesystem::path> recordingFiles(const std::filesystem::path& folder);
 
 // Reads an example and checks it against the scene (rope point count, joint names).

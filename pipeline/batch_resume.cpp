@@ -5,8 +5,8 @@
 #include <regex>
 #include <string>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 namespace {
@@ -33,7 +33,7 @@ std::optional<FinishedExample> finishedExample(const augment::AugmentationRun& h
   nlohmann::json doc;
   try {
     doc = augment::readJsonFile(file);
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     // Cannot come from our writer (rename is atomic); recompute it rather than trust it.
     std::fprintf(stderr, "batch --resume: %s; recomputing\n", e.what());
     return std::nullopt;
@@ -52,7 +52,7 @@ std::optional<FinishedExample> finishedExample(const augment::AugmentationRun& h
     } catch (const nlohmann::json::exception&) {
     }
     const std::string now = first.contains("value") ? first.at("value").dump() : "absent";
-    throw augment::InputError(
+    throw core::InputError(
         file.string() + ": made with different settings (" + key + " is " + was + ", this run " +
         now + "); --resume continues only the same run: drop --resume or use another --out");
   }

@@ -19,8 +19,8 @@ struct FinishedExample {
 
 // The finished example in `dir` (DIR/<example>), or nullopt when it must be (re)computed: no
 // augmentations.json, an unreadable one, fewer augmentations than asked, or a missing
-// aug_NNN.json of an accepted one. Throws InputError naming the file and the first differing key
-// when it was made with other settings than `header` (the run record without augmentations).
+// aug_NNN.json of an accepted one. Throws core::InputError naming the file and the first differing
+// key when it was made with other settings than `header` (the run record without augmentations).
 std::optional<FinishedExample> finishedExample(const augment::AugmentationRun& header, int count,
                                                const std::filesystem::path& dir);
 

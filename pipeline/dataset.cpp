@@ -5,10 +5,10 @@
 #include <set>
 
 #include "augment/augmentation_io.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/seeds.h"
 #include "augscope_version.h"
+#include "core/input_error.h"
 #include "pipeline/run_data.h"
 #include "pipeline/shard.h"
 #include "pipeline/staged_directory.h"
@@ -64,7 +64,7 @@ std::string demoName(int index) {
 }
 
 Dataset datasetFromRuns(const std::vector<fs::path>& run_files, const DatasetOptions& options) {
-  if (run_files.empty()) throw augment::InputError("no runs given");
+  if (run_files.empty()) throw core::InputError("no runs given");
   Dataset dataset;
   fs::path scene_file;
   nlohmann::json runs = nlohmann::json::array();
@@ -77,8 +77,8 @@ Dataset datasetFromRuns(const std::vector<fs::path>& run_files, const DatasetOpt
     if (scene_file.empty()) {
       scene_file = scene;
     } else if (scene != scene_file) {
-      throw augment::InputError(file, "is a run of scene " + scene.string() + ", not of " +
-                                          scene_file.string() + " like the runs before it");
+      throw core::InputError(file, "is a run of scene " + scene.string() + ", not of " +
+                                       scene_file.string() + " like the runs before it");
     }
     runs.push_back({{"file", file.string()}, {"settings", root.at("settings")}});
     const fs::path source = canonicalOrAbsolute(runSourceFile(file, run));
@@ -112,8 +112,8 @@ Dataset datasetFromRuns(const std::vector<fs::path>& run_files, const DatasetOpt
 
 void splitBySource(Dataset& dataset, std::uint64_t seed, double valid_fraction) {
   if (!(valid_fraction >= 0 && valid_fraction < 1)) {
-    throw augment::InputError("--valid-fraction is " + std::to_string(valid_fraction) +
-                              ", expected a number in [0, 1)");
+    throw core::InputError("--valid-fraction is " + std::to_string(valid_fraction) +
+                           ", expected a number in [0, 1)");
   }
   // The example name is the group: stable across machines and across the paths runs use for it.
   std::vector<std::pair<std::uint64_t, std::string>> order;

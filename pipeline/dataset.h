@@ -52,7 +52,7 @@ struct DatasetOptions {
 };
 
 // Reads the runs (augmentations.json files or their folders, in the given order) and their
-// original examples. Every run must be of one scene (InputError naming the run that is not).
+// original examples. Every run must be of one scene (core::InputError naming the run that is not).
 Dataset datasetFromRuns(const std::vector<std::filesystem::path>& run_files,
                         const DatasetOptions& options);
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 namespace {

@@ -41,7 +41,7 @@ struct ScoredRun {
 };
 
 nlohmann::json scoresJson(const std::vector<ScoredRun>& runs);
-// Throws InputError naming the file and the key path.
+// Throws core::InputError naming the file and the key path.
 std::vector<ScoredRun> readScores(const std::filesystem::path& file);
 
 }  // namespace pipeline

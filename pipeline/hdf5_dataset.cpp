@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 #include "pipeline/hdf5_file.h"
 
 namespace pipeline {
@@ -29,25 +29,25 @@ FlatArrays flatten(const Dataset& dataset, const fs::path& out) {
   for (size_t i = 0; i < dataset.demos.size(); ++i) {
     const augment::Example& e = dataset.demos[i].example;
     if (e.joint_names.size() != flat.joint_names.size()) {
-      throw augment::InputError(
-          out, demoName(static_cast<int>(i)) + " has " + std::to_string(e.joint_names.size()) +
-                   " joints, " + demoName(0) + " " + std::to_string(flat.joint_names.size()));
+      throw core::InputError(out, demoName(static_cast<int>(i)) + " has " +
+                                      std::to_string(e.joint_names.size()) + " joints, " +
+                                      demoName(0) + " " + std::to_string(flat.joint_names.size()));
     }
     // The joints in the dataset's order (recordings may list them in any order).
     std::vector<size_t> column(flat.joint_names.size());
     for (size_t j = 0; j < column.size(); ++j) {
       const auto it = std::find(e.joint_names.begin(), e.joint_names.end(), flat.joint_names[j]);
       if (it == e.joint_names.end()) {
-        throw augment::InputError(
+        throw core::InputError(
             out, demoName(static_cast<int>(i)) + " has no joint " + flat.joint_names[j]);
       }
       column[j] = static_cast<size_t>(it - e.joint_names.begin());
     }
     for (const augment::State& s : e.states) {
       if (s.rope.size() != flat.points) {
-        throw augment::InputError(out, demoName(static_cast<int>(i)) + " has " +
-                                           std::to_string(s.rope.size()) + " rope points, " +
-                                           demoName(0) + " " + std::to_string(flat.points));
+        throw core::InputError(out, demoName(static_cast<int>(i)) + " has " +
+                                        std::to_string(s.rope.size()) + " rope points, " +
+                                        demoName(0) + " " + std::to_string(flat.points));
       }
       for (const Eigen::Vector3d& p : s.rope)
         flat.rope.insert(flat.rope.end(), {p.x(), p.y(), p.z()});
@@ -191,7 +191,7 @@ void expectDims(const hdf5::File& f, const std::string& name, const std::vector<
       for (size_t i = 0; i < d.size(); ++i) s += (i ? "x" : "") + std::to_string(d[i]);
       return s;
     };
-    throw augment::InputError(f.path(), name + " is " + text(got) + ", expected " + text(want));
+    throw core::InputError(f.path(), name + " is " + text(got) + ", expected " + text(want));
   }
 }
 
@@ -199,11 +199,11 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   const std::string group = "/data/" + demoName(index);
   Demo d;
   const std::int64_t samples = hdf5::intAttribute(f, group, "num_samples");
-  if (samples < 1) throw augment::InputError(f.path(), group + " has num_samples < 1");
+  if (samples < 1) throw core::InputError(f.path(), group + " has num_samples < 1");
   const hsize_t n = static_cast<hsize_t>(samples);
   const std::vector<hsize_t> rope_dims = hdf5::dims(f, group + "/obs/rope");
   if (rope_dims.size() != 3 || rope_dims[2] != 3 || rope_dims[1] < 2) {
-    throw augment::InputError(f.path(), group + "/obs/rope is not N×P×3");
+    throw core::InputError(f.path(), group + "/obs/rope is not N×P×3");
   }
   const hsize_t p = rope_dims[1];
   d.example.joint_names = hdf5::stringsAttribute(f, group + "/obs/joints", "joint_names");
@@ -228,7 +228,7 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   for (const std::vector<std::vector<double>>& arrays : obs) {
     for (const std::vector<double>& values : arrays) all_finite = all_finite && finite(values);
   }
-  if (!all_finite) throw augment::InputError(f.path(), group + " holds a non-finite number");
+  if (!all_finite) throw core::InputError(f.path(), group + " holds a non-finite number");
   // States 0..N−1 from obs, state N from the last next_obs.
   for (hsize_t s = 0; s <= n; ++s) {
     const std::vector<std::vector<double>>& from = s < n ? obs[0] : obs[1];
@@ -250,18 +250,18 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   d.example_name = hdf5::stringAttribute(f, group, "example");
   d.status = hdf5::stringAttribute(f, group, "status");
   if (d.status != "original" && d.status != "accepted" && d.status != "rejected") {
-    throw augment::InputError(f.path(), group + " status is '" + d.status + "'");
+    throw core::InputError(f.path(), group + " status is '" + d.status + "'");
   }
   // kind is derived from status; a file where they disagree was not written by us.
   const std::string kind = hdf5::stringAttribute(f, group, "kind");
   if (kind != d.kind()) {
-    throw augment::InputError(f.path(), group + " kind is '" + kind + "' for status " + d.status);
+    throw core::InputError(f.path(), group + " kind is '" + kind + "' for status " + d.status);
   }
   if (hdf5::hasAttribute(f, group, "label")) {
     const std::string label = hdf5::stringAttribute(f, group, "label");
     d.example.label = nlohmann::json::parse(label, nullptr, false);
     if (d.example.label.is_discarded()) {
-      throw augment::InputError(f.path(), group + " label is not JSON");
+      throw core::InputError(f.path(), group + " label is not JSON");
     }
   }
   if (d.original()) return d;
@@ -275,7 +275,7 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   const std::vector<double> transform = hdf5::doublesAttribute(f, group, "transform");
   const std::vector<double> tangent = hdf5::doublesAttribute(f, group, "tangent");
   if (transform.size() != 16 || tangent.size() != 6) {
-    throw augment::InputError(f.path(), group + " transform is not 4×4 or tangent not 6");
+    throw core::InputError(f.path(), group + " transform is not 4×4 or tangent not 6");
   }
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) d.transform(r, c) = transform[r * 4 + c];
@@ -283,7 +283,7 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
   if (hdf5::hasAttribute(f, group, "resim_error")) {
     const std::vector<double> resim = hdf5::doublesAttribute(f, group, "resim_error");
     if (resim.size() != 1)
-      throw augment::InputError(f.path(), group + " resim_error is not one number");
+      throw core::InputError(f.path(), group + " resim_error is not one number");
     d.resim_error = resim.front();
   }
   return d;
@@ -292,7 +292,7 @@ Demo readDemo(const hdf5::File& f, int index, const fs::path& scene) {
 }  // namespace
 
 void Hdf5DatasetWriter::write(const Dataset& dataset, const fs::path& out) const {
-  if (dataset.demos.empty()) throw augment::InputError(out, "would hold no demos");
+  if (dataset.demos.empty()) throw core::InputError(out, "would hold no demos");
   // The temporary-name scheme of render/image_io.cpp, which batch --resume and the crash-safety
   // tests recognize.
   const fs::path tmp = out.parent_path() / ("." + out.stem().string() + ".tmp" +
@@ -314,19 +314,19 @@ Dataset readHdf5Dataset(const fs::path& file) {
       nlohmann::json::parse(hdf5::stringAttribute(f, "/data", "env_args"), nullptr, false);
   if (!dataset.env_args.is_object() || !dataset.env_args.contains("scene") ||
       !dataset.env_args["scene"].is_string()) {
-    throw augment::InputError(file, "/data env_args is not a JSON object naming the scene");
+    throw core::InputError(file, "/data env_args is not a JSON object naming the scene");
   }
   const fs::path scene = dataset.env_args["scene"].get<std::string>();
   const std::vector<std::string> names = hdf5::members(f, "/data");
   for (size_t i = 0; i < names.size(); ++i) {
     // members() lists by name: demo_10 sorts before demo_2, so look each index up.
     if (!hdf5::exists(f, "/data/" + demoName(static_cast<int>(i)))) {
-      throw augment::InputError(file, "/data has " + std::to_string(names.size()) +
-                                          " members but no " + demoName(static_cast<int>(i)));
+      throw core::InputError(file, "/data has " + std::to_string(names.size()) +
+                                       " members but no " + demoName(static_cast<int>(i)));
     }
     dataset.demos.push_back(readDemo(f, static_cast<int>(i), scene));
   }
-  if (dataset.demos.empty()) throw augment::InputError(file, "/data holds no demos");
+  if (dataset.demos.empty()) throw core::InputError(file, "/data holds no demos");
   for (const std::string& key : hdf5::members(f, "/mask")) {
     std::vector<int>& indices = dataset.masks[key];
     for (const std::string& name : hdf5::readFixedStrings(f, "/mask/" + key)) {
@@ -335,7 +335,7 @@ Dataset readHdf5Dataset(const fs::path& file) {
       if (name.rfind(prefix, 0) != 0 || digits.empty() ||
           digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9 ||
           std::stoul(digits) >= dataset.demos.size()) {
-        throw augment::InputError(file, "/mask/" + key + " names '" + name + "', not a demo");
+        throw core::InputError(file, "/mask/" + key + " names '" + name + "', not a demo");
       }
       indices.push_back(static_cast<int>(std::stoul(digits)));
     }

@@ -33,7 +33,7 @@ class Hdf5DatasetWriter : public DatasetWriter {
 };
 
 // Reads a file Hdf5DatasetWriter wrote (through the per-demo datasets, as a robomimic loader
-// does). InputError naming the file and the object for anything missing or malformed.
+// does). core::InputError naming the file and the object for anything missing or malformed.
 Dataset readHdf5Dataset(const std::filesystem::path& file);
 
 }  // namespace pipeline

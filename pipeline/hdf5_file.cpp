@@ -4,7 +4,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace pipeline::hdf5 {
 namespace {
@@ -12,7 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const File& f, const std::string& what) {
-  throw augment::InputError(f.path(), what);
+  throw core::InputError(f.path(), what);
 }
 
 hid_t check(const File& f, hid_t id, const std::string& what) {

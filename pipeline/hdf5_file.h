@@ -1,7 +1,7 @@
 // Thin RAII over Debian's HDF5 C library for the dataset export: owned identifiers, datasets of
 // doubles and integers (chunked, shuffled and deflated when the build has the filter), virtual
 // datasets that view rows of another dataset of the same file, and UTF-8 string attributes. Every
-// failure throws augment::InputError naming the file and the object; the library's own error
+// failure throws core::InputError naming the file and the object; the library's own error
 // printing is switched off (the message says what failed).
 #pragma once
 

@@ -34,7 +34,7 @@ SimulationContext loadSimulationContext(const std::filesystem::path& scene_file,
 
 // Simulates `script` in the context; `scene_ref` is the scene's path as seen from the recording's
 // folder. Prints "NAME CATEGORY N states T ms" (plus `note`) and with `print_states` one line per
-// state. Throws InputError naming the script when the simulator rejects it (nothing printed).
+// state. Throws core::InputError naming the script when the simulator rejects it (nothing printed).
 augment::Example simulateScript(const SimulationContext& context,
                                 const augment::RecordingScript& script,
                                 const std::string& scene_ref, bool print_states,

@@ -4,16 +4,16 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 namespace fs = std::filesystem;
 
 fs::path runFile(const std::string& given) {
-  if (given.empty()) throw augment::InputError("no run given, expected augmentations.json or DIR");
+  if (given.empty()) throw core::InputError("no run given, expected augmentations.json or DIR");
   fs::path p = given;
   if (fs::is_directory(p)) p /= "augmentations.json";
-  if (!fs::exists(p)) throw augment::InputError(p, "does not exist");
+  if (!fs::exists(p)) throw core::InputError(p, "does not exist");
   return p;
 }
 
@@ -38,26 +38,26 @@ fs::path runSourceFile(const fs::path& run_file, const augment::AugmentationRun&
     if (fs::exists(dir / source)) return dir / source;
     if (dir == dir.parent_path()) break;
   }
-  throw augment::InputError(
+  throw core::InputError(
       run_file, "source example '" + source.string() + "' not found; pass it with --example");
 }
 
 fs::path runSceneFile(const fs::path& run_file, const augment::AugmentationRun& run) {
-  if (run.augmentations.empty()) throw augment::InputError(run_file, "holds no augmentations");
+  if (run.augmentations.empty()) throw core::InputError(run_file, "holds no augmentations");
   return augment::scenePathOf(run.augmentations.front().augmented, run_file);
 }
 
 std::vector<fs::path> runFilesIn(const std::string& given) {
   const fs::path p = given;
   if (fs::is_regular_file(p) || fs::exists(p / "augmentations.json")) return {p};
-  if (!fs::is_directory(p)) throw augment::InputError(p, "does not exist");
+  if (!fs::is_directory(p)) throw core::InputError(p, "does not exist");
   std::vector<fs::path> runs;
   for (const auto& entry : fs::directory_iterator(p)) {
     if (fs::exists(entry.path() / "augmentations.json")) runs.push_back(entry.path());
   }
   std::sort(runs.begin(), runs.end());
   if (runs.empty()) {
-    throw augment::InputError(p, "holds no augmentations.json, nor folders that do");
+    throw core::InputError(p, "holds no augmentations.json, nor folders that do");
   }
   return runs;
 }
@@ -89,29 +89,29 @@ RunData loadRunData(const RunSource& source, SceneCache& scenes) {
   // point, silently.
   const augment::AugmentationRun& run = d.run;
   if (d.original.name != run.example_name) {
-    throw augment::InputError(example_file, "is example '" + d.original.name + "', but " +
-                                                d.file.string() + " augments '" + run.example_name +
-                                                "'");
+    throw core::InputError(example_file, "is example '" + d.original.name + "', but " +
+                                             d.file.string() + " augments '" + run.example_name +
+                                             "'");
   }
   d.moved = augment::collectMovedPoints(d.original, run.layout.points_per_segment);
   const augment::MovedPointLayout& l = d.moved.layout;
   if (l.states != run.layout.states || l.rope_points != run.layout.rope_points) {
-    throw augment::InputError(example_file, "has " + std::to_string(l.states) + " states of " +
-                                                std::to_string(l.rope_points) +
-                                                " points, but the run's trace has " +
-                                                std::to_string(run.layout.states) + " of " +
-                                                std::to_string(run.layout.rope_points));
+    throw core::InputError(example_file, "has " + std::to_string(l.states) + " states of " +
+                                             std::to_string(l.rope_points) +
+                                             " points, but the run's trace has " +
+                                             std::to_string(run.layout.states) + " of " +
+                                             std::to_string(run.layout.rope_points));
   }
   if ((d.moved.centroid - run.centroid).norm() > 1e-6) {
-    throw augment::InputError(example_file,
-                              "is not the example the run was made from (its centroid differs)");
+    throw core::InputError(example_file,
+                           "is not the example the run was made from (its centroid differs)");
   }
   const augment::Scene& scene = d.resources->scene;
   const augment::Aabb& w = run.settings.workspace;
   if ((w.min - scene.workspace.min).norm() > 1e-9 || (w.max - scene.workspace.max).norm() > 1e-9 ||
       std::abs(run.settings.rope_radius - scene.rope.radius) > 1e-12) {
-    throw augment::InputError(scene.file, "is not the scene " + d.file.string() +
-                                              " was made with (workspace or rope differ)");
+    throw core::InputError(scene.file, "is not the scene " + d.file.string() +
+                                           " was made with (workspace or rope differ)");
   }
   return d;
 }
@@ -120,9 +120,9 @@ const augment::AugmentationResult& augmentationAt(const RunData& data, int index
   for (const augment::AugmentationResult& r : data.run.augmentations) {
     if (r.index == index) return r;
   }
-  throw augment::InputError(data.file, "has no augmentation " + std::to_string(index) +
-                                           " (it has 0.." +
-                                           std::to_string(data.run.augmentations.size() - 1) + ")");
+  throw core::InputError(data.file, "has no augmentation " + std::to_string(index) +
+                                        " (it has 0.." +
+                                        std::to_string(data.run.augmentations.size() - 1) + ")");
 }
 
 const augment::AugmentationResult& augmentationNamed(const RunData& data, const std::string& name) {
@@ -130,12 +130,12 @@ const augment::AugmentationResult& augmentationNamed(const RunData& data, const 
     for (const augment::AugmentationResult& r : data.run.augmentations) {
       if (r.accepted() == (name == "accepted")) return r;
     }
-    throw augment::InputError(data.file, "has no " + name + " augmentation");
+    throw core::InputError(data.file, "has no " + name + " augmentation");
   }
   char* end = nullptr;
   const long index = std::strtol(name.c_str(), &end, 10);
   if (name.empty() || *end != '\0') {
-    throw augment::InputError("--aug is '" + name + "', expected an index, accepted or rejected");
+    throw core::InputError("--aug is '" + name + "', expected an index, accepted or rejected");
   }
   return augmentationAt(data, static_cast<int>(index));
 }
@@ -143,9 +143,9 @@ const augment::AugmentationResult& augmentationNamed(const RunData& data, const 
 int resolveStep(const augment::AugmentationResult& r, const std::string& step) {
   const int n = static_cast<int>(r.trace.steps.size());
   if (n == 0) {
-    throw augment::InputError("augmentation " + std::to_string(r.index) +
-                              " has no trace (run `augscope augment` without --no-trace, method "
-                              "optimize)");
+    throw core::InputError("augmentation " + std::to_string(r.index) +
+                           " has no trace (run `augscope augment` without --no-trace, method "
+                           "optimize)");
   }
   if (step == "first") return 0;
   if (step == "middle") return n / 2;
@@ -165,12 +165,12 @@ int resolveStep(const augment::AugmentationResult& r, const std::string& step) {
   char* end = nullptr;
   const long value = std::strtol(step.c_str(), &end, 10);
   if (step.empty() || *end != '\0') {
-    throw augment::InputError("step '" + step + "' is not a number, first, middle, last or peak");
+    throw core::InputError("step '" + step + "' is not a number, first, middle, last or peak");
   }
   const long resolved = value < 0 ? n + value : value;
   if (resolved < 0 || resolved >= n) {
-    throw augment::InputError("step " + step + " is out of range: augmentation " +
-                              std::to_string(r.index) + " has steps 0.." + std::to_string(n - 1));
+    throw core::InputError("step " + step + " is out of range: augmentation " +
+                           std::to_string(r.index) + " has steps 0.." + std::to_string(n - 1));
   }
   return static_cast<int>(resolved);
 }

@@ -49,28 +49,28 @@ class SceneCache {
 };
 
 // Loads and cross-checks a run: the rebuilt moved points must match the run's layout and centroid
-// (else the example or scene is not the one the run was made from). Throws InputError naming the
-// file and the problem. The second form takes its scene from (and adds it to) `scenes`.
+// (else the example or scene is not the one the run was made from). Throws core::InputError naming
+// the file and the problem. The second form takes its scene from (and adds it to) `scenes`.
 RunData loadRunData(const RunSource& source);
 RunData loadRunData(const RunSource& source, SceneCache& scenes);
 
-// The augmentations.json an argument names: the file, or the one in the folder (InputError when
-// there is none).
+// The augmentations.json an argument names: the file, or the one in the folder (core::InputError
+// when there is none).
 std::filesystem::path runFile(const std::string& given);
 
 // The original example of a run read from run_file: "source" as written (relative to the working
-// folder of the run that wrote it), else relative to the run's folder and its parents. InputError
-// naming run_file when none exists.
+// folder of the run that wrote it), else relative to the run's folder and its parents.
+// core::InputError naming run_file when none exists.
 std::filesystem::path runSourceFile(const std::filesystem::path& run_file,
                                     const augment::AugmentationRun& run);
-// The scene the run's augmented examples name (InputError for a run without augmentations).
+// The scene the run's augmented examples name (core::InputError for a run without augmentations).
 std::filesystem::path runSceneFile(const std::filesystem::path& run_file,
                                    const augment::AugmentationRun& run);
 
-// The augmentation with this index (InputError listing the valid range otherwise).
+// The augmentation with this index (core::InputError listing the valid range otherwise).
 const augment::AugmentationResult& augmentationAt(const RunData& data, int index);
 // The runs an argument names: a run file, a run folder, or a batch folder (one run per sub-folder,
-// sorted). Throws InputError when it holds none.
+// sorted). Throws core::InputError when it holds none.
 std::vector<std::filesystem::path> runFilesIn(const std::string& given);
 
 // An augmentation named by its index or by "accepted" / "rejected" (the first such one).
@@ -78,7 +78,7 @@ const augment::AugmentationResult& augmentationNamed(const RunData& data, const 
 
 // A step index into an augmentation's trace: a number, or "first", "middle", "last", or "peak"
 // (the step where the weighted descent cost Σ β L was highest); negative numbers count from the end
-// (-1 = last). Throws InputError for an empty trace (run without
+// (-1 = last). Throws core::InputError for an empty trace (run without
 // --trace or by the Gaussian baseline) or an index out of range.
 int resolveStep(const augment::AugmentationResult& r, const std::string& step);
 

@@ -5,9 +5,9 @@
 #include <regex>
 #include <sstream>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/seeds.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 
@@ -17,12 +17,12 @@ Shard parseShard(const std::string& text) {
   static const std::regex kPattern(R"(([0-9]{1,9})/([0-9]{1,9}))");
   std::smatch m;
   if (!std::regex_match(text, m, kPattern)) {
-    throw augment::InputError("--shard is '" + text + "', expected I/N (e.g. 2/8)");
+    throw core::InputError("--shard is '" + text + "', expected I/N (e.g. 2/8)");
   }
   shard.index = std::stoi(m[1]);
   shard.count = std::stoi(m[2]);
   if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
-    throw augment::InputError("--shard is '" + text + "', expected I/N with 1 ≤ I ≤ N");
+    throw core::InputError("--shard is '" + text + "', expected I/N with 1 ≤ I ≤ N");
   }
   shard.enabled = true;
   return shard;
@@ -40,7 +40,7 @@ std::vector<std::filesystem::path> shardFiles(
 
 std::string fileFingerprint(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw augment::InputError(file, "cannot be read");
+  if (!in) throw core::InputError(file, "cannot be read");
   std::stringstream bytes;
   bytes << in.rdbuf();
   char hex[17];

@@ -41,7 +41,7 @@ struct Shard {
   bool enabled = false;  // false: no --shard given (the whole folder, no manifest)
 };
 
-// "I/N" with 1 ≤ I ≤ N; "" gives a disabled shard. Throws InputError otherwise.
+// "I/N" with 1 ≤ I ≤ N; "" gives a disabled shard. Throws core::InputError otherwise.
 Shard parseShard(const std::string& text);
 
 // The files of shard `shard` out of `sorted_files` (every N-th, starting at the I-th).
@@ -65,7 +65,7 @@ const char* shardItemsKey(const std::string& kind);
 // Writes DIR/shard.json (creating DIR), through a temporary file and a rename.
 void writeShardManifest(const std::filesystem::path& dir, const nlohmann::json& manifest);
 
-// fnv1a64 of a file's bytes as 16 hex digits (InputError naming the file if unreadable).
+// fnv1a64 of a file's bytes as 16 hex digits (core::InputError naming the file if unreadable).
 std::string fileFingerprint(const std::filesystem::path& file);
 
 }  // namespace pipeline

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace pipeline {
 namespace {
@@ -23,8 +23,8 @@ fs::path uniqueSibling(const fs::path& dir, const char* tag) {
   name += "-XXXXXX";
   std::string tmpl = (dir.parent_path() / name).string();
   if (::mkdtemp(tmpl.data()) == nullptr) {
-    throw augment::InputError(
-        dir.string() + ": cannot create a temporary folder beside it: " + std::strerror(errno));
+    throw core::InputError(dir.string() +
+                           ": cannot create a temporary folder beside it: " + std::strerror(errno));
   }
   return tmpl;
 }
@@ -36,11 +36,11 @@ void StagedDirectory::checkReplaceable(const fs::path& final_dir, const std::str
   const fs::file_status status = fs::status(final_dir, ec);
   if (!fs::exists(status)) return;
   if (!fs::is_directory(status)) {
-    throw augment::InputError(final_dir.string() + ": exists and is not a folder");
+    throw core::InputError(final_dir.string() + ": exists and is not a folder");
   }
   if (!fs::is_empty(final_dir, ec) && !fs::exists(final_dir / marker, ec)) {
-    throw augment::InputError(final_dir.string() + ": is a folder with files but no " + marker +
-                              "; not replacing it");
+    throw core::InputError(final_dir.string() + ": is a folder with files but no " + marker +
+                           "; not replacing it");
   }
 }
 
@@ -50,8 +50,8 @@ StagedDirectory::StagedDirectory(fs::path final_dir, std::string marker)
   std::error_code ec;
   fs::create_directories(final_.parent_path(), ec);
   if (ec) {
-    throw augment::InputError(final_dir.string() +
-                              ": cannot create the output folder: " + ec.message());
+    throw core::InputError(final_dir.string() +
+                           ": cannot create the output folder: " + ec.message());
   }
   checkReplaceable(final_, marker_);
   stage_ = uniqueSibling(final_, "tmp");
@@ -76,16 +76,16 @@ void StagedDirectory::commit() {
     fs::remove(old, ec);
     fs::rename(final_, old, ec);
     if (ec) {
-      throw augment::InputError(final_.string() +
-                                ": cannot move the earlier folder aside: " + ec.message());
+      throw core::InputError(final_.string() +
+                             ": cannot move the earlier folder aside: " + ec.message());
     }
   }
   fs::rename(stage_, final_, ec);
   if (ec) {
     const std::string why = ec.message();
     if (!old.empty()) fs::rename(old, final_, ec);  // put the earlier folder back
-    throw augment::InputError(final_.string() +
-                              ": cannot rename the finished folder into place: " + why);
+    throw core::InputError(final_.string() +
+                           ": cannot rename the finished folder into place: " + why);
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);

@@ -13,7 +13,7 @@ namespace pipeline {
 
 class StagedDirectory {
  public:
-  // Checks that `final_dir` may be written (InputError otherwise), creates its parent and the
+  // Checks that `final_dir` may be written (core::InputError otherwise), creates its parent and the
   // stage.
   StagedDirectory(std::filesystem::path final_dir, std::string marker);
   ~StagedDirectory();
@@ -25,7 +25,7 @@ class StagedDirectory {
   // Renames the stage into place (an earlier folder there is moved aside, then removed).
   void commit();
 
-  // Throws InputError when `final_dir` is a file or a non-empty folder without `marker`.
+  // Throws core::InputError when `final_dir` is a file or a non-empty folder without `marker`.
   static void checkReplaceable(const std::filesystem::path& final_dir, const std::string& marker);
 
  private:

@@ -6,7 +6,7 @@ add_library(render STATIC ${RENDER_SOURCES})
 target_include_directories(render PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(render PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(render
-  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+  PUBLIC augscope_core Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
   PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json augscope_warnings)
 target_include_directories(render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's fixed-size expressions in the tube

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 
 namespace render {
@@ -58,29 +58,29 @@ std::string format(const char* fmt, double v) {
 
 void checkOptions(const CompareOptions& o) {
   if (o.threshold < 0 || o.threshold > 255)
-    throw augment::InputError("threshold " + std::to_string(o.threshold) +
-                              " is out of range, expected 0..255");
+    throw core::InputError("threshold " + std::to_string(o.threshold) +
+                           " is out of range, expected 0..255");
   if (!(o.max_fraction >= 0.0 && o.max_fraction <= 1.0))
-    throw augment::InputError("max fraction " + format("%g", o.max_fraction) +
-                              " is out of range, expected 0..1");
+    throw core::InputError("max fraction " + format("%g", o.max_fraction) +
+                           " is out of range, expected 0..1");
   if (o.max_rms && !(*o.max_rms >= 0.0))
-    throw augment::InputError("max RMS " + format("%g", *o.max_rms) + " must be >= 0");
+    throw core::InputError("max RMS " + format("%g", *o.max_rms) + " must be >= 0");
   if (o.shift_radius != 0 && o.shift_radius != 1)
-    throw augment::InputError("shift radius " + std::to_string(o.shift_radius) +
-                              " is not supported, expected 0 or 1");
+    throw core::InputError("shift radius " + std::to_string(o.shift_radius) +
+                           " is not supported, expected 0 or 1");
   if (o.min_ssim && !(*o.min_ssim >= -1.0 && *o.min_ssim <= 1.0))
-    throw augment::InputError("min SSIM " + format("%g", *o.min_ssim) +
-                              " is out of range, expected -1..1");
+    throw core::InputError("min SSIM " + format("%g", *o.min_ssim) +
+                           " is out of range, expected -1..1");
 }
 
 void checkImage(const cv::Mat& m, const std::string& name) {
-  if (m.empty()) throw augment::InputError(name + ": image is empty");
+  if (m.empty()) throw core::InputError(name + ": image is empty");
   if (m.depth() != CV_8U)
-    throw augment::InputError(name + ": image is " + depthText(m.depth()) +
-                              ", only 8-bit images can be compared");
+    throw core::InputError(name + ": image is " + depthText(m.depth()) +
+                           ", only 8-bit images can be compared");
   if (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)
-    throw augment::InputError(name + ": image has " + std::to_string(m.channels()) +
-                              " channels, expected 1, 3 or 4");
+    throw core::InputError(name + ": image has " + std::to_string(m.channels()) +
+                           " channels, expected 1, 3 or 4");
 }
 
 // Brings both images to the same channel count (BGR -> BGRA with alpha 255 against a BGRA image),
@@ -90,8 +90,8 @@ void makeComparable(const cv::Mat& expected, const cv::Mat& actual, const std::s
   checkImage(expected, e_name);
   checkImage(actual, a_name);
   if (expected.size() != actual.size())
-    throw augment::InputError("image sizes differ: " + e_name + " is " + sizeText(expected) + ", " +
-                              a_name + " is " + sizeText(actual));
+    throw core::InputError("image sizes differ: " + e_name + " is " + sizeText(expected) + ", " +
+                           a_name + " is " + sizeText(actual));
   const int ce = expected.channels(), ca = actual.channels();
   e = expected;
   a = actual;
@@ -101,9 +101,9 @@ void makeComparable(const cv::Mat& expected, const cv::Mat& actual, const std::s
   } else if (ce == 4 && ca == 3) {
     cv::cvtColor(actual, a, cv::COLOR_BGR2BGRA);
   } else {
-    throw augment::InputError("cannot compare a " + std::to_string(ce) + "-channel image (" +
-                              e_name + ") with a " + std::to_string(ca) + "-channel image (" +
-                              a_name + "): grey and colour are not compared");
+    throw core::InputError("cannot compare a " + std::to_string(ce) + "-channel image (" + e_name +
+                           ") with a " + std::to_string(ca) + "-channel image (" + a_name +
+                           "): grey and colour are not compared");
   }
 }
 
@@ -312,12 +312,12 @@ void checkPngStructure(const fs::path& path, const std::vector<unsigned char>& p
     const std::uint32_t length = be32(pos);
     if (pos + 12 + std::size_t(length) > png.size()) break;
     if (crc32(&png[pos + 4], 4 + std::size_t(length)) != be32(pos + 8 + length))
-      throw augment::InputError(
+      throw core::InputError(
           path, "corrupt PNG (bad CRC in the chunk at byte " + std::to_string(pos) + ")");
     if (std::equal(&png[pos + 4], &png[pos + 8], "IEND")) return;
     pos += 12 + std::size_t(length);
   }
-  throw augment::InputError(
+  throw core::InputError(
       path, "truncated PNG (no complete IEND chunk; " + std::to_string(png.size()) + " bytes)");
 }
 
@@ -355,13 +355,13 @@ CompareResult compareImages(const cv::Mat& expected, const cv::Mat& actual,
 
 cv::Mat readImageForCompare(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw augment::InputError(path, "file not found");
-  if (fs::is_directory(path, ec)) throw augment::InputError(path, "is a folder, expected an image");
+  if (!fs::exists(path, ec)) throw core::InputError(path, "file not found");
+  if (fs::is_directory(path, ec)) throw core::InputError(path, "is a folder, expected an image");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw augment::InputError(path, "cannot open");
+  if (!in) throw core::InputError(path, "cannot open");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
                                          std::istreambuf_iterator<char>());
-  if (bytes.empty()) throw augment::InputError(path, "empty file, expected an image");
+  if (bytes.empty()) throw core::InputError(path, "empty file, expected an image");
   constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8, bytes.begin()))
     checkPngStructure(path, bytes);
@@ -370,15 +370,14 @@ cv::Mat readImageForCompare(const fs::path& path) {
   // needs DICOM, so it is refused first.
   constexpr unsigned char kDicomMagic[4] = {'D', 'I', 'C', 'M'};
   if (bytes.size() >= 132 && std::equal(kDicomMagic, kDicomMagic + 4, bytes.begin() + 128))
-    throw augment::InputError(path, "DICOM images are not supported, expected PNG, TIFF or JPEG");
+    throw core::InputError(path, "DICOM images are not supported, expected PNG, TIFF or JPEG");
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     image.release();
   }
-  if (image.empty())
-    throw augment::InputError(path, "not a readable image (corrupt or unsupported)");
+  if (image.empty()) throw core::InputError(path, "not a readable image (corrupt or unsupported)");
   checkImage(image, path.filename().string());
   return image;
 }

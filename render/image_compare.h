@@ -7,7 +7,7 @@
 //   - equal channel counts are compared channel by channel;
 //   - BGRA against BGR: the BGR image counts as opaque (alpha 255), so the colours are compared and
 //     the BGRA image's alpha is checked against 255 in the same per-channel test;
-//   - grey against colour, 16-bit or float images, different sizes: an error (augment::InputError,
+//   - grey against colour, 16-bit or float images, different sizes: an error (core::InputError,
 //     header-only, so render still does not link augment), never a silent conversion.
 //
 // Metrics (all in 0..255 units):
@@ -72,13 +72,13 @@ struct CompareResult {
   std::string explanation() const;
 };
 
-// Compares two images (see the header comment for the rules). Throws augment::InputError for
+// Compares two images (see the header comment for the rules). Throws core::InputError for
 // images that cannot be compared (empty, not 8-bit, different sizes, grey against colour) and for
 // options out of range (threshold outside 0..255, max_fraction outside 0..1, shift_radius not 0/1).
 CompareResult compareImages(const cv::Mat& expected, const cv::Mat& actual,
                             const CompareOptions& options = {});
 
-// Reads an image for comparison, unchanged (alpha kept). Throws augment::InputError naming the file
+// Reads an image for comparison, unchanged (alpha kept). Throws core::InputError naming the file
 // when it is missing, unreadable or not a decodable image.
 cv::Mat readImageForCompare(const std::filesystem::path& path);
 

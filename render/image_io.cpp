@@ -15,7 +15,7 @@
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace render {
 namespace fs = std::filesystem;
@@ -48,9 +48,9 @@ std::vector<unsigned char> encode(const fs::path& path, const std::string& ext, 
   try {
     ok = cv::imencode(ext, m, bytes);
   } catch (const cv::Exception& e) {
-    throw augment::InputError(path, std::string("cannot encode image: ") + e.what());
+    throw core::InputError(path, std::string("cannot encode image: ") + e.what());
   }
-  if (!ok) throw augment::InputError(path, "cannot encode image as " + ext);
+  if (!ok) throw core::InputError(path, "cannot encode image as " + ext);
   return bytes;
 }
 
@@ -98,14 +98,14 @@ void writeFileAtomic(const fs::path& path, const std::vector<unsigned char>& byt
   const fs::path temp = tempPath(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw augment::InputError(
+    throw core::InputError(
         path, "cannot open for writing (" + temp.string() + "): " + std::strerror(errno));
   }
   auto fail = [&](const char* what) {
     const std::string reason = std::strerror(errno);
     ::close(fd);
     ::unlink(temp.c_str());
-    throw augment::InputError(path, std::string(what) + ": " + reason);
+    throw core::InputError(path, std::string(what) + ": " + reason);
   };
   for (std::size_t written = 0; written < bytes.size();) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
@@ -118,14 +118,14 @@ void writeFileAtomic(const fs::path& path, const std::vector<unsigned char>& byt
   if (::close(fd) != 0) {
     const std::string reason = std::strerror(errno);
     ::unlink(temp.c_str());
-    throw augment::InputError(path, "write failed: " + reason);
+    throw core::InputError(path, "write failed: " + reason);
   }
   std::error_code ec;
   fs::rename(temp, path, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(temp, ignored);
-    throw augment::InputError(path, "cannot rename temporary file into place: " + ec.message());
+    throw core::InputError(path, "cannot rename temporary file into place: " + ec.message());
   }
 }
 
@@ -169,23 +169,23 @@ std::vector<unsigned char> addPngText(const std::vector<unsigned char>& png,
 
 Provenance readPngText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw augment::InputError(path, "cannot open");
+  if (!in) throw core::InputError(path, "cannot open");
   const std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
   if (png.size() < 8 || !std::equal(kPngSignature, kPngSignature + 8, png.begin())) {
-    throw augment::InputError(path, "not a PNG file");
+    throw core::InputError(path, "not a PNG file");
   }
   Provenance text;
   std::size_t pos = 8;
   while (pos + 12 <= png.size()) {
     const std::uint32_t length = readBe32(&png[pos]);
     if (pos + 12 + std::size_t(length) > png.size()) {
-      throw augment::InputError(path, "truncated chunk at byte " + std::to_string(pos));
+      throw core::InputError(path, "truncated chunk at byte " + std::to_string(pos));
     }
     const unsigned char* type = &png[pos + 4];
     const std::uint32_t stored = readBe32(&png[pos + 8 + length]);
     if (crc32(type, 4 + std::size_t(length)) != stored) {
-      throw augment::InputError(path, "bad CRC in chunk at byte " + std::to_string(pos));
+      throw core::InputError(path, "bad CRC in chunk at byte " + std::to_string(pos));
     }
     if (std::equal(type, type + 4, "tEXt")) {
       const char* data = reinterpret_cast<const char*>(type + 4);
@@ -278,7 +278,7 @@ VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size)
     fs::remove(temp_, ec);
   }
   if (codec_.empty()) {
-    throw augment::InputError(
+    throw core::InputError(
         path_, "cannot open a video writer (tried avc1 and mp4v via FFmpeg)" + diskFullNote(temp_));
   }
 }
@@ -325,7 +325,7 @@ void VideoWriter::close() {
   if (readable != frames_) {
     std::error_code ec;
     fs::remove(temp_, ec);
-    throw augment::InputError(
+    throw core::InputError(
         path_, "the encoded video is incomplete (" +
                    (readable < 0 ? std::string("unreadable") : std::to_string(readable)) + " of " +
                    std::to_string(frames_) + " frames)" + diskFullNote(temp_));
@@ -334,7 +334,7 @@ void VideoWriter::close() {
   fs::rename(temp_, path_, ec);
   if (ec) {
     fs::remove(temp_, ec);
-    throw augment::InputError(path_, "cannot rename temporary video into place");
+    throw core::InputError(path_, "cannot rename temporary video into place");
   }
 }
 

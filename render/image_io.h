@@ -3,7 +3,7 @@
 // failed run leaves nothing behind. Provenance (program version, scene, example, seed, step...) is
 // a map of key -> value stored as PNG tEXt chunks (inserted before IEND; Latin-1 keywords of 1-79
 // characters) or, for formats without text chunks, as a sidecar "<file>.json". Failures to write
-// (missing folder, no permission) throw augment::InputError naming the file.
+// (missing folder, no permission) throw core::InputError naming the file.
 #pragma once
 
 #include <cstdint>
@@ -30,7 +30,7 @@ void writePng(const std::filesystem::path& path, const cv::Mat& image,
 // byte stream that is not a PNG or for keywords that PNG does not allow.
 std::vector<unsigned char> addPngText(const std::vector<unsigned char>& png,
                                       const Provenance& provenance);
-// The tEXt chunks of a PNG file (CRCs checked). Throws augment::InputError for unreadable files,
+// The tEXt chunks of a PNG file (CRCs checked). Throws core::InputError for unreadable files,
 // non-PNGs and bad CRCs.
 Provenance readPngText(const std::filesystem::path& path);
 // CRC-32 as PNG and zlib define it (polynomial 0xEDB88320, init and final xor 0xFFFFFFFF).

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/scene.h"
 #include "augment/synthetic_cloud.h"
+#include "core/input_error.h"
 
 int main(int argc, char** argv) {
   std::vector<std::string> recordings;
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       const auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw augment::InputError(arg + " needs a value");
+        if (i + 1 >= argc) throw core::InputError(arg + " needs a value");
         return argv[++i];
       };
       if (arg == "--out") {
@@ -42,15 +42,15 @@ int main(int argc, char** argv) {
       } else if (arg == "--noise") {
         options.noise = std::stod(value());
       } else if (!arg.empty() && arg[0] == '-') {
-        throw augment::InputError("unknown option " + arg);
+        throw core::InputError("unknown option " + arg);
       } else {
         recordings.push_back(arg);
       }
     }
     if (out.empty() || recordings.empty())
-      throw augment::InputError("usage: synthetic_clouds RECORDING.json... --out DIR [--seed N]");
+      throw core::InputError("usage: synthetic_clouds RECORDING.json... --out DIR [--seed N]");
     if (options.points < 1 || options.outlier_share < 0 || options.outlier_share >= 1)
-      throw augment::InputError("--points must be >= 1 and --outliers in [0, 1)");
+      throw core::InputError("--points must be >= 1 and --outliers in [0, 1)");
     for (const std::string& file : recordings) {
       const augment::Example truth = augment::loadExample(file);
       const augment::Scene scene = augment::loadScene(augment::scenePathOf(truth, file));
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
           augment::writeSyntheticRawRecording(truth, file, out, scene.rope.radius, options, seed);
       std::printf("wrote %s (%zu states)\n", raw.c_str(), truth.states.size());
     }
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     std::fprintf(stderr, "synthetic_clouds: error: %s\n", e.what());
     return 2;
   } catch (const std::logic_error& e) {  // std::stoi and friends on a non-number

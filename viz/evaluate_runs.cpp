@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "augment/evaluation.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "core/input_error.h"
 #include "pipeline/evaluation_scores.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/run_data.h"
@@ -53,10 +53,10 @@ void scoreAll(std::vector<Job>& jobs, int threads) {
 
 std::string evaluateRuns(const EvaluateOptions& c) {
   // Parse and validate.
-  if (c.runs.empty()) throw augment::InputError("evaluate needs at least one run");
-  if (c.bootstrap < 0) throw augment::InputError("--bootstrap must be ≥ 0");
-  if (c.worst < 0) throw augment::InputError("--worst must be ≥ 0");
-  if (c.threads < 0) throw augment::InputError("-j must be ≥ 0 (0: all cores)");
+  if (c.runs.empty()) throw core::InputError("evaluate needs at least one run");
+  if (c.bootstrap < 0) throw core::InputError("--bootstrap must be ≥ 0");
+  if (c.worst < 0) throw core::InputError("--worst must be ≥ 0");
+  if (c.threads < 0) throw core::InputError("-j must be ≥ 0 (0: all cores)");
   const pipeline::Shard shard = pipeline::parseShard(c.shard);
   std::vector<fs::path> files;
   for (const std::string& given : c.runs)
@@ -77,9 +77,9 @@ std::string evaluateRuns(const EvaluateOptions& c) {
     const fs::path a = fs::weakly_canonical(first.resources->scene.file);
     const fs::path b = fs::weakly_canonical(last.resources->scene.file);
     if (a != b)
-      throw augment::InputError(last.file, "is a run of scene " + b.string() + ", but " +
-                                               first.file.string() + " is of scene " + a.string() +
-                                               "; evaluate compares runs of one scene");
+      throw core::InputError(last.file, "is a run of scene " + b.string() + ", but " +
+                                            first.file.string() + " is of scene " + a.string() +
+                                            "; evaluate compares runs of one scene");
   }
 
   // The jobs: each original once (method none), then every augmentation.
@@ -139,7 +139,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
   const fs::path dir = c.out;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw augment::InputError(dir, "cannot create the output folder: " + ec.message());
+  if (ec) throw core::InputError(dir, "cannot create the output folder: " + ec.message());
   augment::writeFileAtomically(dir / pipeline::kScoresFileName,
                                pipeline::scoresJson(scored_runs).dump() + "\n");
   nlohmann::json all = nlohmann::json::array();
@@ -173,7 +173,7 @@ std::string mergeEvaluation(const std::vector<fs::path>& score_files,
   c.out = out;
   const auto get = [&](const char* key) -> const nlohmann::json& {
     if (!settings.contains(key)) {
-      throw augment::InputError("merge: the evaluate shards' run has no " + std::string(key));
+      throw core::InputError("merge: the evaluate shards' run has no " + std::string(key));
     }
     return settings.at(key);
   };
@@ -183,7 +183,7 @@ std::string mergeEvaluation(const std::vector<fs::path>& score_files,
     c.worst = get("worst").get<int>();
     c.include_rejected = get("include_rejected").get<bool>();
   } catch (const nlohmann::json::exception& e) {
-    throw augment::InputError(std::string("merge: the evaluate shards' settings: ") + e.what());
+    throw core::InputError(std::string("merge: the evaluate shards' settings: ") + e.what());
   }
   std::vector<std::string> files;
   for (const nlohmann::json& f : get("files"))
@@ -203,17 +203,17 @@ std::string mergeEvaluation(const std::vector<fs::path>& score_files,
     const pipeline::ScoredRun& run = runs[i];
     if (run.position < 0 || static_cast<size_t>(run.position) >= files.size() ||
         files[run.position] != run.file) {
-      throw augment::InputError(source_of[i]->string() + ": run " + run.file + " at position " +
-                                std::to_string(run.position) + " is not in the shards' run list");
+      throw core::InputError(source_of[i]->string() + ": run " + run.file + " at position " +
+                             std::to_string(run.position) + " is not in the shards' run list");
     }
     if (ordered[run.position]) {
-      throw augment::InputError(source_of[i]->string() + ": run " + run.file +
-                                " is scored by two shards");
+      throw core::InputError(source_of[i]->string() + ": run " + run.file +
+                             " is scored by two shards");
     }
     ordered[run.position] = &run;
   }
   for (size_t p = 0; p < files.size(); ++p) {
-    if (!ordered[p]) throw augment::InputError("merge: no shard scored run " + files[p]);
+    if (!ordered[p]) throw core::InputError("merge: no shard scored run " + files[p]);
   }
   const augment::Scene scene = augment::loadScene(scene_file);
 

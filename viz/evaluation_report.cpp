@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 #include "viz/evaluation_figures.h"
 
@@ -161,7 +161,7 @@ std::string writeEvaluation(const std::vector<ScoredExample>& scored,
   const fs::path dir = c.out;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw augment::InputError(dir, "cannot create the output folder: " + ec.message());
+  if (ec) throw core::InputError(dir, "cannot create the output folder: " + ec.message());
   const std::string quality =
       table(summaries, {augment::kAcceptedShare, augment::kResimMean, augment::kResimMax,
                         augment::kImpossibleShare, augment::kContactKept,

@@ -2,13 +2,13 @@
 
 #include <sstream>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace viz {
 
 Layout figureLayout(const FigureSettings& figure) {
   const Layout layout = layoutFromName(figure.layout);
-  if (figure.max < 0) throw augment::InputError("--max must be ≥ 0");
+  if (figure.max < 0) throw core::InputError("--max must be ≥ 0");
   return layout;
 }
 
@@ -29,7 +29,7 @@ FigureRequest figureRequest(const pipeline::RunData& data, const FigureSettings&
     std::stringstream in(figure.steps);
     std::string s;
     while (std::getline(in, s, ',')) request.steps.push_back(pipeline::resolveStep(r, s));
-    if (request.steps.empty()) throw augment::InputError("--steps is empty");
+    if (request.steps.empty()) throw core::InputError("--steps is empty");
   } else {
     request.steps = {pipeline::resolveStep(r, figure.step)};
   }

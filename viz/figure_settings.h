@@ -1,5 +1,5 @@
 // Which figure of a run `render` and Python's render() draw, as the user names it: the layout,
-// the augmentation and the steps. figureRequest resolves them against a run (InputError for a
+// the augmentation and the steps. figureRequest resolves them against a run (core::InputError for a
 // name that is not there), with the view's camera and options.
 #pragma once
 
@@ -19,7 +19,7 @@ struct FigureSettings {
   int max = 0;                              // sheet, compare: the first max augmentations (0: all)
 };
 
-// The layout, checked with max (InputError for max < 0).
+// The layout, checked with max (core::InputError for max < 0).
 Layout figureLayout(const FigureSettings& figure);
 
 // The request for one run's figure. view: viewOptions(view_settings) for the layout.

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "augment/input_error.h"
 #include "augscope_version.h"
+#include "core/input_error.h"
 #include "render/overlay.h"
 #include "viz/group_legend.h"
 
@@ -265,8 +265,8 @@ Layout layoutFromName(const std::string& name) {
   if (name == "progress") return Layout::kProgress;
   if (name == "sheet") return Layout::kSheet;
   if (name == "compare") return Layout::kCompare;
-  throw augment::InputError("--layout is '" + name +
-                            "', expected step, objectives, progress, sheet or compare");
+  throw core::InputError("--layout is '" + name +
+                         "', expected step, objectives, progress, sheet or compare");
 }
 
 namespace {
@@ -311,7 +311,7 @@ cv::Mat sheetFigure(const FigureContext& f) {
 // most kCompareColumns, the bands equally full.
 cv::Mat compareFigure(const FigureContext& f) {
   const pipeline::RunData& data = f.data;
-  if (f.request.compare.empty()) throw augment::InputError("compare: no runs to compare with");
+  if (f.request.compare.empty()) throw core::InputError("compare: no runs to compare with");
   std::vector<const pipeline::RunData*> runs{&data};
   for (const pipeline::RunData* other : f.request.compare) runs.push_back(other);
   int count = static_cast<int>(data.run.augmentations.size());
@@ -465,7 +465,7 @@ Figure renderFigure(const pipeline::RunData& data, FrameScene& scene, render::Re
     return figure;
   }
   const AugmentationResult& r = pipeline::augmentationAt(data, request.augmentation);
-  if (request.steps.empty()) throw augment::InputError("no step given");
+  if (request.steps.empty()) throw core::InputError("no step given");
   switch (request.layout) {
     case Layout::kStep:
       figure.image = stepFigure(f, r, parts, &figure.frame);

@@ -27,7 +27,7 @@
 namespace viz {
 
 enum class Layout { kStep, kObjectives, kProgress, kSheet, kCompare };
-// Throws InputError for an unknown name.
+// Throws core::InputError for an unknown name.
 Layout layoutFromName(const std::string& name);
 
 struct FigureRequest {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "augment/input_error.h"
 #include "augment/mesh.h"
+#include "core/input_error.h"
 #include "render/layers.h"
 #include "viz/environment_layers.h"
 #include "viz/robot_visual_mesh.h"
@@ -58,8 +58,8 @@ SdfSlice parseSdfSlice(const std::string& text) {
       return s;
     }
   }
-  throw augment::InputError("--sdf-slice is '" + text +
-                            "', expected off, auto, or AXIS=OFFSET such as y=0.7 (metres)");
+  throw core::InputError("--sdf-slice is '" + text +
+                         "', expected off, auto, or AXIS=OFFSET such as y=0.7 (metres)");
 }
 
 struct FrameScene::Layers {

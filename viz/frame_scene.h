@@ -41,7 +41,7 @@ struct SdfSlice {
   double offset = 0;
   double range = 0.1;  // the colormap spans [-range, range] metres
 };
-// "off", "auto", or "x=0.1" / "y=0.7" / "z=0.3". Throws InputError otherwise.
+// "off", "auto", or "x=0.1" / "y=0.7" / "z=0.3". Throws core::InputError otherwise.
 SdfSlice parseSdfSlice(const std::string& text);
 
 struct ViewOptions {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace viz {
 
@@ -46,12 +46,12 @@ std::vector<ArrowGroup> parseGroups(const std::string& list) {
   while (std::getline(in, name, ',')) {
     const std::optional<ArrowGroup> g = arrowGroupFromName(name);
     if (!g) {
-      throw augment::InputError("--objectives names '" + name + "', expected " +
-                                arrowGroupNamesText(", ", ", ") + ", all or none");
+      throw core::InputError("--objectives names '" + name + "', expected " +
+                             arrowGroupNamesText(", ", ", ") + ", all or none");
     }
     groups.push_back(*g);
   }
-  if (groups.empty()) throw augment::InputError("--objectives is empty");
+  if (groups.empty()) throw core::InputError("--objectives is empty");
   return groups;
 }
 
@@ -60,7 +60,7 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
   v.groups = parseGroups(o.objectives);
   v.sdf = parseSdfSlice(o.sdf_slice.empty() ? default_slice : o.sdf_slice);
   if (!(o.sdf_range > 0 && o.sdf_range < 10)) {
-    throw augment::InputError("--sdf-range must be in (0, 10) metres");
+    throw core::InputError("--sdf-range must be in (0, 10) metres");
   }
   v.sdf.range = o.sdf_range;
   v.rope = !o.no_rope;
@@ -73,7 +73,7 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
   v.arrows_on_top = !o.arrows_depth_tested;
   v.robot_state = o.robot_state;
   if (!(o.arrow_length > 0 && o.arrow_length < 10)) {
-    throw augment::InputError("--arrow-length must be in (0, 10) metres");
+    throw core::InputError("--arrow-length must be in (0, 10) metres");
   }
   v.arrow_length = o.arrow_length;
   return v;
@@ -82,7 +82,7 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
 std::string cameraName(const ViewSettings& o, const augment::Scene& scene) {
   if (!o.camera.empty()) return o.camera;
   if (scene.camera("engine")) return "engine";
-  if (scene.cameras.empty()) throw augment::InputError(scene.file, "has no camera presets");
+  if (scene.cameras.empty()) throw core::InputError(scene.file, "has no camera presets");
   return scene.cameras.front().name;
 }
 
@@ -94,7 +94,7 @@ render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene, in
     std::string names;
     for (const augment::CameraPreset& c : scene.cameras)
       names += (names.empty() ? "" : ", ") + c.name;
-    throw augment::InputError(scene.file, "has no camera '" + name + "' (it has " + names + ")");
+    throw core::InputError(scene.file, "has no camera '" + name + "' (it has " + names + ")");
   }
   int width = preset->width / default_shrink, height = preset->height / default_shrink;
   if (!o.size.empty()) {
@@ -103,10 +103,10 @@ render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene, in
     std::string rest;
     if (!(in >> width >> x >> height) || x != 'x' || (in >> rest) || width < 16 || height < 16 ||
         width > 16384 || height > 16384) {
-      throw augment::InputError("--size is '" + o.size + "', expected WxH such as 1280x720");
+      throw core::InputError("--size is '" + o.size + "', expected WxH such as 1280x720");
     }
   }
-  if (!(o.scale > 0 && o.scale <= 8)) throw augment::InputError("--scale must be in (0, 8]");
+  if (!(o.scale > 0 && o.scale <= 8)) throw core::InputError("--scale must be in (0, 8]");
   // Even sizes: video encoders need them, and they cost nothing in a figure.
   width = std::max(16, static_cast<int>(std::lround(width * o.scale)) / 2 * 2);
   height = std::max(16, static_cast<int>(std::lround(height * o.scale)) / 2 * 2);
@@ -121,7 +121,7 @@ render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene, in
   const double el = o.elevation_deg ? *o.elevation_deg * kDeg : orbit[1];
   const double dist = o.distance ? *o.distance : orbit[2];
   if (!(dist > 0) || std::abs(el) >= 89.9 * kDeg) {
-    throw augment::InputError("--distance must be > 0 and --elevation within (-90, 90) degrees");
+    throw core::InputError("--distance must be > 0 and --elevation within (-90, 90) degrees");
   }
   return render::Camera::orbit(preset->target, az, el, dist, preset->up, fov, width, height);
 }

@@ -1,6 +1,6 @@
 // What `render`, `video`, `inspect`, the viewer and the Python module draw: which run, the camera
 // (a scene preset plus orbit overrides), image size and scale, and what is shown. The functions
-// validate and convert (InputError for bad values); cli/view_cli.h registers the settings as
+// validate and convert (core::InputError for bad values); cli/view_cli.h registers the settings as
 // command-line options.
 #pragma once
 
@@ -47,10 +47,10 @@ std::vector<ArrowGroup> parseGroups(const std::string& list);
 // the objectives layout, where it is drawn in the occupancy and delta-min-distance panels).
 ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice = "off");
 
-// The camera of one panel: the preset (InputError naming the scene's presets if unknown), orbited
-// by the overrides, at the given size times the scale. default_shrink divides the preset's size
-// when no --size is given (multi-panel layouts). extra_azimuth (radians) orbits further about the
-// preset's target (video orbits).
+// The camera of one panel: the preset (core::InputError naming the scene's presets if unknown),
+// orbited by the overrides, at the given size times the scale. default_shrink divides the preset's
+// size when no --size is given (multi-panel layouts). extra_azimuth (radians) orbits further about
+// the preset's target (video orbits).
 render::Camera viewCamera(const ViewSettings& o, const augment::Scene& scene,
                           int default_shrink = 1, double extra_azimuth = 0);
 std::string cameraName(const ViewSettings& o, const augment::Scene& scene);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace viz {
 namespace {
@@ -85,8 +85,8 @@ ViewOptions ViewerState::viewOptions() const {
 void ViewerState::selectAugmentation(int index) {
   const auto it = std::find(traced.begin(), traced.end(), index);
   if (it == traced.end())
-    throw augment::InputError("augmentation " + std::to_string(index) +
-                              " has no trace (run augment with --trace)");
+    throw core::InputError("augmentation " + std::to_string(index) +
+                           " has no trace (run augment with --trace)");
   aug_pos = static_cast<int>(it - traced.begin());
   step = std::min(step, lastStep());
 }

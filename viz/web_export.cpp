@@ -5,9 +5,9 @@
 #include <cstring>
 #include <optional>
 
-#include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "augment/solver.h"
+#include "core/input_error.h"
 #include "viz/contact_marks.h"
 #include "viz/contribution_arrows.h"
 #include "viz/frame_scene.h"
@@ -305,14 +305,14 @@ json runJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData
 }  // namespace
 
 WebData webData(const std::vector<const pipeline::RunData*>& runs) {
-  if (runs.empty()) throw augment::InputError("export-web: no runs to export");
+  if (runs.empty()) throw core::InputError("export-web: no runs to export");
   SceneContext ctx;
   ctx.resources = runs.front()->resources.get();
   for (const pipeline::RunData* run : runs) {
     if (run->resources.get() != ctx.resources) {
-      throw augment::InputError(run->file.string() + ": its scene " + run->run.scene.string() +
-                                " is not " + runs.front()->run.scene.string() +
-                                " (one export holds runs of one scene)");
+      throw core::InputError(run->file.string() + ": its scene " + run->run.scene.string() +
+                             " is not " + runs.front()->run.scene.string() +
+                             " (one export holds runs of one scene)");
     }
   }
   const augment::Scene& scene = ctx.resources->scene;

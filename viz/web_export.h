@@ -38,7 +38,7 @@ struct WebData {
   std::string binary;  // the typed arrays the header refers to
 };
 
-// The data of runs of one scene (InputError when their scenes differ, or there are no runs).
+// The data of runs of one scene (core::InputError when their scenes differ, or there are no runs).
 WebData webData(const std::vector<const pipeline::RunData*>& runs);
 
 // The script the page loads: `window.AUGSCOPE_DATA = {"header": ..., "binary": "<base64>"};`.

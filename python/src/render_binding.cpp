@@ -13,8 +13,8 @@
 #include <opencv2/imgproc.hpp>
 #include <regex>
 
-#include "augment/input_error.h"
 #include "bindings.h"
+#include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figure_settings.h"
@@ -47,7 +47,7 @@ std::mutex& glMutex() {
 Rendered renderRun(const RenderArgs& c) {
   const viz::Layout layout = viz::figureLayout(c.figure);
   if (layout == viz::Layout::kCompare) {
-    throw augment::InputError(
+    throw core::InputError(
         "the compare layout is augscope render's (with another run); render() draws one run");
   }
   const viz::ViewOptions view =
@@ -87,8 +87,8 @@ Rendered renderWithoutGil(const RenderArgs& args) {
   py::gil_scoped_release release;
   try {
     return renderRun(args);
-  } catch (const augment::InputError& e) {
-    throw augment::InputError(pythonicMessage(e.what()));
+  } catch (const core::InputError& e) {
+    throw core::InputError(pythonicMessage(e.what()));
   }
 }
 
@@ -211,9 +211,9 @@ void bindRender(py::module_& m) {
           image = cv::imread(path, cv::IMREAD_UNCHANGED);
         }
         if (image.empty())
-          throw augment::InputError(std::filesystem::path(path), "cannot be read as an image");
+          throw core::InputError(std::filesystem::path(path), "cannot be read as an image");
         if (image.depth() != CV_8U)
-          throw augment::InputError(std::filesystem::path(path), "is not 8-bit");
+          throw core::InputError(std::filesystem::path(path), "is not 8-bit");
         cv::Mat bgra;
         if (image.channels() == 1)
           cv::cvtColor(image, bgra, cv::COLOR_GRAY2BGRA);

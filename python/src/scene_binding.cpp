@@ -10,8 +10,8 @@
 #include <chrono>
 #include <memory>
 
-#include "augment/input_error.h"
 #include "bindings.h"
+#include "core/input_error.h"
 #include "pipeline/augment_pipeline.h"
 
 namespace py = pybind11;
@@ -165,9 +165,9 @@ py::dict augmentExample(const NativeScene& scene, const std::filesystem::path& s
         pipeline::makeProblem(resources, std::move(example));
     run = pipeline::runHeader(source, resources, problem, settings);
     const auto start = std::chrono::steady_clock::now();
-    if (args.start < 0) throw augment::InputError("start must be ≥ 0");
+    if (args.start < 0) throw core::InputError("start must be ≥ 0");
     if (args.start > 0 && !args.out.empty()) {
-      throw augment::InputError("out= writes a whole run: it needs start=0");
+      throw core::InputError("out= writes a whole run: it needs start=0");
     }
     // Seeds derive from the index, not the count, so a slice equals that part of the whole run.
     for (int i = 0; i < settings.count; ++i) {
@@ -236,13 +236,13 @@ void bindScene(py::module_& m) {
               try {
                 doc = nlohmann::json::parse(recording_json);
               } catch (const nlohmann::json::exception& e) {
-                throw augment::InputError(file, std::string("not JSON: ") + e.what());
+                throw core::InputError(file, std::string("not JSON: ") + e.what());
               }
               example = augment::exampleFromJson(doc, file, s.resources->scene.rope.points);
               if (s.resources->robot && !example.joint_names.empty()) {
                 augment::checkJointNames(example, s.resources->robot->jointNames(), file);
               }
-              if (example.name.empty()) throw augment::InputError(file, "name is empty");
+              if (example.name.empty()) throw core::InputError(file, "name is empty");
             }
             return augmentExample(s, "", std::move(example),
                                   augmentArgs(n, seed, method, attempts, trace, out, start));
@@ -255,9 +255,9 @@ void bindScene(py::module_& m) {
           [](const NativeScene& s,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& points) {
             if (points.ndim() != 2 || points.shape(1) != 3) {
-              throw augment::InputError("points has shape " +
-                                        std::string(py::str(points.attr("shape"))) +
-                                        ", expected (N, 3)");
+              throw core::InputError("points has shape " +
+                                     std::string(py::str(points.attr("shape"))) +
+                                     ", expected (N, 3)");
             }
             const py::ssize_t n = points.shape(0);
             py::array_t<double> values(n);

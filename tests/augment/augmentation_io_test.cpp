@@ -7,9 +7,9 @@
 
 #include <fstream>
 
-#include "augment/input_error.h"
 #include "common/run_command.h"
 #include "common/synthetic_scene.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -122,14 +122,14 @@ TEST_F(AugmentationIoTest, MalformedFilesNameTheKeyPath) {
   try {
     augmentationsFromJson(j, "augmentations.json");
     FAIL() << "accepted an unknown contribution kind";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("augmentations[1].trace[0].contributions[0][1]"),
               std::string::npos)
         << e.what();
   }
   j = augmentationsToJson(run_, dir_);
   j["format"] = "something.else";
-  EXPECT_THROW(augmentationsFromJson(j, "augmentations.json"), InputError);
+  EXPECT_THROW(augmentationsFromJson(j, "augmentations.json"), core::InputError);
 }
 
 }  // namespace

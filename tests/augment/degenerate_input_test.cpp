@@ -6,18 +6,18 @@
 // - a mesh that is not watertight: the SDF's sign by 3-ray parity vote (sdf.h), counted in
 //   SdfBuildStats::open_meshes (the app warns; tests/cli/degenerate_cli_test.cpp);
 // - coordinates far from the origin (10 km): the same augmentation as near it;
-// - a single-state recording: an InputError naming the file.
+// - a single-state recording: an core::InputError naming the file.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "augment/sdf.h"
 #include "augment/solver.h"
 #include "common/run_command.h"
 #include "common/synthetic_scene.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -192,7 +192,7 @@ TEST(DegenerateInput, SingleStateRecordingIsAnError) {
   try {
     augment::loadExample(dir / "one_state.json");
     ADD_FAILURE() << "a single-state recording loaded";
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("one_state.json: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("states"), std::string::npos) << e.what();
   }

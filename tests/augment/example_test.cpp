@@ -7,9 +7,9 @@
 
 #include <functional>
 
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/pcd_reader.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -50,7 +50,7 @@ class ExampleTest : public ::testing::Test {
     writeText(dir_ / "ex.json", example_.dump());
     try {
       augment::loadExample(dir_ / "ex.json", expected_points);
-    } catch (const augment::InputError& e) {
+    } catch (const core::InputError& e) {
       return e.what();
     }
     return "";
@@ -187,7 +187,7 @@ TEST_F(ExampleTest, UnknownJointNameAgainstRobot) {
   try {
     augment::checkJointNames(a, {"left_joint_1", "right_joint_2"}, dir_ / "ex.json");
     FAIL();
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("right_joint_1 is not a joint of the robot"),
               std::string::npos)
         << e.what();
@@ -207,7 +207,7 @@ TEST(WriteFileAtomically, LeavesNoTemporaryAndReplacesContents) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
-  EXPECT_THROW(augment::writeFileAtomically(dir / "no/such/dir/a.txt", "x"), augment::InputError);
+  EXPECT_THROW(augment::writeFileAtomically(dir / "no/such/dir/a.txt", "x"), core::InputError);
   fs::remove_all(dir);
 }
 

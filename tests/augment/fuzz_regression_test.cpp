@@ -1,7 +1,7 @@
 // Every input the fuzz targets (tests/fuzz/) found to crash or hang a loader is committed under
 // tests/fuzz/regressions/<target>/ and replayed here in the normal and sanitizer builds, through
-// the same loader call as its target: each must now be an InputError (one line naming the file),
-// not a crash, an escaping exception of another type, or a hang (ctest's timeout).
+// the same loader call as its target: each must now be an core::InputError (one line naming the
+// file), not a crash, an escaping exception of another type, or a hang (ctest's timeout).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,12 +9,12 @@
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/mesh.h"
 #include "augment/pcd_reader.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
 #include "common/run_command.h"
+#include "core/input_error.h"
 #include "render/image_compare.h"
 
 namespace {
@@ -94,7 +94,7 @@ TEST(FuzzRegressions, EveryCommittedInputIsAnInputError) {
     try {
       load(c.target, slurp(c.input), dir);
       ADD_FAILURE() << "loaded without an error";
-    } catch (const augment::InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string what = e.what();
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
       EXPECT_NE(what.find("fuzz_"), std::string::npos) << "names the file: " << what;

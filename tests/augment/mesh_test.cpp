@@ -1,5 +1,5 @@
 // Triangle meshes: the bundled engine-bay meshes are closed and outward, loadMesh rejects bad files
-// with an InputError naming the file, saveObj round-trips, checkWatertight finds each kind of
+// with an core::InputError naming the file, saveObj round-trips, checkWatertight finds each kind of
 // defect.
 #include "augment/mesh.h"
 
@@ -12,7 +12,7 @@
 #include <numeric>
 #include <string>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -83,12 +83,12 @@ class TempDir : public ::testing::Test {
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  // Expects loadMesh(path) to throw an InputError whose message starts with the file's name.
+  // Expects loadMesh(path) to throw an core::InputError whose message starts with the file's name.
   void expectInputError(const fs::path& path, const std::string& what) {
     try {
       augment::loadMesh(path);
       ADD_FAILURE() << "no error for " << path;
-    } catch (const augment::InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string message = e.what();
       EXPECT_EQ(message.rfind(path.filename().string() + ": ", 0), 0u) << message;
       EXPECT_NE(message.find(what), std::string::npos) << message;
@@ -275,7 +275,7 @@ TEST_F(TempDir, SaveAndLoadRoundTrip) {
 
 TEST_F(TempDir, SaveIntoMissingFolderThrows) {
   EXPECT_THROW(augment::saveObj(box({0, 0, 0}, {1, 1, 1}), dir_ / "missing" / "box.obj"),
-               augment::InputError);
+               core::InputError);
 }
 
 TEST(CheckWatertight, ClosedBox) {

@@ -63,7 +63,8 @@ TEST(ObjectiveList, EveryObjectiveHasAGradientTest) {
   for (int s = 0; s < unit.total_test_suite_count(); ++s) {
     const ::testing::TestSuite& suite = *unit.GetTestSuite(s);
     if (std::string(suite.name()) != "EveryObjective/ObjectiveGradientTest") continue;
-    for (int t = 0; t < suite.total_test_count(); ++t) instances.insert(suite.GetTestInfo(t)->name());
+    for (int t = 0; t < suite.total_test_count(); ++t)
+      instances.insert(suite.GetTestInfo(t)->name());
   }
   EXPECT_EQ(instances.size(), static_cast<size_t>(kObjectiveCount));
   for (const Expected& e : expectedObjectives()) {

@@ -14,13 +14,13 @@
 #include <unistd.h>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/recording_script.h"
 #include "augment/robot.h"
 #include "augment/rope_sim.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "common/bundled_bay.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -253,7 +253,7 @@ TEST(RecordingScript, ShortPolylineIsExtendedAlongItsLastSegment) {
   const Points rope = ropeFromPolyline({{0, 0, 1}, {0, 0, 0.6}}, 25, 0.8);
   EXPECT_LT((rope.back() - Eigen::Vector3d(0, 0, 0.2)).norm(), 1e-12);
   EXPECT_LT((rope[12] - Eigen::Vector3d(0, 0, 0.6)).norm(), 1e-12);
-  EXPECT_THROW(ropeFromPolyline({{0, 0, 1}}, 25, 0.8), InputError);
+  EXPECT_THROW(ropeFromPolyline({{0, 0, 1}}, 25, 0.8), core::InputError);
 }
 
 TEST(RecordingScript, JitterIsDeterministicAndBounded) {
@@ -292,7 +292,7 @@ class ScriptFile : public ::testing::Test {
     std::ofstream(file) << text;
     try {
       loadRecordingScript(file);
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       return e.what();
     }
     return "";
@@ -338,8 +338,8 @@ TEST(RecordingScript, UnreachableWaypointRejectsTheScriptByName) {
   script.waypoints = {action};
   try {
     simulateRecording(script, b.scene, b.sdf, *b.robot, ropeSimSettings(b.scene), "scene.json");
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
+    FAIL() << "expected an core::InputError";
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("far_away.json: state 1: IK failed"), std::string::npos)
         << e.what();
   }

@@ -13,10 +13,10 @@
 #include <random>
 
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/mesh_shapes.h"
 #include "common/analytic_sdf.h"
 #include "common/bundled_bay.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -128,7 +128,7 @@ TEST(RobotCollision, ALinkMeshWithAHoleIsBadInput) {
   try {
     const RobotCollision collision(robot, env);
     FAIL() << "a link mesh with a hole was accepted";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("bimanual.urdf"), std::string::npos) << what;
     EXPECT_NE(what.find("forearm.obj"), std::string::npos) << what;

@@ -12,7 +12,7 @@
 #include <random>
 #include <thread>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -357,7 +357,7 @@ void expectInputError(const RobotSpec& spec, const std::string& part) {
   try {
     RobotModel::load(spec);
     ADD_FAILURE() << "no error for " << spec.urdf;
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(spec.urdf.filename().string()), std::string::npos) << what;
     EXPECT_NE(what.find(part), std::string::npos) << what;

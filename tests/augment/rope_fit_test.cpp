@@ -14,13 +14,13 @@
 #include "augment/cloud_exclusion.h"
 #include "augment/cloud_filter.h"
 #include "augment/example.h"
-#include "augment/input_error.h"
 #include "augment/raw_recording.h"
 #include "augment/recording_fit.h"
 #include "augment/rope_fit.h"
 #include "augment/seeds.h"
 #include "augment/synthetic_cloud.h"
 #include "common/bundled_bay.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -263,7 +263,7 @@ TEST(FitRope, SyntheticCloudsFollowTheirSeed) {
   EXPECT_EQ(static_cast<int>(a.size()), o.points);
 }
 
-// Bad clouds: the method's error names the reason; fitRecording turns it into an InputError
+// Bad clouds: the method's error names the reason; fitRecording turns it into an core::InputError
 // naming the file and the state.
 std::string fitError(const augment::Points& cloud) {
   const augment::Example truth =
@@ -276,7 +276,7 @@ std::string fitError(const augment::Points& cloud) {
   raw.cloud_names = {"good.pcd", "bad.pcd"};
   try {
     fit(raw);
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";
@@ -318,7 +318,7 @@ TEST(FitRope, RawRecordingNamesTheStateOfABadFile) {
   try {
     augment::loadRawRecording(file, 25);
     ADD_FAILURE() << "a missing cloud was read";
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("on_platform.json: states[2].rope.cloud "
                                          "(on_platform_state_002.pcd)"),
               std::string::npos)

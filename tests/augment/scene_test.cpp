@@ -1,5 +1,5 @@
-// Scene loading: the bundled scene loads, and every kind of bad input gives a one-line InputError
-// naming the file and the key path.
+// Scene loading: the bundled scene loads, and every kind of bad input gives a one-line
+// core::InputError naming the file and the key path.
 #include "augment/scene.h"
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -59,7 +59,7 @@ class SceneFileTest : public ::testing::Test {
     writeText(dir_ / "scene.json", scene_.dump());
     try {
       augment::loadScene(dir_ / "scene.json");
-    } catch (const augment::InputError& e) {
+    } catch (const core::InputError& e) {
       return e.what();
     }
     return "";
@@ -185,8 +185,8 @@ TEST_F(SceneFileTest, MalformedJsonNamesFileAndLine) {
   writeText(dir_ / "scene.json", "{\"name\": \"x\",\n \"environment\": [}");
   try {
     augment::loadScene(dir_ / "scene.json");
-    FAIL() << "expected InputError";
-  } catch (const augment::InputError& e) {
+    FAIL() << "expected core::InputError";
+  } catch (const core::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("scene.json: malformed JSON"), std::string::npos) << m;
     EXPECT_NE(m.find("line 2"), std::string::npos) << m;
@@ -194,7 +194,7 @@ TEST_F(SceneFileTest, MalformedJsonNamesFileAndLine) {
 }
 
 TEST_F(SceneFileTest, MissingFileIsAnError) {
-  EXPECT_THROW(augment::loadScene(dir_ / "absent.json"), augment::InputError);
+  EXPECT_THROW(augment::loadScene(dir_ / "absent.json"), core::InputError);
 }
 
 TEST(BundledScene, LoadsAllMeshesAndCameras) {

@@ -17,7 +17,7 @@
 #include <optional>
 #include <random>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -503,10 +503,10 @@ TEST(Sdf, BadSettingsAreInputErrors) {
   const TriangleMesh cube = box({0, 0, 0}, {1, 1, 1});
   SdfSettings s;
   s.resolution = 0;
-  EXPECT_THROW(augment::buildSdf({&cube}, s), augment::InputError);
+  EXPECT_THROW(augment::buildSdf({&cube}, s), core::InputError);
   s = SdfSettings{};
   s.max.x() = s.min.x() + 0.5 * s.resolution;
-  EXPECT_THROW(augment::buildSdf({&cube}, s), augment::InputError);
+  EXPECT_THROW(augment::buildSdf({&cube}, s), core::InputError);
 }
 
 TEST(Sdf, PointTriangleDistance) {

@@ -8,11 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "augment/augmentation_io.h"
-#include "augment/input_error.h"
 #include "augment/json_reader.h"
 #include "augment/scene.h"
 #include "augment/scene_fields.h"
 #include "common/run_command.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -138,7 +138,7 @@ TEST(SettingsReference, AnUnknownKeyNamesTheKnownOnes) {
   try {
     augment::readFields(reader, s, augment::solverFields(), {"kind"});
     FAIL() << "outer_stps was accepted";
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("solver.outer_stps is an unknown key"), std::string::npos) << message;
     EXPECT_NE(message.find("kind, outer_steps, inner_steps"), std::string::npos) << message;

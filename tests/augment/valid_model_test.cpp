@@ -9,7 +9,6 @@
 #include <cmath>
 #include <fstream>
 
-#include "augment/input_error.h"
 #include "augment/objectives.h"
 #include "augment/scene.h"
 #include "augment/seeds.h"
@@ -17,6 +16,7 @@
 #include "common/gradient_checker.h"
 #include "common/run_command.h"
 #include "common/synthetic_scene.h"
+#include "core/input_error.h"
 
 namespace augment {
 namespace {
@@ -176,7 +176,7 @@ TEST(ValidObjectiveLearned, SceneWithAModelUsesItAndTheRuleStaysTheDefault) {
   EXPECT_EQ(cost, std::max(0.01, set.valid.model->predict(rotation({M_PI / 2, 0, 0}))));
 }
 
-// ---- Bad model files: one-line InputError naming the model file. ----
+// ---- Bad model files: one-line core::InputError naming the model file. ----
 
 std::string loadError(const std::string& name, const std::string& contents) {
   const fs::path dir = testing_common::freshDir("bad_valid_model");
@@ -184,7 +184,7 @@ std::string loadError(const std::string& name, const std::string& contents) {
   if (!contents.empty()) std::ofstream(file) << contents;
   try {
     loadValidModel(file);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";

@@ -19,7 +19,9 @@
 namespace viz {
 namespace {
 
-std::vector<ArrowGroup> allGroups() { return parseGroups("all"); }
+std::vector<ArrowGroup> allGroups() {
+  return parseGroups("all");
+}
 
 TEST(ObjectiveGroups, AreTheListsObjectivesThenRobotAndTotal) {
   std::vector<std::string> expected(augment::kObjectiveNames.begin(),
@@ -101,7 +103,8 @@ TEST(ObjectiveGroups, TheAugmentTableHasAColumnPerObjective) {
   run.augmentations.push_back(r);
   const std::string table = pipeline::summaryTable(run);
   const size_t header_start = table.find('\n') + 1;
-  const std::string header = table.substr(header_start, table.find('\n', header_start) - header_start);
+  const std::string header =
+      table.substr(header_start, table.find('\n', header_start) - header_start);
   size_t at = 0;
   for (const std::string_view label : augment::kObjectiveLabels) {
     const size_t found = header.find(std::string(label), at);

@@ -1,17 +1,17 @@
 // Fuzzes fit-rope's cloud path: a PCD file read by the guarded reader (augment::readPcdPoints),
 // then filtered (augment::filterRopeCloud) and fitted (augment::fitRope) between two fixed
-// grippers, with the first fit as the prior of a second. The oracle: the reader throws InputError
-// or returns points, the filter and the fit return a result or an error phrase, and a fit without
-// an error has the rope's point count and finite points. Seeds: tests/fuzz/corpus/cloud/ (ropes
-// hanging between the grippers below, with gaps and outliers).
+// grippers, with the first fit as the prior of a second. The oracle: the reader throws
+// core::InputError or returns points, the filter and the fit return a result or an error phrase,
+// and a fit without an error has the rope's point count and finite points. Seeds:
+// tests/fuzz/corpus/cloud/ (ropes hanging between the grippers below, with gaps and outliers).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 #include "augment/cloud_filter.h"
-#include "augment/input_error.h"
 #include "augment/pcd_reader.h"
 #include "augment/rope_fit.h"
+#include "core/input_error.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   augment::Points cloud;
   try {
     cloud = augment::readPcdPoints(path, -1);
-  } catch (const augment::InputError&) {
+  } catch (const core::InputError&) {
     return 0;
   }
   const augment::FilteredCloud filtered = augment::filterRopeCloud(cloud, {}, {});

@@ -1,9 +1,9 @@
 // Fuzzes what `augscope compare` reads: readImageForCompare on an input file (PNG structure check,
 // then OpenCV's decoders), then compareImages of that image with itself and with a fixed 16×16
-// image (size and channel mismatches must be InputError). Seeds: tests/fuzz/corpus/compare/.
+// image (size and channel mismatches must be core::InputError). Seeds: tests/fuzz/corpus/compare/.
 #include <opencv2/core.hpp>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 #include "fuzz_input.h"
 #include "render/image_compare.h"
 
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     render::compareImages(image, image);
     const cv::Mat other(16, 16, CV_8UC3, cv::Scalar(10, 20, 30));
     render::compareImages(other, image);
-  } catch (const augment::InputError&) {
+  } catch (const core::InputError&) {
   }
   return 0;
 }

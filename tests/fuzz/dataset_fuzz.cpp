@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 #include "fuzz_input.h"
 #include "pipeline/dataset.h"
 #include "pipeline/hdf5_dataset.h"
@@ -211,7 +211,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         }
       }
     }
-  } catch (const augment::InputError&) {
+  } catch (const core::InputError&) {
   }
   return 0;
 }

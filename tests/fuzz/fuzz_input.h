@@ -3,7 +3,7 @@
 // the temp dir that holds `assets` and `scenes` links to the source tree, so relative paths in a
 // fuzzed scene or recording resolve to the bundled meshes, URDF and recordings.
 //
-// The oracle of every target: the loader returns or throws augment::InputError (bad input, one
+// The oracle of every target: the loader returns or throws core::InputError (bad input, one
 // line). Any other exception escapes to libFuzzer and is reported as a crash, like a segfault,
 // a sanitizer report or a hang (-timeout).
 #pragma once

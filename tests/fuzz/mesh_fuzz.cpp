@@ -2,8 +2,8 @@
 // returns. The first input byte picks the format extension assimp dispatches on; the rest is the
 // file. Seeds: tests/fuzz/corpus/mesh/ (the bundled OBJ meshes, and STL/PLY/OFF conversions, each
 // with its selector byte).
-#include "augment/input_error.h"
 #include "augment/mesh.h"
+#include "core/input_error.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const augment::TriangleMesh mesh = augment::loadMesh(path);
     augment::checkWatertight(mesh);
-  } catch (const augment::InputError&) {
+  } catch (const core::InputError&) {
   }
   return 0;
 }

@@ -1,9 +1,9 @@
 // Fuzzes the robot loader (augment::RobotModel::load: urdfdom's parser, then our chain building
 // and limit checks) with the bundled scene's tool links. The URDF is written into a folder of
 // links to the bundled robot meshes, so its relative mesh names resolve. Seeds: assets/robot/.
-#include "augment/input_error.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
+#include "core/input_error.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::writeInput(data, size, "robot/fuzz_robot.urdf");
   try {
     augment::RobotModel::load(spec);
-  } catch (const augment::InputError&) {
+  } catch (const core::InputError&) {
   }
   return 0;
 }

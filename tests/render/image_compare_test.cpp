@@ -14,8 +14,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "augment/input_error.h"
 #include "common/run_command.h"
+#include "core/input_error.h"
 
 namespace render {
 namespace {
@@ -337,7 +337,7 @@ void expectInputError(const std::function<void()>& f, const std::string& part) {
   try {
     f();
     ADD_FAILURE() << "no error, expected one containing \"" << part << "\"";
-  } catch (const augment::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
 }

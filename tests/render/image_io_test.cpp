@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "augment/input_error.h"
+#include "core/input_error.h"
 
 namespace render {
 namespace {
@@ -79,7 +79,7 @@ TEST(ImageIo, CorruptTextChunkIsReported) {
   f.seekp(static_cast<std::streamoff>(at));
   f.put('X');
   f.close();
-  EXPECT_THROW(readPngText(path), augment::InputError);
+  EXPECT_THROW(readPngText(path), core::InputError);
   EXPECT_THROW(addPngText({1, 2, 3}, {}), std::invalid_argument);
   EXPECT_THROW(addPngText(std::vector<unsigned char>(), {}), std::invalid_argument);
   std::vector<unsigned char> png;
@@ -90,7 +90,7 @@ TEST(ImageIo, CorruptTextChunkIsReported) {
 
 TEST(ImageIo, WritingIntoAMissingFolderFailsAndWritesNothing) {
   const fs::path path = tempDir() / "no_such_folder" / "x.png";
-  EXPECT_THROW(writePng(path, gradient(4, 4)), augment::InputError);
+  EXPECT_THROW(writePng(path, gradient(4, 4)), core::InputError);
   EXPECT_FALSE(fs::exists(path.parent_path()));
 }
 

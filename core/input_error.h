@@ -1,7 +1,7 @@
 // InputError: the one exception type for bad input (a missing file, malformed JSON, NaNs, a wrong
 // point count, unreachable IK). Its message is one line that names the file, the key path and the
-// problem, e.g. "engine_bay.json: workspace.min has 2 values, expected 3". Loaders throw it to
-// their caller; cli/ turns it into a message on stderr and a non-zero exit code. Bugs (broken
+// problem, e.g. "engine_bay.json: workspace.min has 2 values, expected 3". Loaders of every layer
+// throw it to their caller; cli/ turns it into a message on stderr and exit code 2. Bugs (broken
 // invariants) use AUGSCOPE_CHECK instead, which prints the values and aborts.
 #pragma once
 
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace augment {
+namespace core {
 
 class InputError : public std::runtime_error {
  public:
@@ -21,7 +21,7 @@ class InputError : public std::runtime_error {
       : std::runtime_error(file.filename().string() + ": " + message) {}
 };
 
-}  // namespace augment
+}  // namespace core
 
 #define AUGSCOPE_CHECK(cond, ...)                                                   \
   do {                                                                              \
