@@ -15,6 +15,8 @@ option(AUGSCOPE_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(AUGSCOPE_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang; implies ASan+UBSan)" OFF)
 option(AUGSCOPE_UNITY_LIBRARIES
        "Compile each library's sources in batches (CMake unity build): about half the CPU time" OFF)
+option(AUGSCOPE_TEST_PCH
+       "Precompile the third-party headers every test file includes (gtest, Eigen, json)" ON)
 option(AUGSCOPE_TEST_OBJECTIVE
        "Register the weight-0 probe objective (augment/objective_list.h), for the sanitizer stage" OFF)
 

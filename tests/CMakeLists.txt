@@ -13,11 +13,23 @@ add_library(augscope_test_support STATIC ${test_support_sources})
 target_include_directories(augscope_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(augscope_test_support PUBLIC augment
                       PRIVATE PkgConfig::TINYXML augscope_warnings)
+# Each test file parses gtest, Eigen and nlohmann-json again; a precompiled header per test binary
+# parses them once (docs/benchmarks.md). Project headers stay out, so an edit to one rebuilds only
+# the files that include it.
+function(augscope_test_pch target)
+  if(AUGSCOPE_TEST_PCH)
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core>
+                              <Eigen/Geometry> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+  endif()
+endfunction()
+augscope_test_pch(augscope_test_support)
+
 # Tests of the support code itself: no rendering, no command line.
 file(GLOB common_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(common_tests ${common_test_sources})
-target_link_libraries(common_tests PRIVATE augscope_test_support GTest::gtest_main
+target_link_libraries(common_tests PRIVATE augscope_test_support GTest::gtest_main GTest::gmock
                       augscope_warnings)
+augscope_test_pch(common_tests)
 target_compile_definitions(common_tests PRIVATE
   AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
@@ -45,6 +57,10 @@ foreach(folder augment render cli golden)
     target_include_directories(${binary} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${binary} PRIVATE augment render augscope_test_support
                           GTest::gtest_main GTest::gmock augscope_warnings)
+    augscope_test_pch(${binary})
+    if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
+      target_compile_definitions(${binary} PRIVATE AUGSCOPE_SANITIZED_TESTS)  # common/test_scale.h
+    endif()
     add_dependencies(${binary} augscope)
     if(folder STREQUAL "cli")
       target_link_libraries(${binary} PRIVATE augscope_cli)  # unit tests of the command line
