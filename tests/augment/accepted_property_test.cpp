@@ -28,6 +28,7 @@
 #include "common/exact_geometry.h"
 #include "common/robot_surface.h"
 #include "common/run_command.h"
+#include "common/test_scale.h"
 
 namespace augment {
 namespace {
@@ -64,9 +65,9 @@ double tubeDepth(const ExactEnvironment& env, const Points& rope, int j, double 
   return env.tubeDepth(rope[j], rope[j + 1], radius, kOracleSpacing);
 }
 
-// Every accepted augmentation of the recordings in `examples` (8 per recording and seed).
+// Every accepted augmentation of the recordings in `examples` (`count` per recording and seed).
 void checkAccepted(const fs::path& scene_file, const fs::path& examples,
-                   const std::vector<std::uint64_t>& seeds, int min_accepted) {
+                   const std::vector<std::uint64_t>& seeds, int count, int min_accepted) {
   const Scene scene = loadScene(scene_file);
   const SignedDistanceField sdf = sceneSdf(scene, defaultSdfCacheDir());
   const RobotModel robot = RobotModel::load(scene.robot);
@@ -84,7 +85,7 @@ void checkAccepted(const fs::path& scene_file, const fs::path& examples,
     const Example original = loadExample(entry.path(), scene.rope.points);
     for (std::uint64_t seed : seeds) {
       AugmentSettings settings;
-      settings.count = 8;
+      settings.count = count;
       settings.seed = seed;
       settings.trace = false;
       AugmentationProblem problem(scene, sdf, &robot, original);
@@ -140,8 +141,13 @@ void checkAccepted(const fs::path& scene_file, const fs::path& examples,
 }
 
 TEST(AcceptedAugmentations, AreRigidClearOfTheEnvironmentReproducibleAndHeld) {
+  // Sanitizer builds: seed 0 only (common/test_scale.h).
+  const std::vector<std::uint64_t> seeds = testing_common::kSanitizedBuild
+                                               ? std::vector<std::uint64_t>{0}
+                                               : std::vector<std::uint64_t>{0, 1};
   checkAccepted(testing_common::sourceDir() / "scenes/engine_bay.json",
-                testing_common::sourceDir() / "assets/examples", {0, 1}, 120);
+                testing_common::sourceDir() / "assets/examples", seeds, 8,
+                testing_common::testScale(120, 60));
 }
 
 TEST(AcceptedAugmentations, HoldTheSameOnAGeneratedScene) {
@@ -149,7 +155,8 @@ TEST(AcceptedAugmentations, HoldTheSameOnAGeneratedScene) {
   const auto made = testing_common::runAugscope(
       {"generate-scene", "--seed", "5", "--out", (dir / "scene").string()});
   ASSERT_EQ(made.exit_code, 0) << made.err;
-  checkAccepted(dir / "scene/scene.json", dir / "scene/examples", {0}, 60);
+  checkAccepted(dir / "scene/scene.json", dir / "scene/examples", {0},
+                testing_common::testScale(8, 4), testing_common::testScale(60, 30));
   fs::remove_all(dir);
 }
 

@@ -1,8 +1,8 @@
-// `augscope generate-scene` end to end: three seeds give at least 4 recordings each that load and
-// are physically consistent with the scene, two runs give the same bytes in every file, the
-// written scripts re-simulate with `augscope simulate` to the same recordings, and bad arguments
-// (an --out under a regular file, a negative seed, --count 0, a folder that is not ours) exit 2
-// with one line and write nothing.
+// `augscope generate-scene` end to end: three seeds (two in sanitizer builds) give at least 4
+// recordings each that load and are physically consistent with the scene, two runs give the same
+// bytes in every file, the written scripts re-simulate with `augscope simulate` to the same
+// recordings, and bad arguments (an --out under a regular file, a negative seed, --count 0, a
+// folder that is not ours) exit 2 with one line and write nothing.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "augment/scene.h"
 #include "augment/sdf.h"
 #include "common/run_command.h"
+#include "common/test_scale.h"
 
 namespace {
 
@@ -61,9 +62,12 @@ int pointsUnderEngine(const nlohmann::json& layout, const augment::Points& rope)
   return under;
 }
 
-TEST(GenerateSceneCommand, ThreeSeedsGiveFourRecordingsEachReproducibly) {
+TEST(GenerateSceneCommand, SeedsGiveFourRecordingsEachReproducibly) {
   const fs::path dir = testing_common::freshDir("generate_scene");
-  const std::vector<std::string> args = {"generate-scene", "--seed", "3", "--count", "3"};
+  // Sanitizer builds: two seeds (common/test_scale.h).
+  const int count = testing_common::testScale(3, 2);
+  const std::vector<std::string> args = {"generate-scene", "--seed", "3", "--count",
+                                         std::to_string(count)};
   auto run = [&](const fs::path& out) {
     std::vector<std::string> a = args;
     a.insert(a.end(), {"--out", out.string()});
@@ -76,8 +80,10 @@ TEST(GenerateSceneCommand, ThreeSeedsGiveFourRecordingsEachReproducibly) {
 
   // The same bytes, file for file; nothing staged is left behind.
   const auto a = tree(dir / "a"), b = tree(dir / "b");
-  EXPECT_EQ(testing_common::filesIn(dir / "a"),
-            (std::vector<std::string>{"scene_3", "scene_4", "scene_5"}));
+  std::vector<std::string> scene_names;
+  for (int seed = 3; seed < 3 + count; ++seed)
+    scene_names.push_back("scene_" + std::to_string(seed));
+  EXPECT_EQ(testing_common::filesIn(dir / "a"), scene_names);
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [name, bytes] : a) {
     ASSERT_TRUE(b.count(name)) << name;
@@ -86,7 +92,7 @@ TEST(GenerateSceneCommand, ThreeSeedsGiveFourRecordingsEachReproducibly) {
   }
 
   int scenes = 0;
-  for (int seed = 3; seed <= 5; ++seed) {
+  for (int seed = 3; seed < 3 + count; ++seed) {
     const fs::path scene_dir = dir / "a" / ("scene_" + std::to_string(seed));
     SCOPED_TRACE(scene_dir.string());
     const augment::Scene scene = augment::loadScene(scene_dir / "scene.json");
@@ -123,7 +129,7 @@ TEST(GenerateSceneCommand, ThreeSeedsGiveFourRecordingsEachReproducibly) {
     }
     ++scenes;
   }
-  EXPECT_EQ(scenes, 3);
+  EXPECT_EQ(scenes, count);
 
   // The written scripts re-simulate to the written recordings through `augscope simulate`.
   const fs::path scene4 = dir / "a" / "scene_4";
