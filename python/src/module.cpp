@@ -12,7 +12,7 @@
 PYBIND11_MODULE(_augscope, m) {
   m.doc() = "augscope: optimization-based rope-data augmentation (compiled core)";
   m.attr("__version__") = AUGSCOPE_VERSION;
-  pybind11::register_exception<core::InputError>(m, "core::InputError", PyExc_ValueError);
+  pybind11::register_exception<core::InputError>(m, "InputError", PyExc_ValueError);
   augscope_python::bindScene(m);
   augscope_python::bindRender(m);
   augscope_python::bindEvaluate(m);

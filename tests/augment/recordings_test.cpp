@@ -338,7 +338,7 @@ TEST(RecordingScript, UnreachableWaypointRejectsTheScriptByName) {
   script.waypoints = {action};
   try {
     simulateRecording(script, b.scene, b.sdf, *b.robot, ropeSimSettings(b.scene), "scene.json");
-    FAIL() << "expected an core::InputError";
+    FAIL() << "expected a core::InputError";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("far_away.json: state 1: IK failed"), std::string::npos)
         << e.what();
