@@ -8,20 +8,6 @@
 namespace render {
 namespace {
 
-int px(const OverlayStyle& s, double v) {
-  return std::max(1, static_cast<int>(std::lround(v * s.scale)));
-}
-
-void putText(cv::Mat& image, const std::string& t, cv::Point at, double size, const OverlayStyle& s,
-             int thickness = 1) {
-  cv::putText(image, t, at, s.font, size * s.scale, s.text, px(s, thickness), cv::LINE_AA);
-}
-
-int textWidth(const std::string& t, double size, const OverlayStyle& s) {
-  int base = 0;
-  return cv::getTextSize(t, s.font, size * s.scale, px(s, 1), &base).width;
-}
-
 // Position of a value on the axis in [0, 1] (unclamped).
 double axisPosition(const HistogramAxis& a, double v) {
   if (a.log) {
@@ -76,12 +62,13 @@ std::vector<int> histogramCounts(const HistogramAxis& axis, const std::vector<do
 cv::Mat drawHistograms(const std::string& title, const std::vector<HistogramSeries>& series,
                        const HistogramAxis& axis, int width, int panel_height,
                        const OverlayStyle& s) {
-  const int margin_l = px(s, 70), margin_r = px(s, 45), top = px(s, 50), gap = px(s, 12);
-  const int axis_h = px(s, 60);
+  const int margin_l = stylePixels(s, 70), margin_r = stylePixels(s, 45), top = stylePixels(s, 50),
+            gap = stylePixels(s, 12);
+  const int axis_h = stylePixels(s, 60);
   const int n = static_cast<int>(series.size());
   const int height = top + n * (panel_height + gap) + axis_h;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  putText(image, title, cv::Point(px(s, 10), px(s, 32)), 0.75, s, 2);
+  drawText(image, title, cv::Point(stylePixels(s, 10), stylePixels(s, 32)), 0.75, s, 2);
 
   // One y scale for all panels: the largest share of any bin.
   double max_share = 0;
@@ -99,21 +86,23 @@ cv::Mat drawHistograms(const std::string& title, const std::vector<HistogramSeri
   for (int p = 0; p < n; ++p) {
     const HistogramSeries& h = series[p];
     const int y0 = top + p * (panel_height + gap);
-    const int title_h = px(s, 20);
+    const int title_h = stylePixels(s, 20);
     const int plot_top = y0 + title_h, plot_bottom = y0 + panel_height;
     const int plot_h = plot_bottom - plot_top;
-    putText(image, h.title, cv::Point(margin_l, y0 + px(s, 14)), 0.5, s, 1);
+    drawText(image, h.title, cv::Point(margin_l, y0 + stylePixels(s, 14)), 0.5, s, 1);
     // y grid and labels: 0 and the shared maximum.
     for (double f : {0.0, 0.5, 1.0}) {
       const int y = plot_bottom - static_cast<int>(std::lround(f * plot_h));
-      cv::line(image, {margin_l, y}, {margin_l + plot_w, y}, grid, px(s, 1));
+      cv::line(image, {margin_l, y}, {margin_l + plot_w, y}, grid, stylePixels(s, 1));
       const std::string label = tickText(f * max_share);
-      putText(image, label, cv::Point(margin_l - px(s, 8) - textWidth(label, 0.4, s), y + px(s, 4)),
-              0.4, s);
+      drawText(image, label,
+               cv::Point(margin_l - stylePixels(s, 8) - textSize(label, 0.4, s).width,
+                         y + stylePixels(s, 4)),
+               0.4, s);
     }
     for (double t : ticks(axis))
       cv::line(image, {xAt(axisPosition(axis, t)), plot_top},
-               {xAt(axisPosition(axis, t)), plot_bottom}, grid, px(s, 1));
+               {xAt(axisPosition(axis, t)), plot_bottom}, grid, stylePixels(s, 1));
     if (!h.values.empty()) {
       for (int b = 0; b < axis.bins; ++b) {
         const double share = double(counts[p][b]) / h.values.size();
@@ -126,29 +115,33 @@ cv::Mat drawHistograms(const std::string& title, const std::vector<HistogramSeri
     }
     for (const HistogramAxis::Marker& m : axis.markers) {
       const int x = xAt(std::clamp(axisPosition(axis, m.value), 0.0, 1.0));
-      for (int y = plot_top; y < plot_bottom; y += px(s, 8))
-        cv::line(image, {x, y}, {x, std::min(plot_bottom, y + px(s, 4))}, cv::Scalar(40, 40, 200),
-                 px(s, 2));
-      if (p == 0) putText(image, m.label, cv::Point(x + px(s, 4), plot_top + px(s, 12)), 0.4, s);
+      for (int y = plot_top; y < plot_bottom; y += stylePixels(s, 8))
+        cv::line(image, {x, y}, {x, std::min(plot_bottom, y + stylePixels(s, 4))},
+                 cv::Scalar(40, 40, 200), stylePixels(s, 2));
+      if (p == 0)
+        drawText(image, m.label, cv::Point(x + stylePixels(s, 4), plot_top + stylePixels(s, 12)),
+                 0.4, s);
     }
     cv::line(image, {margin_l, plot_bottom}, {margin_l + plot_w, plot_bottom}, axis_color,
-             px(s, 1));
-    cv::line(image, {margin_l, plot_top}, {margin_l, plot_bottom}, axis_color, px(s, 1));
+             stylePixels(s, 1));
+    cv::line(image, {margin_l, plot_top}, {margin_l, plot_bottom}, axis_color, stylePixels(s, 1));
   }
 
   // The shared x axis under the last panel.
   const int ya = top + n * (panel_height + gap) - gap;
   for (double t : ticks(axis)) {
     const int x = xAt(axisPosition(axis, t));
-    cv::line(image, {x, ya}, {x, ya + px(s, 6)}, axis_color, px(s, 1));
+    cv::line(image, {x, ya}, {x, ya + stylePixels(s, 6)}, axis_color, stylePixels(s, 1));
     std::string label = tickText(t * axis.tick_scale);
     if (std::abs(t - axis.lo) < 1e-12 * std::max(1.0, std::abs(axis.lo))) label = "<=" + label;
     if (std::abs(t - axis.hi) < 1e-12 * std::max(1.0, std::abs(axis.hi))) label = ">=" + label;
-    putText(image, label, cv::Point(x - textWidth(label, 0.45, s) / 2, ya + px(s, 22)), 0.45, s);
+    drawText(image, label,
+             cv::Point(x - textSize(label, 0.45, s).width / 2, ya + stylePixels(s, 22)), 0.45, s);
   }
-  putText(image, axis.label,
-          cv::Point(margin_l + plot_w / 2 - textWidth(axis.label, 0.5, s) / 2, ya + px(s, 48)), 0.5,
-          s);
+  drawText(image, axis.label,
+           cv::Point(margin_l + plot_w / 2 - textSize(axis.label, 0.5, s).width / 2,
+                     ya + stylePixels(s, 48)),
+           0.5, s);
   return image;
 }
 

@@ -9,10 +9,6 @@
 namespace render {
 namespace {
 
-int px(const OverlayStyle& s, double v) {
-  return std::max(1, static_cast<int>(std::lround(v * s.scale)));
-}
-
 // Fills r (clipped to the image) with the panel colour at the style's opacity.
 void panel(cv::Mat& image, cv::Rect r, const OverlayStyle& s) {
   r &= cv::Rect(0, 0, image.cols, image.rows);
@@ -29,17 +25,23 @@ void panel(cv::Mat& image, cv::Rect r, const OverlayStyle& s) {
   }
 }
 
-void text(cv::Mat& image, const std::string& t, cv::Point at, double size, const OverlayStyle& s,
-          int thickness = 1) {
-  cv::putText(image, t, at, s.font, size * s.scale, s.text, px(s, thickness), cv::LINE_AA);
+}  // namespace
+
+int stylePixels(const OverlayStyle& s, double v) {
+  return std::max(1, static_cast<int>(std::lround(v * s.scale)));
+}
+
+void drawText(cv::Mat& image, const std::string& t, cv::Point at, double size,
+              const OverlayStyle& s, int thickness) {
+  cv::putText(image, t, at, s.font, size * s.scale, s.text, stylePixels(s, thickness), cv::LINE_AA);
 }
 
 cv::Size textSize(const std::string& t, double size, const OverlayStyle& s, int thickness,
                   int* baseline) {
-  return cv::getTextSize(t, s.font, size * s.scale, px(s, thickness), baseline);
+  int base = 0;
+  return cv::getTextSize(t, s.font, size * s.scale, stylePixels(s, thickness),
+                         baseline ? baseline : &base);
 }
-
-}  // namespace
 
 cv::Scalar toScalar(const Eigen::Vector3f& rgb) {
   const auto c = [](float v) { return std::round(std::clamp(v, 0.0f, 1.0f) * 255.0); };
@@ -63,10 +65,10 @@ cv::Rect drawTitle(cv::Mat& image, const std::string& title, const OverlayStyle&
   int base = 0;
   const double size = 0.8;
   const cv::Size ts = textSize(title, size, s, 2, &base);
-  const int m = px(s, 10);
+  const int m = stylePixels(s, 10);
   const cv::Rect box(m, m, ts.width + 2 * m, ts.height + base + 2 * m);
   panel(image, box, s);
-  text(image, title, cv::Point(box.x + m, box.y + m + ts.height), size, s, 2);
+  drawText(image, title, cv::Point(box.x + m, box.y + m + ts.height), size, s, 2);
   return box;
 }
 
@@ -74,7 +76,7 @@ cv::Rect drawLabelledValues(cv::Mat& image, cv::Point top_left,
                             const std::vector<std::pair<std::string, std::string>>& rows,
                             const OverlayStyle& s) {
   const double size = 0.5;
-  const int m = px(s, 8), gap = px(s, 14);
+  const int m = stylePixels(s, 8), gap = stylePixels(s, 14);
   int base = 0, label_w = 0, value_w = 0, row_h = 0;
   for (const auto& [label, value] : rows) {
     const cv::Size a = textSize(label, size, s, 1, &base), b = textSize(value, size, s, 1, &base);
@@ -82,16 +84,16 @@ cv::Rect drawLabelledValues(cv::Mat& image, cv::Point top_left,
     value_w = std::max(value_w, b.width);
     row_h = std::max({row_h, a.height, b.height});
   }
-  const int line = row_h + base + px(s, 4);
+  const int line = row_h + base + stylePixels(s, 4);
   const cv::Rect box(top_left.x, top_left.y, label_w + gap + value_w + 2 * m,
                      line * static_cast<int>(rows.size()) + 2 * m);
   if (rows.empty()) return box;
   panel(image, box, s);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const int y = box.y + m + static_cast<int>(i) * line + row_h;
-    text(image, rows[i].first, cv::Point(box.x + m, y), size, s);
+    drawText(image, rows[i].first, cv::Point(box.x + m, y), size, s);
     const cv::Size vs = textSize(rows[i].second, size, s, 1, &base);
-    text(image, rows[i].second, cv::Point(box.x + box.width - m - vs.width, y), size, s);
+    drawText(image, rows[i].second, cv::Point(box.x + box.width - m - vs.width, y), size, s);
   }
   return box;
 }
@@ -99,24 +101,25 @@ cv::Rect drawLabelledValues(cv::Mat& image, cv::Point top_left,
 cv::Rect drawLegend(cv::Mat& image, cv::Point top_left, const std::vector<LegendEntry>& entries,
                     const OverlayStyle& s) {
   const double size = 0.5;
-  const int m = px(s, 8), sw = px(s, 22), gap = px(s, 8);
+  const int m = stylePixels(s, 8), sw = stylePixels(s, 22), gap = stylePixels(s, 8);
   int base = 0, w = 0, h = 0;
   for (const LegendEntry& e : entries) {
     const cv::Size t = textSize(e.label, size, s, 1, &base);
     w = std::max(w, t.width);
     h = std::max(h, t.height);
   }
-  const int line = std::max(h + base, px(s, 14)) + px(s, 5);
+  const int line = std::max(h + base, stylePixels(s, 14)) + stylePixels(s, 5);
   const cv::Rect box(top_left.x, top_left.y, sw + gap + w + 2 * m,
                      line * static_cast<int>(entries.size()) + 2 * m);
   if (entries.empty()) return box;
   panel(image, box, s);
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const int y0 = box.y + m + static_cast<int>(i) * line;
-    const cv::Rect swatch(box.x + m, y0 + px(s, 2), sw, line - px(s, 7));
+    const cv::Rect swatch(box.x + m, y0 + stylePixels(s, 2), sw, line - stylePixels(s, 7));
     cv::rectangle(image, swatch, toScalar(entries[i].color), cv::FILLED);
     cv::rectangle(image, swatch, s.text, 1);
-    text(image, entries[i].label, cv::Point(swatch.x + sw + gap, y0 + h + px(s, 2)), size, s);
+    drawText(image, entries[i].label, cv::Point(swatch.x + sw + gap, y0 + h + stylePixels(s, 2)),
+             size, s);
   }
   return box;
 }
@@ -124,7 +127,7 @@ cv::Rect drawLegend(cv::Mat& image, cv::Point top_left, const std::vector<Legend
 void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& cmap, const std::string& label,
                   const OverlayStyle& s) {
   const double size = 0.45;
-  const int m = px(s, 6);
+  const int m = stylePixels(s, 6);
   int base = 0;
   const std::string lo = formatNumber(cmap.min), hi = formatNumber(cmap.max);
   const int tick_w =
@@ -133,7 +136,7 @@ void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& cmap, const std:
   const cv::Rect box(bar.x - m, bar.y - ls.height - base - 2 * m, bar.width + tick_w + 4 * m,
                      bar.height + ls.height + base + 4 * m);
   panel(image, cv::Rect(box.x, box.y, std::max(box.width, ls.width + 2 * m), box.height), s);
-  text(image, label, cv::Point(bar.x, bar.y - base - m), size, s);
+  drawText(image, label, cv::Point(bar.x, bar.y - base - m), size, s);
   for (int row = 0; row < bar.height; ++row) {
     const double t = bar.height > 1 ? 1.0 - double(row) / (bar.height - 1) : 0.5;
     const double v = cmap.min + t * (cmap.max - cmap.min);
@@ -148,7 +151,7 @@ void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& cmap, const std:
     cv::line(image, cv::Point(bar.x + bar.width, y), cv::Point(bar.x + bar.width + m / 2, y),
              s.text);
     const cv::Size ts = textSize(t, size, s, 1, &base);
-    text(image, t, cv::Point(bar.x + bar.width + m, y + ts.height / 2), size, s);
+    drawText(image, t, cv::Point(bar.x + bar.width + m, y + ts.height / 2), size, s);
   };
   tick(cmap.max, hi);
   tick(cmap.min, lo);
@@ -160,7 +163,7 @@ void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& 
   panel(image, box, s);
   const double size = 0.4;
   int base = 0;
-  const int m = px(s, 6);
+  const int m = stylePixels(s, 6);
   const cv::Size th = textSize("0", size, s, 1, &base);
   int x_count = options.x_count;
   for (const PlotSeries& ps : series) x_count = std::max(x_count, static_cast<int>(ps.y.size()));
@@ -189,17 +192,17 @@ void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& 
                       box.height - title_h - 2 * m - th.height - base);
   if (plot.width < 4 || plot.height < 4) return;
   if (!options.title.empty()) {
-    text(image, options.title, cv::Point(box.x + m, box.y + m + th.height), size, s);
+    drawText(image, options.title, cv::Point(box.x + m, box.y + m + th.height), size, s);
   }
   cv::rectangle(image, plot, s.text, 1);
-  text(image, hi_text, cv::Point(box.x + m, plot.y + th.height), size, s);
-  text(image, lo_text, cv::Point(box.x + m, plot.y + plot.height), size, s);
+  drawText(image, hi_text, cv::Point(box.x + m, plot.y + th.height), size, s);
+  drawText(image, lo_text, cv::Point(box.x + m, plot.y + plot.height), size, s);
   const std::string x_last = std::to_string(std::max(0, x_count - 1));
-  text(image, "0", cv::Point(plot.x, plot.y + plot.height + th.height + m / 2), size, s);
-  text(image, x_last,
-       cv::Point(plot.x + plot.width - textSize(x_last, size, s, 1, &base).width,
-                 plot.y + plot.height + th.height + m / 2),
-       size, s);
+  drawText(image, "0", cv::Point(plot.x, plot.y + plot.height + th.height + m / 2), size, s);
+  drawText(image, x_last,
+           cv::Point(plot.x + plot.width - textSize(x_last, size, s, 1, &base).width,
+                     plot.y + plot.height + th.height + m / 2),
+           size, s);
   const auto toPixel = [&](double x, double y) {
     const double fx = x_count > 1 ? x / (x_count - 1) : 0.5;
     const double fy = std::clamp((ty(y) - lo) / (hi - lo), 0.0, 1.0);  // below the floor: on it
@@ -207,7 +210,7 @@ void drawInsetPlot(cv::Mat& image, cv::Rect box, const std::vector<PlotSeries>& 
         plot.x + static_cast<int>(std::lround(fx * (plot.width - 1))),
         plot.y + plot.height - 1 - static_cast<int>(std::lround(fy * (plot.height - 1))));
   };
-  const int thick = px(s, 1.5);
+  const int thick = stylePixels(s, 1.5);
   for (const PlotSeries& ps : series) {
     std::vector<cv::Point> run;  // consecutive drawable points
     const auto flush = [&] {

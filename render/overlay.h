@@ -23,6 +23,15 @@ struct OverlayStyle {
   int font = 0;  // cv::FONT_HERSHEY_SIMPLEX
 };
 
+// A length of v pixels at the style's scale, at least 1 (line widths, margins, offsets).
+int stylePixels(const OverlayStyle& style, double v);
+// Text with its baseline starting at `at`, in the style's font and colour, font size × scale.
+void drawText(cv::Mat& image, const std::string& text, cv::Point at, double size,
+              const OverlayStyle& style, int thickness = 1);
+// The size of drawText's text (baseline: the descent below it, may be null).
+cv::Size textSize(const std::string& text, double size, const OverlayStyle& style,
+                  int thickness = 1, int* baseline = nullptr);
+
 // RGB in [0, 1] -> OpenCV BGR(A) scalar.
 cv::Scalar toScalar(const Eigen::Vector3f& rgb);
 // Short number text: 3 significant digits, scientific below 1e-3 or above 1e4 ("1.23e-05").

@@ -23,10 +23,6 @@ render::OverlayStyle panelStyle(int panel_height) {
   return s;
 }
 
-int px(const render::OverlayStyle& s, double v) {
-  return static_cast<int>(std::lround(v * s.scale));
-}
-
 cv::Mat blankCanvas(cv::Size size, const pipeline::RunData& data, bool transparent) {
   const Eigen::Vector3f& bg = data.resources->scene.colors.background;
   cv::Scalar fill = render::toScalar(bg);
@@ -91,14 +87,15 @@ void addMarkEntries(const FrameMarks& marks, std::vector<render::LegendEntry>& e
 
 void drawSdfColorbar(cv::Mat& image, const render::Colormap& cmap,
                      const render::OverlayStyle& style) {
-  const int w = px(style, 18), h = image.rows / 3;
-  const int x = image.cols - w - px(style, 70);
-  render::drawColorbar(image, cv::Rect(x, px(style, 50), w, h), cmap, "SDF (m)", style);
+  const int w = render::stylePixels(style, 18), h = image.rows / 3;
+  const int x = image.cols - w - render::stylePixels(style, 70);
+  render::drawColorbar(image, cv::Rect(x, render::stylePixels(style, 50), w, h), cmap, "SDF (m)",
+                       style);
 }
 
 void markRejected(cv::Mat& image, const render::OverlayStyle& style) {
   cv::rectangle(image, cv::Rect(0, 0, image.cols, image.rows), cv::Scalar(40, 40, 214, 255),
-                std::max(2, px(style, 6)));
+                std::max(2, render::stylePixels(style, 6)));
 }
 
 // Pastes tiles into a grid (row-major) below an optional header band with the figure's title.
@@ -106,9 +103,9 @@ cv::Mat composeGrid(const pipeline::RunData& data, const std::vector<cv::Mat>& t
                     const std::string& title, bool transparent) {
   const cv::Size tile = tiles.front().size();
   const render::OverlayStyle style = panelStyle(tile.height);
-  const int gap = std::max(2, px(style, 4));
+  const int gap = std::max(2, render::stylePixels(style, 4));
   const int rows = (static_cast<int>(tiles.size()) + cols - 1) / cols;
-  const int header = title.empty() ? 0 : px(style, 52);
+  const int header = title.empty() ? 0 : render::stylePixels(style, 52);
   cv::Mat canvas = blankCanvas(cv::Size(cols * tile.width + (cols - 1) * gap,
                                         header + rows * tile.height + (rows - 1) * gap),
                                data, transparent);
@@ -140,15 +137,16 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
   cv::Mat image = frame.color.clone();
   const render::OverlayStyle style = panelStyle(camera.height());
   const cv::Rect title = render::drawTitle(image, p.title, style);
-  int y = title.y + title.height + px(style, 8);
+  int y = title.y + title.height + render::stylePixels(style, 8);
   if (p.aug && p.step >= 0 && p.values) {
     const TraceStep& step = p.aug->trace.steps[p.step];
     std::vector<std::pair<std::string, std::string>> rows;
     for (ArrowGroup g : p.view.groups) {
       rows.emplace_back(std::string(arrowGroupLabel(g)), costText(step, g));
     }
-    const cv::Rect box = render::drawLabelledValues(image, {px(style, 10), y}, rows, style);
-    y = box.y + box.height + px(style, 8);
+    const cv::Rect box =
+        render::drawLabelledValues(image, {render::stylePixels(style, 10), y}, rows, style);
+    y = box.y + box.height + render::stylePixels(style, 8);
   }
   if (p.legend) {
     // Only the groups this frame has arrows for (occupancy: only the kinds present).
@@ -162,7 +160,7 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
       }
     }
     addMarkEntries(scene.marks(), entries);
-    render::drawLegend(image, {px(style, 10), y}, entries, style);
+    render::drawLegend(image, {render::stylePixels(style, 10), y}, entries, style);
   }
   if (const auto cmap = scene.sdfColormap()) drawSdfColorbar(image, *cmap, style);
   if (p.plot && p.aug && p.step >= 0 && !p.plot_groups.empty()) {
@@ -171,7 +169,8 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
     options.title = "weighted cost per step";
     options.marker_x = p.step;
     render::drawInsetPlot(image,
-                          {image.cols - w - px(style, 10), image.rows - h - px(style, 10), w, h},
+                          {image.cols - w - render::stylePixels(style, 10),
+                           image.rows - h - render::stylePixels(style, 10), w, h},
                           costSeries(*p.aug, p.plot_groups), options, style);
   }
   if (frame_out) *frame_out = std::move(frame);
@@ -244,7 +243,8 @@ cv::Mat originalTile(FrameScene& scene, render::Renderer& renderer, const Figure
 void drawSheetLegend(cv::Mat& tile, const std::vector<render::LegendEntry>& legend) {
   if (legend.empty()) return;
   const render::OverlayStyle style = panelStyle(tile.rows);
-  render::drawLegend(tile, {px(style, 10), px(style, 44)}, legend, style);
+  render::drawLegend(tile, {render::stylePixels(style, 10), render::stylePixels(style, 44)}, legend,
+                     style);
 }
 
 }  // namespace
@@ -414,7 +414,7 @@ cv::Mat objectivesFigure(const FigureContext& f, const AugmentationResult& r) {
   render::PlotOptions options;
   options.title = "weighted cost per step (log); marker: step " + std::to_string(step);
   options.marker_x = step;
-  const int m = px(style, 12);
+  const int m = render::stylePixels(style, 12);
   render::drawInsetPlot(plot, {m, m, plot.cols - 2 * m, plot.rows * 3 / 5},
                         costSeries(r, plot_groups), options, style);
   render::drawLegend(plot, {m, plot.rows * 3 / 5 + 2 * m}, groupLegend(plot_groups), style);
