@@ -3,8 +3,9 @@
 // or its folder) or of a batch folder (one run per sub-folder): every augmentation with status,
 // reasons and final weighted cost per objective, filtered and sorted. With --report it also writes,
 // for each selected augmentation, the objectives figure at the final step and at the step where
-// its worst objective peaked, plus an HTML index with thumbnails, the numbers and links. This is
-// how a user finds out why augmentations fail.
+// its worst objective peaked, the runs' web viewer (DIR/web, as export-web writes it) and an HTML
+// index with thumbnails, the numbers, and a link per row to the web viewer at that peak step. This
+// is how a user finds out why augmentations fail.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
@@ -18,6 +19,7 @@
 #include "augment/json_reader.h"
 #include "cli/commands.h"
 #include "cli/view_cli.h"
+#include "cli/web_viewer_folder.h"
 #include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/overlay.h"
@@ -199,24 +201,32 @@ int runInspect(const InspectCommand& c) {
               runs.size());
   if (c.report.empty()) return 0;
 
-  // The report: figures, thumbnails, index.html (written last, so a complete index means a
-  // complete report).
+  // The report: figures, thumbnails, the web viewer of the runs (DIR/web), index.html (written
+  // last, so a complete index means a complete report).
   const fs::path dir = c.report;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw core::InputError(dir, "cannot create the report folder: " + ec.message());
+  checkWebViewerFolder(dir / "web");
+  std::vector<const pipeline::RunData*> run_list;
+  for (const auto& run : runs) run_list.push_back(run.get());
   std::optional<viz::OffscreenSession> session;
   std::ostringstream html;
-  html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>augscope inspect</title>\n"
-          "<style>body{font-family:sans-serif}td,th{padding:4px 8px;border-bottom:1px solid #ddd;"
-          "vertical-align:top}.rejected{color:#b00}img{width:360px}</style></head><body>\n"
-       << "<h1>augscope inspect: " << rows.size() << " of " << total << " augmentations</h1>\n"
-       << "<table><tr><th>example</th><th>aug</th><th>status, reasons</th><th>final weighted "
-          "costs</th><th>final step</th><th>worst objective at its peak</th></tr>\n";
+  html
+      << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>augscope inspect</title>\n"
+         "<style>body{font-family:sans-serif}td,th{padding:4px 8px;border-bottom:1px solid #ddd;"
+         "vertical-align:top}.rejected{color:#b00}img{width:360px}</style></head><body>\n"
+      << "<h1>augscope inspect: " << rows.size() << " of " << total << " augmentations</h1>\n"
+      << "<p>Each row's <i>web viewer</i> link opens the run in the <a href=\"web/index.html\">web "
+         "viewer</a> at the step where its worst objective peaked.</p>\n"
+      << "<table><tr><th>example</th><th>aug</th><th>status, reasons</th><th>final weighted "
+         "costs</th><th>final step</th><th>worst objective at its peak</th></tr>\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     const pipeline::RunData& data = *rows[i].run;
     const AugmentationResult& r = *rows[i].aug;
     const std::string stem = figureStem(data.run.example_name, r.index, i);
+    const int run_index = static_cast<int>(
+        std::find(run_list.begin(), run_list.end(), rows[i].run) - run_list.begin());
     html << "<tr><td>" << htmlEscape(data.run.example_name) << "</td><td>" << r.index
          << "</td><td class=\"" << augment::statusName(r.status) << "\">"
          << augment::statusName(r.status);
@@ -238,6 +248,10 @@ int runInspect(const InspectCommand& c) {
     }
     const auto [worst, peak] = worstPeak(r);
     const int last = static_cast<int>(r.trace.steps.size()) - 1;
+    // The page's aug is the position in the run's list of augmentations.
+    const std::string web_link = "web/index.html#run=" + std::to_string(run_index) +
+                                 "&aug=" + std::to_string(&r - data.run.augmentations.data()) +
+                                 "&step=" + std::to_string(peak);
     for (const auto& [tag, step] : {std::pair<std::string, int>{"final", last}, {"peak", peak}}) {
       viz::FigureRequest request;
       request.layout = viz::Layout::kObjectives;
@@ -257,12 +271,17 @@ int runInspect(const InspectCommand& c) {
       render::writePng(dir / (stem + "_" + tag + "_thumb.png"), thumb);
       html << "<td><a href=\"" << htmlEscape(name) << "\"><img src=\"" << htmlEscape(stem) << "_"
            << tag << "_thumb.png\"></a><br>step " << step
-           << (tag == "peak" ? " (" + worst + " peaked)" : std::string(" (last)")) << "</td>";
+           << (tag == "peak" ? " (" + worst + " peaked)" : std::string(" (last)"));
+      if (tag == "peak") {
+        html << " <a class=\"web\" href=\"" << htmlEscape(web_link) << "\">web viewer</a>";
+      }
+      html << "</td>";
     }
     html << "</tr>\n";
     std::fprintf(stderr, "inspect: report %zu/%zu\n", i + 1, rows.size());
   }
   html << "</table></body></html>\n";
+  writeWebViewerFolder(run_list, false, dir / "web");
   augment::writeFileAtomically(dir / "index.html", html.str());
   std::printf("wrote %s/index.html with %zu augmentations\n", dir.string().c_str(), rows.size());
   return 0;
@@ -286,7 +305,8 @@ Runner setupInspect(CLI::App& sub) {
   sub.add_option("--max", c->max, "At most this many rows (after sorting; default all)");
   sub.add_option("--report", c->report,
                  "Write a report folder: objectives figures at the final and peak steps, "
-                 "thumbnails, index.html");
+                 "thumbnails, the web viewer (DIR/web) and index.html linking each row to it at "
+                 "its peak step");
   return [c] { return runInspect(*c); };
 }
 

@@ -1,13 +1,17 @@
 // `augscope inspect`: the table lists the selected augmentations with their reasons, filters and
 // sorts as asked, reads batch folders, and --report writes an index whose every link and image
-// exists; bad options exit 2.
+// exists and whose rows open the web viewer at their worst objective's peak step; bad options
+// exit 2.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <regex>
+#include <set>
 
 #include "augment/augmentation_io.h"
+#include "augment/objectives.h"
 #include "common/run_command.h"
+#include "export_web_browser.h"
 #include "render/image_io.h"
 
 namespace {
@@ -115,18 +119,87 @@ TEST_F(InspectCommand, ReportLinksExistingFigures) {
   int links = 0;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
        ++it) {
-    EXPECT_TRUE(fs::exists(report / (*it)[2].str())) << (*it)[2];
+    const std::string target = (*it)[2].str();
+    EXPECT_TRUE(fs::exists(report / target.substr(0, target.find('#')))) << target;
     ++links;
   }
   const int selected = static_cast<int>(rows(r.out).size());
   ASSERT_GT(selected, 0) << "the run has no rejected augmentation to report";
-  EXPECT_EQ(links, 4 * selected);  // final and peak, each a link and a thumbnail
+  // Final and peak, each a link and a thumbnail; a web-viewer link per row, and one above.
+  EXPECT_EQ(links, 5 * selected + 1);
   // The figures are objectives layouts with their provenance.
   for (const auto& entry : fs::directory_iterator(report)) {
     const std::string name = entry.path().filename().string();
     if (name.find("_peak.png") == std::string::npos) continue;
     EXPECT_EQ(render::readPngText(entry.path()).at("layout"), "objectives");
   }
+}
+
+// Each row's web-viewer link names its run, augmentation and the step where its worst objective
+// (the highest final weighted cost of the descent's) peaked, recomputed here from the run file;
+// opened in headless chromium, the page shows that run at that augmentation and step.
+TEST_F(InspectCommand, ReportRowsOpenTheWebViewerAtTheirPeakStep) {
+  if (!fs::exists(export_web::chromiumBinary())) {
+    AUGSCOPE_SKIP_UNLESS_CI(export_web::chromiumBinary().string() + " not found");
+  }
+  const fs::path report = root_ / "report_web";
+  const auto r = inspect({"--size", "320x180", "--aug", "1,3", "--report", report.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(report / "web/data.js"));
+  const std::string html = slurp(report / "index.html");
+  const std::regex row(
+      "<tr><td>([a-z_]+)</td><td>(\\d+)</td>.*?step (\\d+) \\(([a-z_]+) peaked\\) <a "
+      "class=\"web\" href=\"web/index.html#(run=(\\d+)&amp;aug=(\\d+)&amp;step=(\\d+))\">");
+  int checked = 0;
+  std::set<std::string> runs_seen;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator();
+       ++it) {
+    const std::smatch& m = *it;
+    const std::string example = m[1];
+    const int index = std::stoi(m[2]);
+    const augment::AugmentationRun run_file = run(example);
+    int position = -1;
+    for (size_t a = 0; a < run_file.augmentations.size(); ++a) {
+      if (run_file.augmentations[a].index == index) position = static_cast<int>(a);
+    }
+    ASSERT_GE(position, 0) << example << " " << index;
+    const augment::AugmentationResult& a = run_file.augmentations[position];
+    int worst = -1;
+    for (int id = 0; id < augment::kObjectiveCount; ++id) {
+      if (!augment::kObjectiveInDescent[id]) continue;
+      if (worst < 0 || a.final_costs[id].weighted > a.final_costs[worst].weighted) worst = id;
+    }
+    int peak = 0;
+    for (size_t k = 0; k < a.trace.steps.size(); ++k) {
+      if (a.trace.steps[k].objectives[worst].weighted >
+          a.trace.steps[peak].objectives[worst].weighted) {
+        peak = static_cast<int>(k);
+      }
+    }
+    EXPECT_EQ(m[4].str(), augment::kObjectiveNames[worst]) << example << " " << index;
+    EXPECT_EQ(std::stoi(m[3]), peak) << example << " " << index;
+    EXPECT_EQ(std::stoi(m[8]), peak) << example << " " << index;
+    EXPECT_EQ(std::stoi(m[7]), position) << example << " " << index;
+    runs_seen.insert(example + " run " + m[6].str());
+
+    // The page restores exactly that state, and shows that run's example.
+    // Attribute values are HTML-escaped, in the report and in the page's serialized DOM.
+    const auto unescaped = [](std::string s) {
+      for (size_t at; (at = s.find("&amp;")) != std::string::npos;) s.replace(at, 5, "&");
+      return s;
+    };
+    const std::string state = unescaped(m[5].str());
+    const testing_common::CommandResult dom = export_web::chromium(
+        "file://" + (report / "web/index.html").string() + "#" + state, {"--dump-dom"});
+    std::smatch h;
+    ASSERT_TRUE(std::regex_search(dom.out, h, std::regex("data-hash=\"#([^\"]+)\""))) << dom.err;
+    EXPECT_EQ(unescaped(h[1].str()).rfind(state + "&", 0), 0u) << h[1] << " for " << state;
+    EXPECT_NE(dom.out.find(example), std::string::npos) << example;
+    ++checked;
+  }
+  // --aug 1,3 of the two runs: four rows, two runs with different run numbers.
+  EXPECT_EQ(checked, 4);
+  EXPECT_EQ(runs_seen.size(), 2u);
 }
 
 TEST_F(InspectCommand, BadOptionsExitTwoWithOneLineNamingThem) {

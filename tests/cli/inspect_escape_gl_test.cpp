@@ -1,6 +1,7 @@
 // The HTML report of `augscope inspect` shows user text (recording names, reasons) escaped, and its
 // file names and links stay inside the report folder whatever the name: a recording named
-// <script>&"' gives no raw markup, and every link names a file that exists.
+// <script>&"' gives no raw markup, and every link names a file that exists (a figure, or the web
+// viewer of web/).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -37,17 +38,26 @@ TEST(InspectReportEscaping, HostileRecordingNameIsEscapedAndLinksResolve) {
   EXPECT_EQ(html.find("alert(1)</"), std::string::npos);
   EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;&amp;&quot;&#39; ../x"),
             std::string::npos);
-  // Every attribute value is quoted and free of quotes, and names a file in the report folder.
+  // Every attribute value is quoted and free of quotes, and names a file in the report folder: a
+  // figure, or the web viewer's page (with a state in its fragment).
   const std::regex link("(href|src)=\"([^\"<>]+)\"");
-  int links = 0;
+  int links = 0, web_links = 0;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
        ++it) {
     const std::string target = (*it)[2].str();
-    EXPECT_EQ(target.find('/'), std::string::npos) << target;
-    EXPECT_TRUE(fs::is_regular_file(report / target)) << target;
+    const std::string linked = target.substr(0, target.find('#'));
+    if (linked == "web/index.html") {
+      EXPECT_EQ(target.find_first_of("<>\"'"), std::string::npos) << target;
+      ++web_links;
+    } else {
+      EXPECT_EQ(target.find('/'), std::string::npos) << target;
+    }
+    EXPECT_TRUE(fs::is_regular_file(report / linked)) << target;
     ++links;
   }
-  EXPECT_EQ(links, 4);  // final and peak figure, each a link and a thumbnail
+  // Final and peak figure, each a link and a thumbnail; the web viewer above and in the row.
+  EXPECT_EQ(links, 6);
+  EXPECT_EQ(web_links, 2);
   for (const auto& entry : fs::directory_iterator(root)) {
     EXPECT_NE(entry.path().filename(), "x") << "a name made a path outside the report";
   }
