@@ -14,7 +14,11 @@ if [ "${CI:-}" = "true" ]; then
   werror=ON
   ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")
 fi
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror "${ci_flags[@]}" "$@" >/dev/null
+# The libraries compile as a unity build (batches of 8 files; the -O3 hot path stays out) and each
+# test binary precompiles its third-party headers: less CPU time from clean
+# (docs/benchmarks.md). Pass -DAUGSCOPE_UNITY_LIBRARIES=OFF for one-file incremental rebuilds.
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror \
+  -DAUGSCOPE_UNITY_LIBRARIES=ON "${ci_flags[@]}" "$@" >/dev/null
 targets=()
 for t in ${AUGSCOPE_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
 cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
