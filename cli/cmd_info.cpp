@@ -12,6 +12,7 @@
 #include "augment/json_reader.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
+#include "augment/scene_fields.h"
 #include "augment/sdf.h"
 #include "cli/commands.h"
 #include "core/input_error.h"
@@ -83,12 +84,13 @@ int runInfo(const InfoOptions& o) {
        vec(scene.transform_bounds.translation_max) + " m, rotation " +
        vec(scene.transform_bounds.rotation_min) + ".." + vec(scene.transform_bounds.rotation_max) +
        " rad");
-  std::snprintf(buf, sizeof buf,
-                "weights: bbox %.3g, valid %.3g, occupancy %.3g, delta-min-distance %.3g",
-                scene.weights[augment::kBboxObjective], scene.weights[augment::kValidObjective],
-                scene.weights[augment::kOccupancyObjective],
-                scene.weights[augment::kDeltaMinDistanceObjective]);
-  line(buf);
+  std::string weights = "weights:";
+  for (const std::string& name : augment::weightNames()) {
+    std::snprintf(buf, sizeof buf, "%s %s %.3g", weights.back() == ':' ? "" : ",", name.c_str(),
+                  scene.weights[augment::objectiveId(name)]);
+    weights += buf;
+  }
+  line(weights);
 
   start = std::chrono::steady_clock::now();
   const augment::RobotModel robot = augment::RobotModel::load(scene.robot);
