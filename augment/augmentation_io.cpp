@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "augment/descent_cost.h"
 #include "augment/example.h"
 #include "augment/json_reader.h"
 #include "augment/scene_fields.h"
@@ -433,14 +434,10 @@ std::string traceCsv(const AugmentationRun& run) {
                  const ObjectiveValues& values, double robot, double step_size) {
     csv << r.index << ',' << r.attempt << ',' << step << ',' << outer << ',' << inner << ','
         << tracePhaseName(phase);
-    double descent = 0;
-    for (int id = 0; id < kObjectiveCount; ++id) {
-      csv << ',' << values[id].cost;
-      if (kObjectiveInDescent[id]) descent += values[id].weighted;
-    }
+    for (int id = 0; id < kObjectiveCount; ++id) csv << ',' << values[id].cost;
     csv << ',';
     if (std::isfinite(robot)) csv << robot;
-    csv << ',' << descent << ',' << step_size << '\n';
+    csv << ',' << descentWeightedCost(values) << ',' << step_size << '\n';
   };
   for (const AugmentationResult& r : run.augmentations) {
     if (r.trace.steps.empty()) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "augment/descent_cost.h"
 #include "core/input_error.h"
 
 namespace pipeline {
@@ -154,10 +155,7 @@ int resolveStep(const augment::AugmentationResult& r, const std::string& step) {
     int peak = 0;
     double highest = -1;
     for (int i = 0; i < n; ++i) {
-      double cost = 0;
-      for (int id = 0; id < augment::kObjectiveCount; ++id) {
-        if (augment::kObjectiveInDescent[id]) cost += r.trace.steps[i].objectives[id].weighted;
-      }
+      const double cost = augment::descentWeightedCost(r.trace.steps[i].objectives);
       if (cost > highest) highest = cost, peak = i;
     }
     return peak;

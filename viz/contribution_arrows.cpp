@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "augment/descent_cost.h"
 #include "augment/objectives.h"
 #include "render/colormap.h"
 
@@ -187,13 +188,7 @@ ArrowScales arrowScales(const std::vector<Arrow>& arrows, double max_length) {
 
 double groupCost(const augment::TraceStep& step, ArrowGroup group) {
   if (group == ArrowGroup::kRobot) return step.robot_cost;
-  if (group == ArrowGroup::kTotal) {
-    double total = 0;
-    for (int id = 0; id < augment::kObjectiveCount; ++id) {
-      if (augment::kObjectiveInDescent[id]) total += step.objectives[id].weighted;
-    }
-    return total;
-  }
+  if (group == ArrowGroup::kTotal) return augment::descentWeightedCost(step.objectives);
   return step.objectives[*objectiveOf(group)].weighted;
 }
 
