@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.h"
+#include "render/image_header.h"
 #include "render/image_io.h"
 
 namespace render {
@@ -24,6 +25,8 @@ constexpr double kSsimC2 = (0.03 * 255) * (0.03 * 255);
 constexpr double kDiffDim = 0.3;       // brightness of the expected image under the differences
 constexpr double kDiffAmplify = 10.0;  // gain on the absolute differences
 const cv::Scalar kMagenta(255, 0, 255);
+constexpr std::uint64_t kMaxImageSide = 65535;
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t(1) << 26;
 
 std::string sizeText(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);
@@ -362,15 +365,24 @@ cv::Mat readImageForCompare(const fs::path& path) {
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
                                          std::istreambuf_iterator<char>());
   if (bytes.empty()) throw core::InputError(path, "empty file, expected an image");
-  constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8, bytes.begin()))
-    checkPngStructure(path, bytes);
-  // OpenCV hands a DICOM file ("DICM" at byte 128) to GDCM, whose reader aborts on an assert for a
-  // malformed one (found by tests/fuzz: regressions/compare/dicom_aborts_in_gdcm); compare never
-  // needs DICOM, so it is refused first.
-  constexpr unsigned char kDicomMagic[4] = {'D', 'I', 'C', 'M'};
-  if (bytes.size() >= 132 && std::equal(kDicomMagic, kDicomMagic + 4, bytes.begin() + 128))
-    throw core::InputError(path, "DICOM images are not supported, expected PNG, TIFF or JPEG");
+  // Only the formats augscope reads, and a size bound from the header before any decoder runs: a
+  // few bytes declaring a huge image would otherwise allocate gigabytes (found by tests/fuzz), and
+  // OpenCV would hand other formats to readers such as GDCM's, which aborts on a malformed DICOM
+  // file (regressions/compare/dicom_aborts_in_gdcm).
+  const auto format = detectImageFormat(bytes);
+  if (!format)
+    throw core::InputError(path, "not a readable image (expected PNG, JPEG, TIFF or BMP)");
+  const std::string name = imageFormatName(*format);
+  const auto declared = declaredImageSize(*format, bytes);
+  if (!declared || declared->width == 0 || declared->height == 0)
+    throw core::InputError(path, "corrupt " + name + " (no image size in its header)");
+  if (declared->width > kMaxImageSide || declared->height > kMaxImageSide ||
+      declared->width * declared->height > kMaxImagePixels)
+    throw core::InputError(path, name + " declares " + std::to_string(declared->width) + "x" +
+                                     std::to_string(declared->height) + " pixels, more than the " +
+                                     std::to_string(kMaxImagePixels) +
+                                     " (e.g. 8192x8192) that are read");
+  if (*format == ImageFormat::Png) checkPngStructure(path, bytes);
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);

@@ -78,8 +78,9 @@ struct CompareResult {
 CompareResult compareImages(const cv::Mat& expected, const cv::Mat& actual,
                             const CompareOptions& options = {});
 
-// Reads an image for comparison, unchanged (alpha kept). Throws core::InputError naming the file
-// when it is missing, unreadable or not a decodable image.
+// Reads a PNG, JPEG, TIFF or BMP image of at most 2^26 pixels (by its header, before decoding),
+// unchanged (alpha kept), 8-bit with 1, 3 or 4 channels. Throws core::InputError naming the file
+// when it is missing, unreadable, of another format, too large or not decodable.
 cv::Mat readImageForCompare(const std::filesystem::path& path);
 
 // readImageForCompare on both files, then compareImages; errors name the files.

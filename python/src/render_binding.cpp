@@ -15,6 +15,7 @@
 
 #include "bindings.h"
 #include "core/input_error.h"
+#include "render/image_compare.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "viz/figure_settings.h"
@@ -208,12 +209,8 @@ void bindRender(py::module_& m) {
         cv::Mat image;
         {
           py::gil_scoped_release release;
-          image = cv::imread(path, cv::IMREAD_UNCHANGED);
+          image = render::readImageForCompare(path);
         }
-        if (image.empty())
-          throw core::InputError(std::filesystem::path(path), "cannot be read as an image");
-        if (image.depth() != CV_8U)
-          throw core::InputError(std::filesystem::path(path), "is not 8-bit");
         cv::Mat bgra;
         if (image.channels() == 1)
           cv::cvtColor(image, bgra, cv::COLOR_GRAY2BGRA);
