@@ -1,5 +1,6 @@
 #include "augment/seeds.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -47,6 +48,20 @@ double Rng::normal() {
   spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
   has_spare_ = true;
   return r * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+}  // namespace augment
+
+namespace augment {
+
+std::vector<int> randomPermutation(int n, Rng& rng) {
+  std::vector<int> order(static_cast<size_t>(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) order[size_t(i)] = i;
+  for (size_t i = order.size(); i > 1; --i) {
+    const size_t j = std::min(size_t(rng.uniform01() * double(i)), i - 1);
+    std::swap(order[i - 1], order[j]);
+  }
+  return order;
 }
 
 }  // namespace augment

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <random>
 #include <string_view>
+#include <vector>
 
 namespace augment {
 
@@ -31,5 +32,12 @@ class Rng {
   bool has_spare_ = false;
   double spare_ = 0;
 };
+
+}  // namespace augment
+
+namespace augment {
+
+// A permutation of 0 … n−1 drawn from rng (Fisher–Yates, one draw per position from the back).
+std::vector<int> randomPermutation(int n, Rng& rng);
 
 }  // namespace augment
