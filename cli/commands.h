@@ -31,5 +31,6 @@ Runner setupLearnValid(CLI::App& sub);
 Runner setupExport(CLI::App& sub);
 Runner setupExportWeb(CLI::App& sub);
 Runner setupFitRope(CLI::App& sub);
+Runner setupBenefit(CLI::App& sub);
 
 }  // namespace cli

@@ -41,6 +41,8 @@ constexpr CommandEntry kCommands[] = {
      cli::setupEvaluate},
     {"learn-valid", "Learn the validity objective f(T) from free-space rope simulation",
      cli::setupLearnValid},
+    {"benefit", "Does augmentation help learning? Train is_close classifiers with and without it",
+     cli::setupBenefit},
     {"export",
      "Export runs as an HDF5 training dataset (robomimic layout), or one back as recordings",
      cli::setupExport},
