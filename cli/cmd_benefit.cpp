@@ -42,8 +42,8 @@ std::string reproduceCommand(const pipeline::BenefitOptions& o, const std::strin
   return "augscope benefit --scene '" + o.scene.string() + "' --originals " + list(o.originals) +
          " --augmentations " + std::to_string(o.augmentations) + " --methods " + list(o.methods) +
          " --seeds " + std::to_string(o.seeds) + " --test " + std::to_string(o.test) + " --pool " +
-         std::to_string(o.pool) + " --agreement " + std::to_string(o.agreement) + " --seed " +
-         std::to_string(o.seed) + " --out '" + out + "'";
+         std::to_string(o.pool) + " --agreement " + std::to_string(o.agreement) + " --steps " +
+         std::to_string(o.mlp.steps) + " --seed " + std::to_string(o.seed) + " --out '" + out + "'";
 }
 
 int runBenefit(BenefitCommand& c) {
@@ -98,6 +98,7 @@ Runner setupBenefit(CLI::App& sub) {
   sub.add_option("--pool", o.pool, "Transitions to pick originals from (default 2 N)");
   sub.add_option("--agreement", o.agreement,
                  "Augmentations per original whose kept label is re-simulated (default 2)");
+  sub.add_option("--steps", o.mlp.steps, "Adam steps per classifier (default 1500)");
   addSeedOption(sub, o.seed, "Run seed: the pool, the test set, the augmentations (default 0)");
   sub.add_flag("--quick", c->quick,
                "Small run (N 25,50, K 5, 3 seeds, 300 test) unless given explicitly");

@@ -167,6 +167,8 @@ void validateBenefitOptions(const BenefitOptions& o) {
   if (o.pool != 0 && o.pool < largest)
     throw core::InputError("--pool " + std::to_string(o.pool) + " is smaller than the largest N (" +
                            std::to_string(largest) + ")");
+  if (o.mlp.steps < 1)
+    throw core::InputError("--steps must be at least 1, got " + std::to_string(o.mlp.steps));
   if (o.agreement < 0)
     throw core::InputError("--agreement must be ≥ 0, got " + std::to_string(o.agreement));
   if (o.threads < 0)
