@@ -7,11 +7,33 @@
 
 namespace cli {
 
+void addRunSourceOptions(CLI::App& sub, pipeline::RunSource& o) {
+  sub.add_option("run", o.run, "augmentations.json, or the folder holding it")->required();
+  sub.add_option("--scene", o.scene, "Scene file (default: the one the run names)");
+  sub.add_option("--example", o.example, "The original example (default: the run's source)");
+  sub.add_option("--cache", o.cache, "SDF cache folder (default ~/.cache/augscope)");
+}
+
+void addShownOptions(CLI::App& sub, viz::ViewSettings& o) {
+  sub.add_option("--objectives", o.objectives,
+                 "Arrows to show: comma list of " + viz::arrowGroupNamesText(",", ",") +
+                     ", or all, or none (default all)");
+  sub.add_flag("--no-rope", o.no_rope, "Do not draw the rope (arrows and ghosts stay)");
+  sub.add_flag("--no-robot", o.no_robot, "Do not draw the robot");
+  sub.add_flag("--no-original", o.no_original, "Do not draw the original rope as a ghost");
+  sub.add_flag("--no-target", o.no_target, "Do not draw the target transform's ghost");
+  sub.add_flag("--no-workspace", o.no_workspace, "Do not draw the workspace box");
+  sub.add_flag("--contacts", o.contacts,
+               "Mark contact points and their support normals (yellow top face, magenta side, "
+               "cyan underside; the original's grey)");
+  sub.add_option("--robot-state", o.robot_state,
+                 "Which state's joints the robot shows (negative: from the end; default -1)");
+  sub.add_option("--arrow-length", o.arrow_length,
+                 "Length of the longest arrow, metres (default 0.12)");
+}
+
 void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
-  sub.add_option("run", o.source.run, "augmentations.json, or the folder holding it")->required();
-  sub.add_option("--scene", o.source.scene, "Scene file (default: the one the run names)");
-  sub.add_option("--example", o.source.example, "The original example (default: the run's source)");
-  sub.add_option("--cache", o.source.cache, "SDF cache folder (default ~/.cache/augscope)");
+  addRunSourceOptions(sub, o.source);
   sub.add_option("--camera", o.camera, "Camera preset of the scene (default engine)");
   sub.add_option("--azimuth", o.azimuth_deg, "Orbit the preset: azimuth about its target, degrees");
   sub.add_option("--elevation", o.elevation_deg, "Orbit the preset: elevation, degrees");
@@ -21,30 +43,16 @@ void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_flag("--transparent", o.transparent, "Transparent background (PNG alpha)");
   sub.add_option("--samples", o.samples, "Multisample antialiasing: 1, 2 or 4 (default 4)")
       ->check(CLI::IsMember({1, 2, 4}));
-  sub.add_option("--objectives", o.objectives,
-                 "Arrows to show: comma list of " + viz::arrowGroupNamesText(",", ",") +
-                     ", or all, or none (default all)");
   sub.add_option("--sdf-slice", o.sdf_slice,
                  "SDF slice: auto (through the point nearest the environment), off, or AXIS=OFFSET "
                  "such as y=0.7 (default: auto in the objectives layout, else off)");
   sub.add_option("--sdf-range", o.sdf_range,
                  "SDF colour range: the colormap spans [-R, R] metres (default 0.1)");
-  sub.add_flag("--no-rope", o.no_rope, "Do not draw the rope (arrows and ghosts stay)");
-  sub.add_flag("--no-robot", o.no_robot, "Do not draw the robot");
-  sub.add_flag("--no-original", o.no_original, "Do not draw the original rope as a ghost");
-  sub.add_flag("--no-target", o.no_target, "Do not draw the target transform's ghost");
-  sub.add_flag("--no-workspace", o.no_workspace, "Do not draw the workspace box");
   sub.add_flag("--no-xray", o.no_xray,
                "Do not show the rope's hidden parts through the meshes that hide them");
-  sub.add_flag("--contacts", o.contacts,
-               "Mark contact points and their support normals (yellow top face, magenta side, "
-               "cyan underside; the original's grey)");
   sub.add_flag("--arrows-depth-tested", o.arrows_depth_tested,
                "Let the scene hide arrows (default: arrows are drawn over everything)");
-  sub.add_option("--robot-state", o.robot_state,
-                 "Which state's joints the robot shows (negative: from the end; default -1)");
-  sub.add_option("--arrow-length", o.arrow_length,
-                 "Length of the longest arrow, metres (default 0.12)");
+  addShownOptions(sub, o);
 }
 
 }  // namespace cli

@@ -10,6 +10,12 @@ class App;
 
 namespace cli {
 
+// The run to draw: the positional RUN, --scene, --example, --cache.
+void addRunSourceOptions(CLI::App& sub, pipeline::RunSource& o);
+// What is shown: --objectives, the --no-* flags of the scene's parts, --contacts, --robot-state,
+// --arrow-length (export-gltf takes these and no camera).
+void addShownOptions(CLI::App& sub, viz::ViewSettings& o);
+// All of the above with the camera, image size and raster options (render, video, inspect, view).
 void addViewOptions(CLI::App& sub, viz::ViewSettings& o);
 
 }  // namespace cli
