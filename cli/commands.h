@@ -32,5 +32,6 @@ Runner setupExport(CLI::App& sub);
 Runner setupExportWeb(CLI::App& sub);
 Runner setupFitRope(CLI::App& sub);
 Runner setupBenefit(CLI::App& sub);
+Runner setupExportGltf(CLI::App& sub);
 
 }  // namespace cli

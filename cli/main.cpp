@@ -48,6 +48,8 @@ constexpr CommandEntry kCommands[] = {
      cli::setupExport},
     {"export-web", "Write a folder that shows runs in a web browser, offline (three.js)",
      cli::setupExportWeb},
+    {"export-gltf", "Write a step, or every step animated, as binary glTF for Blender renders",
+     cli::setupExportGltf},
     {"compare", "Compare an image with a golden image: exit 0 match, 1 mismatch, 2 bad input",
      cli::setupCompare},
 };

@@ -63,7 +63,8 @@ foreach(folder augment render cli golden)
     endif()
     add_dependencies(${binary} augscope)
     if(folder STREQUAL "cli")
-      target_link_libraries(${binary} PRIVATE augscope_cli)  # unit tests of the command line
+      # unit tests of the command line; assimp reads back what export-gltf writes
+      target_link_libraries(${binary} PRIVATE augscope_cli assimp::assimp)
     endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
     target_compile_definitions(${binary} PRIVATE
