@@ -13,7 +13,7 @@
 //   then a random action (offsets again) is the transition. Offsets: a uniform direction and a
 //   length uniform in [min, max]. Grippers stay in the workspace and within 95% of the rope's
 //   length of each other; both states need collision-free IK (as recordings do). A draw that fails
-//   any of that is redrawn from the next sub-seed, at most max_draws times.
+//   any of that is drawn again from the next sub-seed, max_draws draws at most.
 // Every draw is a pure function of (sources, settings, seed).
 #pragma once
 
@@ -60,7 +60,7 @@ LabelledNext labelTransition(const SignedDistanceField& sdf, const RopeSimSettin
                              const std::array<int, 2>& held);
 
 // A labelled transition as a two-state example (joints in RobotModel::jointNames() order, named
-// `name`); label JSON {"is_close", "error", "source"}.
+// `name`); label JSON {"is_close", "error", "source" (index into sources), "draw" (sub-draw)}.
 struct Transition {
   Example example;
   LabelledNext next;

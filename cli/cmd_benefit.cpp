@@ -26,6 +26,13 @@ struct BenefitCommand {
   bool quick = false;
 };
 
+// A word for sh: single-quoted, its single quotes written as '\''.
+std::string shellWord(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 // Every option spelled out, so the file reproduces the run whatever the defaults become.
 std::string reproduceCommand(const pipeline::BenefitOptions& o, const std::string& out) {
   auto list = [](const auto& values) {
@@ -39,11 +46,12 @@ std::string reproduceCommand(const pipeline::BenefitOptions& o, const std::strin
     }
     return s;
   };
-  return "augscope benefit --scene '" + o.scene.string() + "' --originals " + list(o.originals) +
-         " --augmentations " + std::to_string(o.augmentations) + " --methods " + list(o.methods) +
-         " --seeds " + std::to_string(o.seeds) + " --test " + std::to_string(o.test) + " --pool " +
-         std::to_string(o.pool) + " --agreement " + std::to_string(o.agreement) + " --steps " +
-         std::to_string(o.mlp.steps) + " --seed " + std::to_string(o.seed) + " --out '" + out + "'";
+  return "augscope benefit --scene " + shellWord(o.scene.string()) + " --originals " +
+         list(o.originals) + " --augmentations " + std::to_string(o.augmentations) + " --methods " +
+         list(o.methods) + " --seeds " + std::to_string(o.seeds) + " --test " +
+         std::to_string(o.test) + " --pool " + std::to_string(o.pool) + " --agreement " +
+         std::to_string(o.agreement) + " --steps " + std::to_string(o.mlp.steps) + " --seed " +
+         std::to_string(o.seed) + " --out " + shellWord(out);
 }
 
 int runBenefit(BenefitCommand& c) {

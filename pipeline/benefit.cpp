@@ -213,6 +213,10 @@ BenefitResult runBenefit(const BenefitOptions& o) {
                         " transitions could be drawn, fewer than N = " + std::to_string(largest));
   result.pool_close_share = closeShare(pool.examples);
   result.test_close_share = closeShare(test.examples);
+  if (result.test < 20 || result.test_close_share == 0 || result.test_close_share == 1)
+    throw core::InputError(scene.file, std::to_string(result.test) + " test transitions with " +
+                                           format("%.0f%%", 100 * result.test_close_share) +
+                                           " close: too few, or one label only, to score on");
   const int columns = transitionFeatureCount(scene.rope.points);
   std::vector<Eigen::VectorXf> pool_rows;
   for (const Example& e : pool.examples) pool_rows.push_back(transitionFeatures(e, resources->sdf));
@@ -371,7 +375,7 @@ nlohmann::ordered_json benefitJson(const BenefitResult& r) {
                        {"labels_checked", m.checked},
                        {"labels_agreed", m.agreed},
                        {"agreement", m.checked ? double(m.agreed) / double(m.checked) : 0.0},
-                       {"cpu_seconds", m.seconds}});
+                       {"worker_seconds", m.seconds}});
   j["augmentation"] = methods;
   nlohmann::ordered_json cells = nlohmann::ordered_json::array();
   for (const BenefitCell& c : r.cells) {

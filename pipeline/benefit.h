@@ -69,7 +69,7 @@ struct MethodSummary {
   std::string method;
   long attempted = 0, accepted = 0, used = 0;  // augmentations of the originals the seeds use
   long checked = 0, agreed = 0;                // kept labels re-simulated, and those that held
-  double seconds = 0;                          // CPU seconds spent augmenting
+  double seconds = 0;  // seconds its augmentation tasks took, summed over the workers
 };
 
 struct BenefitResult {

@@ -45,7 +45,9 @@ std::optional<DeclaredSize> jpegSize(Bytes b) {
       pos += 2;
       continue;
     }
-    if (marker == 0xDA || marker == 0xD9) return std::nullopt;
+    // A scan or the end before any frame; FF 00 is stuffing, not a marker, where libjpeg would
+    // resynchronize on a later marker than this walk reads.
+    if (marker == 0xDA || marker == 0xD9 || marker == 0x00) return std::nullopt;
     const size_t length = bigEndian(b, pos + 2, 2);
     const bool frame =
         marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
@@ -60,7 +62,8 @@ std::optional<DeclaredSize> jpegSize(Bytes b) {
 }
 
 // The first image file directory: entry count (2), then 12-byte entries of tag (2), type (2),
-// count (4) and a value that fits in 4 bytes: SHORT (type 3) or LONG (type 4) for the sizes.
+// count (4) and a value that fits in 4 bytes: SHORT (type 3) or LONG (type 4) for the sizes. The
+// first ImageWidth and ImageLength count, as in libtiff; another type for them is no size.
 std::optional<DeclaredSize> tiffSize(Bytes b) {
   if (b.size() < 8) return std::nullopt;
   const bool little = b[0] == 'I';
@@ -75,9 +78,11 @@ std::optional<DeclaredSize> tiffSize(Bytes b) {
     const size_t e = ifd + 2 + 12 * i;
     if (e + 12 > b.size()) return std::nullopt;
     const std::uint32_t tag = read(e, 2), type = read(e + 2, 2);
-    if ((tag != 256 && tag != 257) || (type != 3 && type != 4)) continue;
-    const std::uint64_t value = read(e + 8, type == 3 ? 2 : 4);
-    (tag == 256 ? width : height) = value;
+    if (tag != 256 && tag != 257) continue;
+    std::optional<std::uint64_t>& size = tag == 256 ? width : height;
+    if (size) continue;                               // libtiff keeps the first of repeated tags
+    if (type != 3 && type != 4) return std::nullopt;  // a size type this check does not read
+    size = read(e + 8, type == 3 ? 2 : 4);
   }
   if (!width || !height) return std::nullopt;
   return DeclaredSize{*width, *height};

@@ -100,6 +100,7 @@ class FrameScene {
 
   // Rebuilds the per-frame layers.
   void show(const FrameContent& content, const ViewOptions& options);
+  // The environment's layers first (scene order), then the robot's links, then the per-frame ones.
   std::vector<render::Layer*> layers() const;
 
   // After show(): the arrows drawn and their scale (metres per unit), the SDF colormap if a slice

@@ -46,12 +46,28 @@ void setMeshes(aiNode* node, const std::vector<unsigned>& meshes) {
   std::copy(meshes.begin(), meshes.end(), node->mMeshes);
 }
 
-// The meshes and materials of the scene being built; materials are shared by colour.
+// The meshes, materials and top-level nodes of the scene being built (owned until released to the
+// aiScene, so an exception on the way frees them); materials are shared by colour.
 struct SceneParts {
   std::vector<aiMesh*> meshes;
   std::vector<aiMaterial*> materials;
+  std::vector<aiNode*> nodes;  // each deletes its children
   std::map<std::array<float, 4>, unsigned> material_of;
   int triangles = 0;
+
+  SceneParts() = default;
+  SceneParts(const SceneParts&) = delete;
+  SceneParts& operator=(const SceneParts&) = delete;
+  ~SceneParts() {
+    for (aiMesh* m : meshes) delete m;
+    for (aiMaterial* m : materials) delete m;
+    for (aiNode* n : nodes) delete n;
+  }
+  void release() {
+    meshes.clear();
+    materials.clear();
+    nodes.clear();
+  }
 
   unsigned material(const std::array<float, 4>& rgba) {
     const auto it = material_of.find(rgba);
@@ -208,34 +224,40 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
   }
   aiNode* environment = newNode("environment");
   addChildren(environment, environment_nodes);
+  parts.nodes.push_back(environment);
 
   // The layers of every step, one node per unchanged span.
   FrameScene frame(data);
   ViewOptions shared = withArrowScales(view, sharedArrowScales(frame, aug, steps, {view}));
-  const int environment_ids = int(scene.environment.size());
-  std::map<std::string, SpanNode> open;
+  std::map<std::string, SpanNode> open;  // by layer key: its name, "#k" for the k-th repeat
   std::vector<SpanNode> spans;
   for (int s = 0; s < int(steps.size()); ++s) {
     frame.show({&aug, steps[size_t(s)], std::nullopt}, shared);
-    for (const render::Layer* layer : frame.layers()) {
+    const std::vector<render::Layer*> layers = frame.layers();
+    std::map<std::string, int> repeats;  // a link with several visuals has several layers
+    // The environment's layers come first; they are exported from the scene above.
+    for (size_t i = scene.environment.size(); i < layers.size(); ++i) {
+      const render::Layer* layer = layers[i];
       if (!layer->enabled || layer->alpha <= 0) continue;
-      if (layer->id >= 1 && layer->id <= environment_ids) continue;  // exported from the scene
+      const int repeat = repeats[layer->name()]++;
+      const std::string key = layer->name() + (repeat ? "#" + std::to_string(repeat) : "");
       const std::vector<render::Batch> batches = layer->build();
       const std::uint64_t hash = layerHash(*layer, batches);
-      auto it = open.find(layer->name());
+      auto it = open.find(key);
       if (it != open.end() && it->second.hash == hash && it->second.end == s) {
         it->second.end = s + 1;
         continue;
       }
       if (it != open.end()) spans.push_back(it->second);
       const std::string name =
-          steps.size() > 1 ? layer->name() + "@" + std::to_string(steps[size_t(s)]) : layer->name();
+          steps.size() > 1 ? key + "@" + std::to_string(steps[size_t(s)]) : key;
       aiNode* posed = newNode(name + "/pose");
       posed->mTransformation = toAssimp(layer->X_WL);
       setMeshes(posed, layerMeshes(parts, layer->name(), batches, layer->alpha));
       aiNode* shown = newNode(name);  // identity: the animation sets its scale only
       addChildren(shown, {posed});
-      open[layer->name()] = {shown, hash, s, s + 1};
+      parts.nodes.push_back(shown);
+      open[key] = {shown, hash, s, s + 1};
     }
     // Layers absent at this step close their span.
     for (auto it = open.begin(); it != open.end();) {
@@ -249,43 +271,43 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
   }
   for (const auto& [name, span] : open) spans.push_back(span);
 
-  aiNode* root = newNode("augscope");
+  summary.nodes = int(spans.size() + environment_nodes.size());
+  summary.meshes = int(parts.meshes.size());
+  summary.materials = int(parts.materials.size());
+  summary.triangles = parts.triangles;
+
+  // Hand everything to the aiScene (its destructor frees it all).
+  auto* root = new aiNode("augscope");
+  ai->mRootNode = root;
   // z-up to y-up: (x, y, z) -> (x, z, -y).
   root->mTransformation = aiMatrix4x4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);
   std::vector<aiNode*> children{environment};
-  std::vector<aiNodeAnim*> channels;
-  const double tick_step = 1000.0 * seconds_per_step;  // ticks are milliseconds
-  for (const SpanNode& span : spans) {
-    children.push_back(span.node);
-    if (span.first > 0 || span.end < int(steps.size()))
-      channels.push_back(
-          visibility(span.node->mName.C_Str(), span.first, span.end, int(steps.size()), tick_step));
-  }
+  for (const SpanNode& span : spans) children.push_back(span.node);
   addChildren(root, children);
-  ai->mRootNode = root;
-  if (!channels.empty()) {
-    auto* anim = new aiAnimation();
-    anim->mName = aiString("steps");
-    anim->mTicksPerSecond = 1000.0;
-    anim->mDuration = tick_step * double(steps.size());
-    anim->mNumChannels = unsigned(channels.size());
-    anim->mChannels = new aiNodeAnim*[channels.size()];
-    std::copy(channels.begin(), channels.end(), anim->mChannels);
-    ai->mNumAnimations = 1;
-    ai->mAnimations = new aiAnimation* [1] { anim };
-  }
   ai->mNumMeshes = unsigned(parts.meshes.size());
   ai->mMeshes = new aiMesh*[parts.meshes.size()];
   std::copy(parts.meshes.begin(), parts.meshes.end(), ai->mMeshes);
   ai->mNumMaterials = unsigned(parts.materials.size());
   ai->mMaterials = new aiMaterial*[parts.materials.size()];
   std::copy(parts.materials.begin(), parts.materials.end(), ai->mMaterials);
-
-  summary.nodes = int(spans.size() + environment_nodes.size());
-  summary.meshes = int(parts.meshes.size());
-  summary.materials = int(parts.materials.size());
-  summary.triangles = parts.triangles;
-  summary.animated_nodes = int(channels.size());
+  parts.release();
+  const double tick_step = 1000.0 * seconds_per_step;  // ticks are milliseconds
+  std::vector<const SpanNode*> animated;
+  for (const SpanNode& span : spans)
+    if (span.first > 0 || span.end < int(steps.size())) animated.push_back(&span);
+  if (!animated.empty()) {
+    auto* anim = new aiAnimation();
+    ai->mNumAnimations = 1;
+    ai->mAnimations = new aiAnimation* [1] { anim };
+    anim->mName = aiString("steps");
+    anim->mTicksPerSecond = 1000.0;
+    anim->mDuration = tick_step * double(steps.size());
+    anim->mChannels = new aiNodeAnim*[animated.size()]();
+    for (const SpanNode* span : animated)
+      anim->mChannels[anim->mNumChannels++] = visibility(span->node->mName.C_Str(), span->first,
+                                                         span->end, int(steps.size()), tick_step);
+  }
+  summary.animated_nodes = int(animated.size());
 
   // Write through a temporary name in the same folder, then rename.
   if (!out.parent_path().empty()) fs::create_directories(out.parent_path());

@@ -45,7 +45,7 @@ TEST(BenefitCommand, QuickRunIsTheSameForAnyThreadCount) {
   a.erase("seconds");
   b.erase("seconds");
   for (auto* j : {&a, &b})
-    for (auto& m : (*j)["augmentation"]) m.erase("cpu_seconds");
+    for (auto& m : (*j)["augmentation"]) m.erase("worker_seconds");
   EXPECT_EQ(a, b);
 
   // What the table promises: every method at every N, intervals around their means, the Gaussian

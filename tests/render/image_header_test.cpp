@@ -95,6 +95,30 @@ TEST(ImageHeader, ReadsBigEndianTiffAndTopDownBmp) {
   EXPECT_EQ(b->height, 6u);
 }
 
+// Headers built to make a size check and the decoder disagree: the check must read what libtiff
+// and libjpeg read, or give no size.
+TEST(ImageHeader, RepeatedTiffTagsAndJpegStuffingCannotHideAHugeSize) {
+  // Three entries: ImageWidth LONG 40000, ImageWidth SHORT 16 (a repeat libtiff ignores), then
+  // ImageLength SHORT 40000.
+  const std::vector<unsigned char> tiff = {'I', 'I', '*', 0, 8, 0, 0, 0, 3,  0,  //
+                                           0,   1,   4,   0, 1, 0, 0, 0, 64, 156, 0, 0,
+                                           0,   1,   3,   0, 1, 0, 0, 0, 16, 0,   0, 0,
+                                           1,   1,   3,   0, 1, 0, 0, 0, 64, 156, 0, 0};
+  const auto t = declaredImageSize(ImageFormat::Tiff, tiff);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->width, 40000u);
+  EXPECT_EQ(t->height, 40000u);
+  // A first ImageWidth of a type the check does not read (SLONG) is no size, not a skip to a
+  // later entry.
+  std::vector<unsigned char> slong = tiff;
+  slong[12] = 9;
+  EXPECT_FALSE(declaredImageSize(ImageFormat::Tiff, slong));
+  // FF 00 where a marker belongs: libjpeg skips such bytes to the next marker, so the walk stops.
+  const std::vector<unsigned char> jpeg = {0xFF, 0xD8, 0xFF, 0x00, 0x00, 0x0B, 0xFF, 0xC0,
+                                           0x00, 0x11, 0x08, 0x80, 0x00, 0x80, 0x00, 0x03};
+  EXPECT_FALSE(declaredImageSize(ImageFormat::Jpeg, jpeg));
+}
+
 TEST(ImageHeader, OtherFormatsAreNotDetected) {
   for (const std::string s : {"GIF89a....", "P6\n4 3\n255\n", "DICM", "", "B", "\x89PNG"}) {
     const std::vector<unsigned char> bytes(s.begin(), s.end());
