@@ -33,15 +33,16 @@ std::string drawAction(Rng& rng, const Scene& scene, const std::array<Eigen::Vec
   return "";
 }
 
-// Collision-free IK for the grippers, seeded from `seed`; empty text on success.
+// Collision-free IK for the grippers within `tolerance` metres, seeded from `joints` (home when
+// empty) and written back into them; empty text on success.
 std::string solveJoints(const TransitionContext& c, const std::array<Eigen::Vector3d, 2>& grippers,
-                        std::vector<double>& joints) {
+                        double tolerance, std::vector<double>& joints) {
   if (!c.robot) return "";
   IkOptions options;
   options.restarts = 4;
   const CollisionFreeIk solved = solveIkCollisionFree(
       *c.robot, c.collision, *c.sdf, grippers, joints.empty() ? c.robot->homeJoints() : joints,
-      5e-4, c.scene->robot.collision_margin, c.scene->robot.ik_attempts, options);
+      tolerance, c.scene->robot.collision_margin, c.scene->robot.ik_attempts, options);
   if (!solved.ik.success) return "IK cannot reach the grippers";
   if (!solved.collisions.empty()) return "no collision-free IK";
   joints = solved.ik.joints;
@@ -109,9 +110,10 @@ std::optional<Transition> drawTransition(const TransitionContext& c,
       why = "rope inside the environment";
       continue;
     }
-    if (!(why = solveJoints(c, start.grippers, start.joints)).empty()) continue;
+    if (!(why = solveJoints(c, start.grippers, limits.ik_tolerance, start.joints)).empty())
+      continue;
     next.joints = start.joints;
-    if (!(why = solveJoints(c, next.grippers, next.joints)).empty()) continue;
+    if (!(why = solveJoints(c, next.grippers, limits.ik_tolerance, next.joints)).empty()) continue;
     t.example.name = name;
     if (c.robot) t.example.joint_names = c.robot->jointNames();
     t.example.states = {std::move(start), std::move(next)};

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "augment/seeds.h"
+#include "augment/text_format.h"
 #include "core/input_error.h"
 #include "pipeline/augment_pipeline.h"
 #include "pipeline/parallel_for.h"
@@ -16,11 +17,7 @@ namespace pipeline {
 namespace {
 
 using augment::Example;
-
-struct LabelledRows {
-  std::vector<Eigen::VectorXf> rows;
-  std::vector<int> labels;
-};
+using augment::format;
 
 // A set of transitions drawn from `tag` seeds, in index order (failed draws left out).
 struct DrawnSet {
@@ -121,12 +118,6 @@ Eigen::MatrixXf stack(const std::vector<const Eigen::VectorXf*>& rows, int colum
   Eigen::MatrixXf m(Eigen::Index(rows.size()), columns);
   for (size_t i = 0; i < rows.size(); ++i) m.row(Eigen::Index(i)) = rows[i]->transpose();
   return m;
-}
-
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
 }
 
 std::string intervalText(const augment::Interval& i) {

@@ -306,10 +306,7 @@ CompareResult compareNamed(const cv::Mat& expected, const cv::Mat& actual, const
 // Checks a PNG's chunk structure (complete chunks, CRCs, an IEND chunk) before decoding, so that a
 // truncated or damaged file is one clean error instead of a decoder's message on stderr.
 void checkPngStructure(const fs::path& path, const std::vector<unsigned char>& png) {
-  auto be32 = [&](size_t i) {
-    return (std::uint32_t(png[i]) << 24) | (std::uint32_t(png[i + 1]) << 16) |
-           (std::uint32_t(png[i + 2]) << 8) | std::uint32_t(png[i + 3]);
-  };
+  auto be32 = [&](size_t i) { return readBigEndian(png, i, 4); };
   size_t pos = 8;
   while (pos + 12 <= png.size()) {
     const std::uint32_t length = be32(pos);

@@ -8,12 +8,6 @@ namespace {
 
 using Bytes = std::span<const unsigned char>;
 
-std::uint32_t bigEndian(Bytes b, size_t at, int n) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < n; ++i) v = (v << 8) | b[at + i];
-  return v;
-}
-
 std::uint32_t littleEndian(Bytes b, size_t at, int n) {
   std::uint32_t v = 0;
   for (int i = n - 1; i >= 0; --i) v = (v << 8) | b[at + i];
@@ -27,7 +21,7 @@ bool startsWith(Bytes b, std::initializer_list<unsigned char> magic) {
 // IHDR is the first chunk: length (4), "IHDR", width and height (4 each, big-endian).
 std::optional<DeclaredSize> pngSize(Bytes b) {
   if (b.size() < 24 || !std::equal(b.begin() + 12, b.begin() + 16, "IHDR")) return std::nullopt;
-  return DeclaredSize{bigEndian(b, 16, 4), bigEndian(b, 20, 4)};
+  return DeclaredSize{readBigEndian(b, 16, 4), readBigEndian(b, 20, 4)};
 }
 
 // Walks the marker segments to the first frame header SOFn (C0..CF but C4 DHT, C8 JPG, CC DAC):
@@ -48,12 +42,12 @@ std::optional<DeclaredSize> jpegSize(Bytes b) {
     // A scan or the end before any frame; FF 00 is stuffing, not a marker, where libjpeg would
     // resynchronize on a later marker than this walk reads.
     if (marker == 0xDA || marker == 0xD9 || marker == 0x00) return std::nullopt;
-    const size_t length = bigEndian(b, pos + 2, 2);
+    const size_t length = readBigEndian(b, pos + 2, 2);
     const bool frame =
         marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
     if (frame) {
       if (length < 7 || pos + 9 > b.size()) return std::nullopt;
-      return DeclaredSize{bigEndian(b, pos + 7, 2), bigEndian(b, pos + 5, 2)};
+      return DeclaredSize{readBigEndian(b, pos + 7, 2), readBigEndian(b, pos + 5, 2)};
     }
     if (length < 2) return std::nullopt;
     pos += 2 + length;
@@ -68,7 +62,7 @@ std::optional<DeclaredSize> tiffSize(Bytes b) {
   if (b.size() < 8) return std::nullopt;
   const bool little = b[0] == 'I';
   auto read = [&](size_t at, int n) {
-    return little ? littleEndian(b, at, n) : bigEndian(b, at, n);
+    return little ? littleEndian(b, at, n) : readBigEndian(b, at, n);
   };
   const size_t ifd = read(4, 4);
   if (ifd + 2 > b.size()) return std::nullopt;
@@ -105,6 +99,12 @@ std::optional<DeclaredSize> bmpSize(Bytes b) {
 }
 
 }  // namespace
+
+std::uint32_t readBigEndian(Bytes b, size_t at, int n) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | b[at + i];
+  return v;
+}
 
 std::string imageFormatName(ImageFormat format) {
   switch (format) {

@@ -15,6 +15,9 @@ enum class ImageFormat { Png, Jpeg, Tiff, Bmp };
 
 std::string imageFormatName(ImageFormat format);
 
+// The n-byte (n ≤ 4) unsigned big-endian number at bytes[at] (the caller checks the bounds).
+std::uint32_t readBigEndian(std::span<const unsigned char> bytes, size_t at, int n);
+
 // By magic bytes: PNG signature, JPEG SOI (FF D8 FF), classic TIFF ("II*\0" or "MM\0*"), BMP "BM".
 std::optional<ImageFormat> detectImageFormat(std::span<const unsigned char> bytes);
 
