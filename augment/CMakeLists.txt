@@ -20,7 +20,8 @@ target_include_directories(augment PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_D
 target_include_directories(augment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(augment
   PUBLIC augscope_core Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE augscope_warnings fcl assimp::assimp orocos-kdl urdfdom::urdfdom_model ${PCL_LIBRARIES})
+  PRIVATE augscope_warnings fcl assimp::assimp orocos-kdl urdfdom::urdfdom_model ZLIB::ZLIB
+  ${PCL_LIBRARIES})
 # Public: every library and test that sees the objective list must see the same one.
 if(AUGSCOPE_TEST_OBJECTIVE)
   target_compile_definitions(augment PUBLIC AUGSCOPE_TEST_OBJECTIVE)

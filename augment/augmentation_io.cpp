@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <regex>
 #include <set>
@@ -12,6 +14,7 @@
 #include "augment/example.h"
 #include "augment/json_reader.h"
 #include "augment/scene_fields.h"
+#include "augment/trace_file.h"
 #include "core/input_error.h"
 
 namespace augment {
@@ -33,9 +36,6 @@ json matrix(const Eigen::Matrix4d& M) {
   for (int r = 0; r < 4; ++r) rows.push_back(json::array({M(r, 0), M(r, 1), M(r, 2), M(r, 3)}));
   return rows;
 }
-json numberOrNull(double x) {
-  return std::isfinite(x) ? json(x) : json(nullptr);
-}
 
 Vector6d readVec6(const JsonReader& r) {
   const std::vector<double> v = r.numbers();
@@ -55,17 +55,9 @@ json objectiveCosts(const ObjectiveValues& values, bool weighted) {
   }
   return j;
 }
-json objectiveGradients(const ObjectiveValues& values) {
-  json j = json::object();
-  for (int id = 0; id < kObjectiveCount; ++id) {
-    j[std::string(kObjectiveNames[id])] = vec(values[id].gradient);
-  }
-  return j;
-}
 // The objectives a run file has numbers for: those its "objectives" list names. A run written
 // before an objective was added lacks that one, which then reads as cost 0, gradient 0 and its
 // default weight; names this build does not know are ignored.
-using ObjectiveMask = std::array<bool, kObjectiveCount>;
 ObjectiveMask listedObjectives(const JsonReader& list) {
   ObjectiveMask listed{};
   for (size_t i = 0; i < list.size(); ++i) {
@@ -152,32 +144,6 @@ RunSettings settingsFromJson(const JsonReader& j, const ObjectiveMask& listed) {
   return s;
 }
 
-json stepToJson(const TraceStep& step, const Eigen::Vector3d& centroid) {
-  json contributions = json::array();
-  for (const PointContribution& c : step.contributions) {
-    // Single precision for the display vectors: they are the bulk of the file.
-    contributions.push_back(json::array(
-        {c.point, std::string(contributionKindName(c.kind)), static_cast<float>(c.vector.x()),
-         static_cast<float>(c.vector.y()), static_cast<float>(c.vector.z())}));
-  }
-  return {
-      {"iteration", step.iteration},
-      {"outer", step.outer},
-      {"inner", step.inner},
-      {"phase", std::string(tracePhaseName(step.phase))},
-      {"tangent", vec(step.X.tangent())},
-      {"matrix", matrix(step.X.worldMatrix(centroid))},
-      {"costs", objectiveCosts(step.objectives, false)},
-      {"weighted_costs", objectiveCosts(step.objectives, true)},
-      {"gradients", objectiveGradients(step.objectives)},
-      {"robot_cost", numberOrNull(step.robot_cost)},
-      {"update", vec(step.update)},
-      {"gradient", vec(step.gradient)},
-      {"step_size", step.step_size},
-      {"contributions", contributions},
-  };
-}
-
 TraceStep stepFromJson(const JsonReader& j, int point_count, const ObjectiveMask& listed) {
   TraceStep step;
   step.iteration = j.at("iteration").integer();
@@ -191,8 +157,6 @@ TraceStep stepFromJson(const JsonReader& j, int point_count, const ObjectiveMask
   const JsonReader weighted = j.at("weighted_costs"), gradients = j.at("gradients");
   readObjectives(listed, j.at("costs"), &weighted, &gradients, step.objectives);
   step.robot_cost = readNumberOrNull(j.at("robot_cost"));
-  step.update = readVec6(j.at("update"));
-  step.gradient = readVec6(j.at("gradient"));
   step.step_size = j.at("step_size").number();
   const JsonReader contributions = j.at("contributions");
   for (size_t i = 0; i < contributions.size(); ++i) {
@@ -224,6 +188,38 @@ Example relocated(const Example& example, const std::filesystem::path& scene,
   std::filesystem::path rel = abs_scene.lexically_relative(abs_dir);
   out.scene = rel.empty() ? abs_scene : rel;
   return out;
+}
+
+// Version 2: the steps of every augmentation from trace.bin beside `file`, which must agree with
+// the counts augmentations.json gives.
+void readCompactTrace(const std::filesystem::path& file, const std::vector<int>& steps,
+                      AugmentationRun& run) {
+  const std::filesystem::path path = file.parent_path() / kTraceFileName;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw core::InputError(path, "does not exist or cannot be read (" + file.filename().string() +
+                                     " keeps its trace there)");
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<TraceRecord> records = decodeTraceFile(bytes, path);
+  if (records.size() != run.augmentations.size()) {
+    throw core::InputError(path, "holds " + std::to_string(records.size()) + " augmentations, " +
+                                     file.filename().string() + " " +
+                                     std::to_string(run.augmentations.size()));
+  }
+  for (size_t a = 0; a < records.size(); ++a) {
+    AugmentationResult& r = run.augmentations[a];
+    if (static_cast<int>(records[a].trace.steps.size()) != steps[a]) {
+      throw core::InputError(path, "has " + std::to_string(records[a].trace.steps.size()) +
+                                       " steps for augmentation " + std::to_string(r.index) + ", " +
+                                       file.filename().string() + " says " +
+                                       std::to_string(steps[a]));
+    }
+    // The exact transforms: the JSON's tangents are for people and lose the last bits.
+    r.target = records[a].target;
+    if (!records[a].trace.steps.empty()) r.final = records[a].trace.steps.back().X;
+    r.trace = std::move(records[a].trace);
+  }
 }
 
 }  // namespace
@@ -262,8 +258,6 @@ json augmentationsToJson(const AugmentationRun& run, const std::filesystem::path
   json augmentations = json::array();
   json per_augmentation_seconds = json::array();
   for (const AugmentationResult& r : run.augmentations) {
-    json trace = json::array();
-    for (const TraceStep& step : r.trace.steps) trace.push_back(stepToJson(step, run.centroid));
     json costs = objectiveCosts(r.final_costs, false);
     costs["robot"] = r.robot_cost;
     json weighted = objectiveCosts(r.final_costs, true);
@@ -301,7 +295,7 @@ json augmentationsToJson(const AugmentationRun& run, const std::filesystem::path
           {"resim_limit", c.resim_limit}}},
         {"recording", r.accepted() ? json(recordingFileName(r.index)) : json(nullptr)},
         {"example", exampleToJson(relocated(r.augmented, run.scene, dir))},
-        {"trace", trace},
+        {"trace_steps", r.trace.steps.size()},
     });
     per_augmentation_seconds.push_back(r.seconds);
   }
@@ -341,15 +335,18 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
     root.at("format").fail("is '" + format + "', expected " + kAugmentationsFormat);
   }
   const int version = root.at("version").integer();
-  if (version != kAugmentationsVersion) {
-    root.at("version").fail("is " + std::to_string(version) + ", expected " +
-                            std::to_string(kAugmentationsVersion));
+  if (version != 1 && version != kAugmentationsVersion) {
+    root.at("version").fail("is " + std::to_string(version) + ", expected 1 or " +
+                            std::to_string(kAugmentationsVersion) +
+                            " (written by a newer augscope)");
   }
   AugmentationRun run;
+  run.compact_trace = version >= 2;
   run.source = root.at("source").string();
   run.example_name = root.at("example").string();
   run.scene = root.at("scene").string();
   const ObjectiveMask listed = listedObjectives(root.at("objectives"));
+  run.recorded = listed;
   run.settings = settingsFromJson(root.at("settings"), listed);
   if (!root.at("seed").raw().is_number_unsigned())
     root.at("seed").fail("is not an unsigned integer");
@@ -369,6 +366,7 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
   if (root.has("timing")) run.seconds = root.at("timing").at("seconds").number();
 
   const JsonReader list = root.at("augmentations");
+  std::vector<int> trace_steps;
   for (size_t i = 0; i < list.size(); ++i) {
     const JsonReader a = list[i];
     AugmentationResult r;
@@ -411,12 +409,19 @@ AugmentationRun augmentationsFromJson(const json& doc, const std::filesystem::pa
     c.read("resim_error", r.check.resim_error);
     c.read("resim_limit", r.check.resim_limit);
     r.augmented = exampleFromJson(a.at("example").raw(), file, run.layout.rope_points);
-    const JsonReader trace = a.at("trace");
-    for (size_t k = 0; k < trace.size(); ++k) {
-      r.trace.steps.push_back(stepFromJson(trace[k], run.layout.size(), listed));
+    if (run.compact_trace) {
+      trace_steps.push_back(a.at("trace_steps").integer());
+    } else {
+      // Version 1 kept every step inline, evaluated.
+      const JsonReader trace = a.at("trace");
+      for (size_t k = 0; k < trace.size(); ++k) {
+        r.trace.steps.push_back(stepFromJson(trace[k], run.layout.size(), listed));
+      }
     }
     run.augmentations.push_back(std::move(r));
   }
+  // A run of no augmentations has no steps to read.
+  if (run.compact_trace && !run.augmentations.empty()) readCompactTrace(file, trace_steps, run);
   return run;
 }
 
@@ -473,7 +478,24 @@ void writeAugmentationOutputs(const AugmentationRun& run, const std::filesystem:
       std::filesystem::remove(entry.path());
   }
   writeFileAtomically(dir / "trace.csv", traceCsv(run));
-  // Compact (no indentation): traces are large; pretty-print with `jq . augmentations.json`.
+  std::vector<TraceRecord> records(run.augmentations.size());
+  std::vector<const TraceRecord*> pointers;
+  for (size_t a = 0; a < run.augmentations.size(); ++a) {
+    records[a].target = run.augmentations[a].target;
+    records[a].trace.steps.reserve(run.augmentations[a].trace.steps.size());
+    for (const TraceStep& s : run.augmentations[a].trace.steps) {
+      TraceStep& kept = records[a].trace.steps.emplace_back();
+      kept.iteration = s.iteration;
+      kept.outer = s.outer;
+      kept.inner = s.inner;
+      kept.phase = s.phase;
+      kept.X = s.X;
+      kept.step_size = s.step_size;
+    }
+    pointers.push_back(&records[a]);
+  }
+  writeFileAtomically(dir / kTraceFileName, encodeTraceFile(pointers));
+  // Compact (no indentation); pretty-print with `jq . augmentations.json`.
   writeFileAtomically(dir / "augmentations.json", augmentationsToJson(run, dir).dump() + "\n");
 }
 

@@ -2,11 +2,15 @@
 // renderer reads it back. The schema of augmentations.json is documented in augment/README.md.
 //   DIR/augmentations.json  the run: source, seed, settings, moved-point layout, and per
 //                           augmentation its status, reasons, transforms, costs, check, the
-//                           augmented example inline (recording format) and its trace
+//                           augmented example inline (recording format) and its step count
+//   DIR/trace.bin           the compact trace: every step's exact transform (trace_file.h);
+//                           what was evaluated there is recomputed on reading (trace_replay.h)
 //   DIR/aug_NNN.json        each ACCEPTED augmentation (NNN = its index) as a recording;
 //                           its scene path is relative to DIR (absolute if none exists)
 //   DIR/trace.csv           one row per trace step (or per augmentation with --no-trace)
 // Every file goes through a temporary file and a rename; augmentations.json is written last.
+// Version 1 runs (before 2026-12-23) kept every step evaluated inline under "trace"; they still
+// read, complete.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +26,13 @@
 namespace augment {
 
 inline constexpr const char* kAugmentationsFormat = "augscope.augmentations";
-inline constexpr int kAugmentationsVersion = 1;
+inline constexpr int kAugmentationsVersion = 2;
+
+inline constexpr std::array<bool, kObjectiveCount> allObjectives() {
+  std::array<bool, kObjectiveCount> all{};
+  for (bool& b : all) b = true;
+  return all;
+}
 
 // The scene settings the run used, recorded so a reader needs no scene file to interpret costs.
 struct RunSettings {
@@ -39,6 +49,9 @@ struct RunSettings {
 };
 RunSettings runSettings(const Scene& scene, const AugmentSettings& augment);
 
+// Per objective (ObjectiveId order): whether a run file has its numbers.
+using ObjectiveMask = std::array<bool, kObjectiveCount>;
+
 struct AugmentationRun {
   std::filesystem::path source;  // the example file, as given
   std::filesystem::path scene;   // the scene file used
@@ -48,6 +61,11 @@ struct AugmentationRun {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   std::vector<AugmentationResult> augmentations;
   double seconds = 0;  // wall time of the computation (kept in "timing", outside the results)
+  // Read from a version 2 run: each step holds only X, phase, indices and step size until
+  // replayTrace (trace_replay.h) recomputes the rest.
+  bool compact_trace = false;
+  // The objectives the file has numbers for: one added after the run was written is not.
+  ObjectiveMask recorded = allObjectives();
 
   int accepted() const;
 };

@@ -222,12 +222,11 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
   Evaluation eval;
   int iteration = 0;
   auto record = [&](const RigidTransform& X, TracePhase phase, int outer, int inner,
-                    const Vector6d& update, double step_size) {
+                    double step_size) {
     if (!trace) return;
     q.set(problem.moved, X);
     evaluateObjectives(objectives, q, true, &eval);
-    trace->steps.push_back(traceStep(iteration++, outer, inner, phase, X, eval, update,
-                                     eval.descent_gradient, step_size));
+    trace->steps.push_back(traceStep(iteration++, outer, inner, phase, X, eval, step_size));
   };
 
   // Gauss–Newton from X with a trust region and backtracking: a step longer than kMaxStep (in
@@ -252,7 +251,7 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
           X = trial;
           sys = std::move(trial_sys);
           improved = true;
-          record(X, TracePhase::kDescent, outer, i, delta, 1.0);
+          record(X, TracePhase::kDescent, outer, i, 1.0);
         }
       }
       if (!improved || delta.norm() < 1e-6) break;
@@ -271,7 +270,7 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
   for (int k = 1; k <= steps; ++k, ++outer) {
     const double s = double(k) / steps;
     const RigidTransform on_path = interpolate(from, to, s);
-    record(on_path, TracePhase::kTarget, outer, 0, difference(X, on_path), 1.0 / steps);
+    record(on_path, TracePhase::kTarget, outer, 0, 1.0 / steps);
     RigidTransform candidate = correct(on_path, outer);
     if (feasible(candidate)) {
       X = candidate;
@@ -312,8 +311,7 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
   }
   if (trace && !trace->steps.empty() &&
       (trace->steps.back().X.R != X.R || trace->steps.back().X.t != X.t)) {
-    record(X, TracePhase::kDescent, trace->steps.back().outer, trace->steps.back().inner + 1,
-           difference(trace->steps.back().X, X), 0.0);
+    record(X, TracePhase::kDescent, trace->steps.back().outer, trace->steps.back().inner + 1, 0.0);
   }
   return X;
 }

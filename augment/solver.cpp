@@ -127,11 +127,9 @@ RigidTransform solveTransform(const AugmentationProblem& problem, const RigidTra
   TransformedPoints q;
   Evaluation eval;
   int iteration = 0;
-  auto record = [&](TracePhase phase, int outer, int inner, const Vector6d& update,
-                    const Vector6d& gradient, double step_size) {
+  auto record = [&](TracePhase phase, int outer, int inner, double step_size) {
     if (!trace) return;
-    trace->steps.push_back(
-        traceStep(iteration, outer, inner, phase, X, eval, update, gradient, step_size));
+    trace->steps.push_back(traceStep(iteration, outer, inner, phase, X, eval, step_size));
   };
 
   for (int k = 0; k < s.outer_steps; ++k) {
@@ -140,7 +138,7 @@ RigidTransform solveTransform(const AugmentationProblem& problem, const RigidTra
     X = interpolate(X, X_target, fraction);
     q.set(problem.moved, X);
     evaluateObjectives(objectives, q, with_contributions, &eval);
-    record(TracePhase::kTarget, k, 0, difference(X_start, X), Vector6d::Zero(), fraction);
+    record(TracePhase::kTarget, k, 0, fraction);
     ++iteration;
 
     const int inner_steps = k + 1 == s.outer_steps ? s.inner_steps_last : s.inner_steps;
@@ -158,7 +156,7 @@ RigidTransform solveTransform(const AugmentationProblem& problem, const RigidTra
       if (trace || i + 1 < inner_steps) {
         q.set(problem.moved, X);
         evaluateObjectives(objectives, q, with_contributions, &eval);
-        record(TracePhase::kDescent, k, i, -step, g, used);
+        record(TracePhase::kDescent, k, i, used);
       }
       ++iteration;
     }

@@ -29,8 +29,7 @@ std::optional<TracePhase> tracePhaseFromName(std::string_view name) {
 }
 
 TraceStep traceStep(int iteration, int outer, int inner, TracePhase phase, const RigidTransform& X,
-                    const Evaluation& eval, const Vector6d& update, const Vector6d& gradient,
-                    double step_size) {
+                    const Evaluation& eval, double step_size) {
   TraceStep step;
   step.iteration = iteration;
   step.outer = outer;
@@ -39,8 +38,6 @@ TraceStep traceStep(int iteration, int outer, int inner, TracePhase phase, const
   step.X = X;
   step.objectives = eval.values;
   step.contributions = eval.contributions;
-  step.update = update;
-  step.gradient = gradient;
   step.step_size = step_size;
   return step;
 }

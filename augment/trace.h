@@ -2,8 +2,10 @@
 // without re-running: each step holds the transform it produced (the renderer re-applies it to the
 // original moved points, rebuilt by collectMovedPoints from the source example and
 // points_per_segment, see moved_points.h), every objective's raw and weighted cost and raw 6-D
-// gradient evaluated there, the sparse per-point contributions, the update that led to it and the
-// step size.
+// gradient evaluated there, the sparse per-point contributions and the step size. Only the
+// transform, phase, indices and step size are stored (trace_file.h); the rest is a deterministic
+// function of them and is recomputed on reading (trace_replay.h). The update that led to a step is
+// difference(previous X, X) (se3.h).
 //
 // Phases, in order: for each outer iteration k, one kTarget step (X moved along the geodesic toward
 // X_target), then kDescent steps (one projected gradient step each); then one kIk step (part 2;
@@ -34,11 +36,9 @@ struct TraceStep {
   ObjectiveValues objectives;                                    // evaluated at X
   double robot_cost = std::numeric_limits<double>::quiet_NaN();  // kIk/kCheck: L_robot (metres)
   std::vector<PointContribution> contributions;                  // at X
-  // The left-perturbation update (se3.h) that moved the previous step's X to this X: target: the
-  // geodesic step; descent: −step_size × clipped descent gradient; ik/check: 0.
-  Vector6d update = Vector6d::Zero();
-  Vector6d gradient = Vector6d::Zero();  // descent: the clipped weighted gradient used
-  double step_size = 0;  // descent: α; target: the fraction of the remaining way (1/(K − k))
+  // Paper solver: descent: α; target: the fraction of the remaining way (1/(K − k)). Contact
+  // solver: target: 1/path_steps; descent: 1 (a correction), 0 (the closing step to the result).
+  double step_size = 0;
 };
 
 struct Trace {
@@ -47,7 +47,6 @@ struct Trace {
 
 // A step at X from the evaluation there (its values and contributions are copied).
 TraceStep traceStep(int iteration, int outer, int inner, TracePhase phase, const RigidTransform& X,
-                    const Evaluation& eval, const Vector6d& update, const Vector6d& gradient,
-                    double step_size);
+                    const Evaluation& eval, double step_size);
 
 }  // namespace augment

@@ -1,6 +1,6 @@
 // Augmentations per second on one core: the full method (part 1, IK for every state, the check) on
 // each bundled recording, with and without the trace; the synthetic task without a robot; the
-// Gaussian baseline; and the hot path, one SDF query with gradient.
+// Gaussian baseline; the hot path, one SDF query with gradient; and replaying a trace on reading.
 // Run: build/bench/augscope_bench --benchmark_filter=Augment
 #include <benchmark/benchmark.h>
 
@@ -24,6 +24,7 @@
 #include "augment/sdf_batch.h"
 #include "augment/seeds.h"
 #include "augment/solver.h"
+#include "augment/trace_replay.h"
 
 namespace {
 
@@ -103,6 +104,35 @@ void BM_AugmentBundled(benchmark::State& state) {
   augmentInTurn(state, b->problems, state.range(0) != 0, augment::SolverKind::kPaper);
 }
 BENCHMARK(BM_AugmentBundled)->ArgName("trace")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Replaying a compact trace on reading (trace_replay.h): every step of one traced augmentation
+// per bundled recording (the contact solver, checked), re-evaluated; items are steps.
+void BM_ReplayTrace(benchmark::State& state) {
+  Bundled* b = bundled();
+  if (b->exact.empty()) {
+    state.SkipWithError("no recordings in assets/examples");
+    return;
+  }
+  std::vector<augment::AugmentationResult> results;
+  std::vector<std::unique_ptr<augment::TraceReplay>> replays;
+  const augment::Scene settings = augment::sceneWithRunSettings(
+      b->scene, augment::runSettings(b->scene, augment::AugmentSettings()));
+  for (size_t p = 0; p < b->exact.size(); ++p) {
+    results.push_back(augment::optimizeAugmentation(*b->exact[p], augment::splitmix64(p), true,
+                                                    augment::SolverKind::kContact));
+    replays.push_back(
+        std::make_unique<augment::TraceReplay>(settings, b->sdf, b->exact[p]->moved, &*b->robot));
+  }
+  int64_t steps = 0;
+  for (auto _ : state) {
+    for (size_t p = 0; p < results.size(); ++p) {
+      augment::replayTrace(*replays[p], results[p], "bench");
+      steps += static_cast<int64_t>(results[p].trace.steps.size());
+    }
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_ReplayTrace)->Unit(benchmark::kMillisecond);
 
 // What accepted means now: the exact checks and collision-free IK, with either part-1 solver
 // (0 paper, 1 contact), without or with re-simulation; all bundled recordings in turn.

@@ -1,10 +1,11 @@
-// Soak: 10,000 augmentations of the bundled recordings in one process (the full method: part 1,
-// IK, the check; every 10th with its trace, and every 100th run serialized to augmentations.json
-// text as `augment` would write it), to show memory stays flat over a long run. Reports the
-// resident set (VmRSS) after a warm-up of 500 augmentations and at the end, and the peak (VmHWM)
-// over the rest of the run (the kernel's peak is reset after the warm-up through
-// /proc/self/clear_refs); prints VmRSS every 1,000 augmentations to stderr.
-// Run: build/bench/augscope_bench --benchmark_filter=Soak  (about 2 min on one core)
+// Soak: 75,000 augmentations of the bundled recordings in one process (the full method: part 1,
+// IK, the check), every one with its trace, written as `batch` writes them: each 25 an example's
+// folder (augmentations.json, trace.bin, trace.csv, aug_NNN.json), into one folder that each
+// write replaces. Shows that memory stays flat over a dataset-sized run: reports the mean resident
+// set (VmRSS, sampled every 250 augmentations) over the first and the last tenth of the run and
+// their ratio, and the peak (VmHWM) after a warm-up of 500 (reset then through
+// /proc/self/clear_refs); prints VmRSS every 5,000 augmentations to stderr.
+// Run: build/bench/augscope_bench --benchmark_filter=Soak  (a few minutes on one core)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
@@ -63,49 +66,57 @@ void BM_SoakAugment(benchmark::State& state) {
     state.SkipWithError("no recordings in assets/examples");
     return;
   }
-  constexpr int kWarmup = 500;
-  double rss_start = 0, rss_end = 0, peak = 0;
-  int accepted = 0;
-  size_t json_bytes = 0;
+  constexpr int kWarmup = 500, kPerRun = 25, kSample = 250;
+  const fs::path out = fs::temp_directory_path() / ("augscope_soak_" + std::to_string(getpid()));
+  double first_tenth = 0, last_tenth = 0, peak = 0;
+  int first_samples = 0, last_samples = 0, accepted = 0;
+  size_t written_bytes = 0;
   for (auto _ : state) {
+    augment::AugmentationRun run;
     for (int i = 0; i < count; ++i) {
-      const size_t p = static_cast<size_t>(i) % in.problems.size();
+      const size_t p = static_cast<size_t>(i / kPerRun) % in.problems.size();
       augment::AugmentSettings settings;
       settings.seed = 11;
-      settings.trace = i % 10 == 0;
-      augment::AugmentationResult r = augment::augmentOne(*in.problems[p], settings, i);
-      accepted += r.accepted();
-      if (i % 100 == 0) {
-        augment::AugmentationRun run;
+      settings.trace = true;
+      run.augmentations.push_back(augment::augmentOne(*in.problems[p], settings, i % kPerRun));
+      accepted += run.augmentations.back().accepted();
+      if ((i + 1) % kPerRun == 0) {
         run.source = in.files[p];
         run.scene = in.scene.file;
         run.example_name = in.problems[p]->original.name;
         run.settings = augment::runSettings(in.scene, settings);
         run.layout = in.problems[p]->moved.layout;
         run.centroid = in.problems[p]->moved.centroid;
-        run.augmentations.push_back(std::move(r));
-        json_bytes += augment::augmentationsToJson(run, "soak").dump().size();
+        augment::writeAugmentationOutputs(run, out);
+        for (const auto& e : fs::directory_iterator(out)) written_bytes += fs::file_size(e.path());
+        run = augment::AugmentationRun();
       }
-      if (i + 1 == kWarmup) {
-        rss_start = statusMiB("VmRSS");
-        std::ofstream("/proc/self/clear_refs") << "5";  // reset VmHWM to the current RSS
+      if (i + 1 == kWarmup) std::ofstream("/proc/self/clear_refs") << "5";  // VmHWM := VmRSS
+      if ((i + 1) % kSample == 0) {
+        const double rss = statusMiB("VmRSS");
+        if (i < count / 10) first_tenth += rss, ++first_samples;
+        if (i >= count - count / 10) last_tenth += rss, ++last_samples;
       }
-      if ((i + 1) % 1000 == 0) {
+      if ((i + 1) % 5000 == 0) {
         std::fprintf(stderr, "soak: %6d augmentations, VmRSS %.1f MiB, VmHWM %.1f MiB\n", i + 1,
                      statusMiB("VmRSS"), statusMiB("VmHWM"));
       }
     }
-    rss_end = statusMiB("VmRSS");
     peak = statusMiB("VmHWM");
   }
+  fs::remove_all(out);
+  first_tenth /= std::max(1, first_samples);
+  last_tenth /= std::max(1, last_samples);
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * count);
   state.counters["augmentations"] = count;
   state.counters["accepted_fraction"] = static_cast<double>(accepted) / count;
-  state.counters["rss_after_warmup_MiB"] = rss_start;
-  state.counters["rss_end_MiB"] = rss_end;
+  state.counters["rss_first_tenth_MiB"] = first_tenth;
+  state.counters["rss_last_tenth_MiB"] = last_tenth;
+  state.counters["rss_last_over_first"] = last_tenth / first_tenth;
   state.counters["peak_rss_after_warmup_MiB"] = peak;
-  state.counters["json_MiB"] = static_cast<double>(json_bytes) / (1 << 20);
+  state.counters["written_KiB_per_augmentation"] =
+      static_cast<double>(written_bytes) / 1024 / count;
 }
-BENCHMARK(BM_SoakAugment)->Arg(10000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_SoakAugment)->Arg(75000)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace

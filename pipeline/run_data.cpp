@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "augment/descent_cost.h"
+#include "augment/trace_replay.h"
 #include "core/input_error.h"
 
 namespace pipeline {
@@ -113,6 +114,14 @@ RunData loadRunData(const RunSource& source, SceneCache& scenes) {
       std::abs(run.settings.rope_radius - scene.rope.radius) > 1e-12) {
     throw core::InputError(scene.file, "is not the scene " + d.file.string() +
                                            " was made with (workspace or rope differ)");
+  }
+  if (run.compact_trace && source.replay) {
+    const augment::Scene settings = augment::sceneWithRunSettings(scene, run.settings);
+    augment::TraceReplay replay(settings, d.resources->sdf, d.moved,
+                                d.resources->robot ? &*d.resources->robot : nullptr);
+    replay.checked = run.recorded;
+    for (augment::AugmentationResult& r : d.run.augmentations)
+      augment::replayTrace(replay, r, d.file);
   }
   return d;
 }

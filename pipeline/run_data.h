@@ -32,6 +32,9 @@ struct RunSource {
   std::string scene;    // override; empty: the scene the run's augmented examples name
   std::string example;  // override; empty: the run's "source" (as written, then from the folder)
   std::string cache;    // SDF cache folder; empty: the default
+  // Recompute each step's costs and contributions from a compact trace (trace_replay.h); off for
+  // readers that need no trace.
+  bool replay = true;
 };
 
 // The scenes loaded so far, keyed by (canonical scene file, SDF cache folder): runs naming one
@@ -49,7 +52,8 @@ class SceneCache {
 };
 
 // Loads and cross-checks a run: the rebuilt moved points must match the run's layout and centroid
-// (else the example or scene is not the one the run was made from). Throws core::InputError naming
+// (else the example or scene is not the one the run was made from), and a compact trace must
+// replay to the final costs the run recorded. Throws core::InputError naming
 // the file and the problem. The second form takes its scene from (and adds it to) `scenes`.
 RunData loadRunData(const RunSource& source);
 RunData loadRunData(const RunSource& source, SceneCache& scenes);

@@ -16,6 +16,7 @@ packages=(
   liborocos-kdl-dev      # orocos KDL: forward/inverse kinematics
   libhdf5-dev            # HDF5: the training-dataset export (augscope export)
   nlohmann-json3-dev     # nlohmann-json: scene, recording and output JSON
+  zlib1g-dev             # zlib: the compact trace (trace.bin)
   libcli11-dev           # CLI11: command line
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark

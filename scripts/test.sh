@@ -60,7 +60,7 @@ if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ] && [ "${AUGSCOPE_FUZZ_TESTS:-1}" = 
   start=$(date +%s)
   rm -rf build-asan/findings
   mkdir -p build-asan/findings
-  targets=(scene recording pcd mesh urdf augmentations compare dataset cloud)
+  targets=(scene recording pcd mesh urdf augmentations trace compare dataset cloud)
   running=0
   for target in "${targets[@]}"; do
     if [ "$running" -ge "$(nproc)" ]; then

@@ -71,6 +71,7 @@ std::string evaluateRuns(const EvaluateOptions& c) {
     pipeline::RunSource source;
     source.run = files[position].string();
     source.cache = c.cache;
+    source.replay = false;  // scores need no trace
     runs.push_back(std::make_unique<pipeline::RunData>(pipeline::loadRunData(source, scenes)));
     const pipeline::RunData& first = *runs.front();
     const pipeline::RunData& last = *runs.back();

@@ -20,6 +20,7 @@ import numpy as np
 
 from . import _augscope
 from ._augscope import InputError, __version__, read_image
+from .trace_file import read_trace, trace_steps
 
 
 def __getattr__(name):
@@ -31,7 +32,7 @@ def __getattr__(name):
 
 
 __all__ = ["Scene", "Augmentations", "InputError", "recording", "render", "render_png",
-           "evaluate", "read_image", "__version__"]
+           "evaluate", "read_image", "read_trace", "trace_steps", "__version__"]
 
 
 class Augmentations:

@@ -165,3 +165,31 @@ def test_slices_equal_the_whole_run(scene):
             assert joined[key] == value, key
     with pytest.raises(augscope.InputError, match="needs start=0"):
         scene.augment(example_path("snagged_tank"), n=1, start=1, out="unused")
+
+
+def test_read_trace_gives_the_runs_transforms(tmp_path):
+    out = tmp_path / "run"
+    run_cli("augment", example_path("draped_engine"), "--scene", SCENE, "-n", 3, "--seed", 4,
+            "--out", out)
+    doc = json.loads((out / "augmentations.json").read_text())
+    header, trace = augscope.read_trace(out / "trace.bin")
+    assert header["augmentations"] == 3
+    assert trace["R"].shape == (header["steps"], 3, 3) and trace["R"].dtype == np.float64
+    c = np.array(doc["moved_points"]["centroid"])
+    for a, entry in enumerate(doc["augmentations"]):
+        rows = augscope.trace_steps(trace, a)
+        assert rows.stop - rows.start == entry["trace_steps"] >= 4
+        phases = [augscope.trace_file.PHASES[p] for p in trace["phase"][rows]]
+        assert phases[0] == "target" and phases[-2:] == ["ik", "check"]
+        R, t = trace["R"][rows.stop - 1], trace["t"][rows.stop - 1]
+        assert np.allclose(R @ R.T, np.eye(3), atol=1e-12)
+        # The last step is the solved X: the JSON's world matrix [R, c + t − R c].
+        final = np.array(entry["final"])
+        assert np.allclose(final[:3, :3], R, atol=1e-14)
+        assert np.allclose(final[:3, 3], c + t - R @ c, atol=1e-14)
+        target = np.array(entry["target"])
+        assert np.allclose(target[:3, :3], trace["target_R"][a], atol=1e-14)
+    rows = (out / "trace.csv").read_text().splitlines()[1:]
+    assert len(rows) == header["steps"]
+    sizes = np.array([float(r.split(",")[-1]) for r in rows])
+    assert np.allclose(sizes, trace["step_size"], rtol=1e-9)

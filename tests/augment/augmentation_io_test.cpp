@@ -1,7 +1,10 @@
-// augmentation_io: augmentations.json written and read back loses nothing a renderer needs
-// (transforms, costs, trace steps, contributions), aug_NNN.json exist exactly for accepted ones,
-// trace.csv has one row per step, and malformed files are rejected with the key path.
+// augmentation_io: augmentations.json and trace.bin written and read back lose nothing a renderer
+// needs (transforms, costs, trace steps, and the contributions replayed from them, to the bit),
+// aug_NNN.json exist exactly for accepted ones, trace.csv has one row per step, and malformed
+// files are rejected with the key path.
 #include "augment/augmentation_io.h"
+
+#include "augment/trace_replay.h"
 
 #include <gtest/gtest.h>
 
@@ -49,7 +52,12 @@ class AugmentationIoTest : public ::testing::Test {
 
 TEST_F(AugmentationIoTest, RoundTripKeepsEverythingARendererNeeds) {
   writeAugmentationOutputs(run_, dir_);
-  const AugmentationRun back = loadAugmentations(dir_ / "augmentations.json");
+  AugmentationRun back = loadAugmentations(dir_ / "augmentations.json");
+  ASSERT_TRUE(back.compact_trace);
+  const TraceReplay replay(sceneWithRunSettings(scene_, back.settings), sdf_, problem_->moved,
+                           nullptr);
+  for (AugmentationResult& r : back.augmentations)
+    replayTrace(replay, r, dir_ / "augmentations.json");
   EXPECT_EQ(back.example_name, run_.example_name);
   EXPECT_EQ(back.settings.augment.seed, 21u);
   EXPECT_EQ(back.layout.size(), run_.layout.size());
@@ -61,9 +69,11 @@ TEST_F(AugmentationIoTest, RoundTripKeepsEverythingARendererNeeds) {
     EXPECT_EQ(b.status, a.status);
     EXPECT_EQ(b.reasons, a.reasons);
     EXPECT_EQ(b.seed, a.seed);
-    // Transforms travel as tangents: Exp(Log(R)) is R up to rounding.
-    EXPECT_LT(distance(b.final, a.final), 1e-14);
-    EXPECT_LT(distance(b.target, a.target), 1e-14);
+    // trace.bin keeps the transforms' every bit.
+    EXPECT_EQ(b.final.R, a.final.R);
+    EXPECT_EQ(b.final.t, a.final.t);
+    EXPECT_EQ(b.target.R, a.target.R);
+    EXPECT_EQ(b.target.t, a.target.t);
     for (int id = 0; id < kObjectiveCount; ++id) {
       EXPECT_EQ(b.final_costs[id].cost, a.final_costs[id].cost)
           << "JSON doubles round-trip exactly";
@@ -75,17 +85,15 @@ TEST_F(AugmentationIoTest, RoundTripKeepsEverythingARendererNeeds) {
       const TraceStep& t = b.trace.steps[k];
       EXPECT_EQ(t.phase, s.phase);
       EXPECT_EQ(t.iteration, s.iteration);
-      EXPECT_EQ(t.update, s.update);
       EXPECT_EQ(t.step_size, s.step_size);
+      EXPECT_EQ(t.X.R, s.X.R);
       EXPECT_EQ(t.objectives[kOccupancyObjective].gradient,
                 s.objectives[kOccupancyObjective].gradient);
       ASSERT_EQ(t.contributions.size(), s.contributions.size());
       for (size_t c = 0; c < s.contributions.size(); ++c) {
         EXPECT_EQ(t.contributions[c].point, s.contributions[c].point);
         EXPECT_EQ(t.contributions[c].kind, s.contributions[c].kind);
-        // Stored in single precision (the display vectors are the bulk of the file).
-        EXPECT_LT((t.contributions[c].vector - s.contributions[c].vector).norm(),
-                  1e-7 * std::max(1.0, s.contributions[c].vector.norm()));
+        EXPECT_EQ(t.contributions[c].vector, s.contributions[c].vector) << "replayed exactly";
       }
     }
     EXPECT_EQ(fs::exists(dir_ / recordingFileName(a.index)), a.accepted());
@@ -117,14 +125,34 @@ TEST_F(AugmentationIoTest, TraceCsvHasOneRowPerStepAndStaleRecordingsGo) {
 }
 
 TEST_F(AugmentationIoTest, MalformedFilesNameTheKeyPath) {
+  writeAugmentationOutputs(run_, dir_);
+  const fs::path file = dir_ / "augmentations.json";
   nlohmann::json j = augmentationsToJson(run_, dir_);
-  j["augmentations"][1]["trace"][0]["contributions"] = {{0, "sideways", 1, 2, 3}};
+  j["augmentations"][1]["trace_steps"] = 3;
   try {
-    augmentationsFromJson(j, "augmentations.json");
-    FAIL() << "accepted an unknown contribution kind";
+    augmentationsFromJson(j, file);
+    FAIL() << "accepted a step count that trace.bin does not have";
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("augmentations[1].trace[0].contributions[0][1]"),
+    EXPECT_NE(std::string(e.what()).find("trace.bin: has "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("steps for augmentation 1, augmentations.json says 3"),
               std::string::npos)
+        << e.what();
+  }
+  j = augmentationsToJson(run_, dir_);
+  j["version"] = 3;
+  try {
+    augmentationsFromJson(j, file);
+    FAIL() << "accepted a newer version";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("version is 3, expected 1 or 2"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(dir_ / "trace.bin");
+  try {
+    loadAugmentations(file);
+    FAIL() << "read a version 2 run without its trace.bin";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("trace.bin: does not exist or cannot be read", 0), 0u)
         << e.what();
   }
   j = augmentationsToJson(run_, dir_);

@@ -1,7 +1,7 @@
 // The objective list (augment/objective_list.h) is the one place an objective is registered. A
 // normal build holds exactly the paper's five. A build with AUGSCOPE_TEST_OBJECTIVE (the sanitizer
 // stage) adds the weight-0 probe (objectives/probe.h) through one line of the list, and the probe
-// must then reach the scene's weights, the trace (in memory and in augmentations.json), the trace
+// must then reach the scene's weights, the trace (in memory and replayed from trace.bin), the trace
 // CSV and the gradient test, while every other number stays what the five give.
 // tests/cli/objective_groups_test.cpp checks the figures' side (arrow groups, legend, tables).
 #include <gtest/gtest.h>
@@ -12,8 +12,11 @@
 #include <vector>
 
 #include "augment/augmentation_io.h"
+#include "augment/json_reader.h"
 #include "augment/objectives.h"
 #include "augment/scene_fields.h"
+#include "augment/trace_replay.h"
+#include "common/run_command.h"
 #include "common/synthetic_scene.h"
 
 namespace augment {
@@ -96,18 +99,24 @@ TEST(ObjectiveList, EveryObjectiveIsInTheTraceAndTheRunFile) {
   EXPECT_EQ(names.back(), last_name);
   EXPECT_TRUE(j.at("settings").at("weights").contains(last_name));
 
+  // Written and replayed from trace.bin, the last objective is evaluated at every step.
+  const std::filesystem::path dir = testing_common::freshDir("objective_list");
+  writeAugmentationOutputs(run, dir);
+  AugmentationRun back = loadAugmentations(dir / "augmentations.json");
+  const TraceReplay replay(sceneWithRunSettings(scene, back.settings), sdf, problem.moved, nullptr);
   int steps = 0, moved_steps = 0;
-  ASSERT_EQ(j.at("augmentations").size(), run.augmentations.size());
+  ASSERT_EQ(back.augmentations.size(), run.augmentations.size());
   for (size_t a = 0; a < run.augmentations.size(); ++a) {
+    replayTrace(replay, back.augmentations[a], dir / "augmentations.json");
     const AugmentationResult& r = run.augmentations[a];
-    const nlohmann::json& ja = j.at("augmentations")[a];
-    ASSERT_EQ(ja.at("trace").size(), r.trace.steps.size());
+    ASSERT_EQ(back.augmentations[a].trace.steps.size(), r.trace.steps.size());
     for (size_t k = 0; k < r.trace.steps.size(); ++k) {
       const ObjectiveValue& v = r.trace.steps[k].objectives[kObjectiveCount - 1];
-      const nlohmann::json& js = ja.at("trace")[k];
-      EXPECT_EQ(js.at("costs").at(last_name).get<double>(), v.cost);
-      EXPECT_EQ(js.at("weighted_costs").at(last_name).get<double>(), v.weighted);
-      EXPECT_EQ(js.at("gradients").at(last_name).size(), 6u);
+      const ObjectiveValue& w =
+          back.augmentations[a].trace.steps[k].objectives[kObjectiveCount - 1];
+      EXPECT_EQ(w.cost, v.cost);
+      EXPECT_EQ(w.weighted, v.weighted);
+      EXPECT_EQ(w.gradient, v.gradient);
       ++steps;
       moved_steps += v.cost > 0;
     }
@@ -119,30 +128,57 @@ TEST(ObjectiveList, EveryObjectiveIsInTheTraceAndTheRunFile) {
   EXPECT_NE(csv.substr(0, csv.find('\n')).find("," + last_name), std::string::npos);
 
   // A run written before the last objective was added (its name and numbers removed) still
-  // reads: that objective's costs are 0 and its weight the default; the rest is unchanged.
+  // reads: that objective's final cost is 0 and its weight the default; the rest is unchanged.
+  // Its replay evaluates the new objective too, and checks only the recorded ones.
   nlohmann::json older = j;
   older["objectives"].erase(older["objectives"].size() - 1);
   older["settings"]["weights"].erase(last_name);
   for (nlohmann::json& a : older["augmentations"]) {
     for (const char* key : {"costs", "weighted_costs"}) a[key].erase(last_name);
-    for (nlohmann::json& step : a["trace"]) {
-      for (const char* key : {"costs", "weighted_costs", "gradients"}) step[key].erase(last_name);
-    }
   }
-  const AugmentationRun back = augmentationsFromJson(older, "older.json");
-  EXPECT_EQ(back.settings.weights[kObjectiveCount - 1], kDefaultWeights[kObjectiveCount - 1]);
-  ASSERT_EQ(back.augmentations.size(), run.augmentations.size());
+  AugmentationRun old = augmentationsFromJson(older, dir / "augmentations.json");
+  EXPECT_FALSE(old.recorded[kObjectiveCount - 1]);
+  EXPECT_EQ(old.settings.weights[kObjectiveCount - 1], kDefaultWeights[kObjectiveCount - 1]);
+  TraceReplay old_replay(sceneWithRunSettings(scene, old.settings), sdf, problem.moved, nullptr);
+  old_replay.checked = old.recorded;
+  ASSERT_EQ(old.augmentations.size(), run.augmentations.size());
   for (size_t a = 0; a < run.augmentations.size(); ++a) {
     const AugmentationResult& r = run.augmentations[a];
-    const AugmentationResult& b = back.augmentations[a];
+    AugmentationResult& b = old.augmentations[a];
+    EXPECT_NO_THROW(replayTrace(old_replay, b, dir / "augmentations.json"));
     EXPECT_EQ(b.final_costs[kObjectiveCount - 1].cost, 0.0);
     EXPECT_EQ(b.final_costs[kObjectiveCount - 2].cost, r.final_costs[kObjectiveCount - 2].cost);
     ASSERT_EQ(b.trace.steps.size(), r.trace.steps.size());
     for (size_t k = 0; k < r.trace.steps.size(); ++k) {
-      EXPECT_EQ(b.trace.steps[k].objectives[kObjectiveCount - 1].gradient, Vector6d::Zero());
       EXPECT_EQ(b.trace.steps[k].objectives[0].cost, r.trace.steps[k].objectives[0].cost);
     }
   }
+
+  // A version 1 run (every step inline) of the same kind, with the last objective removed, reads
+  // that objective's trace numbers as 0 too.
+  const std::filesystem::path v1 =
+      testing_common::sourceDir() / "tests/data/runs/v1_on_platform/augmentations.json";
+  nlohmann::json first = readJsonFile(v1);
+  first["objectives"].erase(first["objectives"].size() - 1);
+  first["settings"]["weights"].erase(last_name);
+  int v1_steps = 0;
+  for (nlohmann::json& a : first["augmentations"]) {
+    for (const char* key : {"costs", "weighted_costs"}) a[key].erase(last_name);
+    for (nlohmann::json& step : a["trace"]) {
+      for (const char* key : {"costs", "weighted_costs", "gradients"}) step[key].erase(last_name);
+    }
+  }
+  const AugmentationRun first_back = augmentationsFromJson(first, v1);
+  EXPECT_FALSE(first_back.compact_trace);
+  for (const AugmentationResult& b : first_back.augmentations) {
+    for (const TraceStep& step : b.trace.steps) {
+      EXPECT_EQ(step.objectives[kObjectiveCount - 1].gradient, Vector6d::Zero());
+      EXPECT_EQ(step.objectives[kObjectiveCount - 1].cost, 0.0);
+      ++v1_steps;
+    }
+  }
+  EXPECT_GE(v1_steps, 20);
+  std::filesystem::remove_all(dir);
 
 #ifdef AUGSCOPE_TEST_OBJECTIVE
   // Weight 0: the probe changes no result (its weighted cost is zero at every step). Its cost is

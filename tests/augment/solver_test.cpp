@@ -250,12 +250,19 @@ TEST_F(SolverTest, TraceRedrawsEveryStep) {
     }
     if (s.phase == TracePhase::kDescent) {
       ++descents;
-      EXPECT_LT((s.update + s.step_size * s.gradient).norm(), 1e-15);
-      const RigidTransform before = steps[i - 1].X;
-      EXPECT_LT(distance(perturbLeft(before, s.update), s.X), 1e-15);
-      EXPECT_LE(s.gradient.head<3>().cwiseAbs().maxCoeff(),
-                scene_.solver.gradient_clip_translation);
-      EXPECT_LE(s.gradient.tail<3>().cwiseAbs().maxCoeff(), scene_.solver.gradient_clip_rotation);
+      // A projected gradient step from the previous step: X ← perturbLeft(X, −α clip(g)), g the
+      // weighted descent gradient there.
+      Vector6d g = Vector6d::Zero();
+      for (int id = 0; id < kObjectiveCount; ++id) {
+        if (kObjectiveInDescent[id])
+          g += objectives.weights[id] * steps[i - 1].objectives[id].gradient;
+      }
+      for (int a = 0; a < 6; ++a) {
+        const double clip =
+            a < 3 ? scene_.solver.gradient_clip_translation : scene_.solver.gradient_clip_rotation;
+        g[a] = std::clamp(g[a], -clip, clip);
+      }
+      EXPECT_LT(distance(perturbLeft(steps[i - 1].X, -s.step_size * g), s.X), 1e-15);
       EXPECT_EQ(s.contributions.size(), eval.contributions.size());
     }
   }

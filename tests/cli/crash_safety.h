@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "augment/trace_file.h"
 #include "common/run_command.h"
 
 namespace crash_safety {
@@ -110,6 +111,8 @@ inline int checkFinalFiles(const fs::path& dir) {
     } else if (ext == ".csv") {
       const std::string text = slurp(p);
       EXPECT_TRUE(!text.empty() && text.back() == '\n');
+    } else if (ext == ".bin") {
+      EXPECT_NO_THROW(augment::decodeTraceFile(slurp(p), p));
     } else if (ext == ".mp4") {
       cv::VideoCapture video(p.string(), cv::CAP_FFMPEG);
       EXPECT_TRUE(video.isOpened());

@@ -10,6 +10,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "augment/augmentation_io.h"
 #include "augment/example.h"
 #include "augment/scene.h"
 #include "common/expect_refused.h"
@@ -100,17 +101,13 @@ TEST_F(ExportGltf, AStepHoldsTheSceneMeshesExactlyAndTheRopeTubeAtItsRadius) {
     EXPECT_LT((hi - want_hi).cwiseAbs().maxCoeff(), 1e-5) << m.name;
   }
   // The tube is rings (and end spheres) of 1 cm around the rope points of every state, moved by
-  // step 0's transform (the run's world-frame matrix), so each vertex is 1 cm from one of them.
+  // step 0's transform (read from trace.bin), so each vertex is 1 cm from one of them.
   augment::Example original =
       augment::loadExample(testing_common::sourceDir() / "assets/examples/draped_engine.json");
-  const nlohmann::json run =
-      nlohmann::json::parse(testing_common::slurp(dir_ / "run/augmentations.json"));
-  Eigen::Matrix4d X;
-  const auto& matrix = run["augmentations"][0]["trace"][0]["matrix"];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) X(i, j) = matrix[i][j].get<double>();
+  const augment::AugmentationRun run = augment::loadAugmentations(dir_ / "run/augmentations.json");
+  const augment::RigidTransform& X = run.augmentations.at(0).trace.steps.at(0).X;
   for (augment::State& s : original.states)
-    for (Eigen::Vector3d& p : s.rope) p = (X * p.homogeneous()).head<3>();
+    for (Eigen::Vector3d& p : s.rope) p = X.apply(p, run.centroid);
   const auto& tube = glb.vertices.at("rope");
   ASSERT_GT(tube.size(), 1000u);
   for (const Eigen::Vector3d& v : tube) {

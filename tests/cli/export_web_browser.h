@@ -17,6 +17,7 @@
 #include "common/rope_projection.h"
 #include "common/run_command.h"
 #include "common/skip_unless_ci.h"
+#include "replayed_run.h"
 
 namespace export_web {
 
@@ -97,9 +98,7 @@ class ExportWeb : public ::testing::Test {
     EXPECT_TRUE(fs::exists(png)) << r.err;
     return cv::imread(png.string(), cv::IMREAD_COLOR);
   }
-  static augment::AugmentationRun run() {
-    return augment::loadAugmentations(root_ / "run/augmentations.json");
-  }
+  static augment::AugmentationRun run() { return testing_common::replayedRun(root_ / "run"); }
   // The recorded rope points of every state at a step of an augmentation (-1: its result).
   static std::vector<Eigen::Vector3d> ropeAt(int aug, int step) {
     const augment::AugmentationRun r = run();

@@ -13,6 +13,7 @@
 #include "common/run_command.h"
 #include "export_web_browser.h"
 #include "render/image_io.h"
+#include "replayed_run.h"
 
 namespace {
 
@@ -43,7 +44,7 @@ class InspectCommand : public ::testing::Test {
     return runAugscope(args);
   }
   static augment::AugmentationRun run(const std::string& name) {
-    return augment::loadAugmentations(root_ / "batch" / name / "augmentations.json");
+    return testing_common::replayedRun(root_ / "batch" / name);
   }
   static fs::path root_;
 };

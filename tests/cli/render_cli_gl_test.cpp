@@ -14,6 +14,7 @@
 #include "common/run_command.h"
 #include "common/scene_copy.h"
 #include "render/image_io.h"
+#include "replayed_run.h"
 
 namespace {
 
@@ -151,7 +152,7 @@ TEST_F(RenderCommand, IdenticalCommandsGiveIdenticalBytes) {
 
 TEST_F(RenderCommand, ObjectivesPanelsShowOnlyTheirOwnArrows) {
   // Find a descent step with occupancy contributions.
-  const augment::AugmentationRun run = augment::loadAugmentations(out("run/augmentations.json"));
+  const augment::AugmentationRun run = testing_common::replayedRun(out("run"));
   int aug = -1, step = -1;
   for (const augment::AugmentationResult& a : run.augmentations) {
     for (const augment::TraceStep& s : a.trace.steps) {

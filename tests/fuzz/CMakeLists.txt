@@ -3,7 +3,7 @@
 # targets add libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
 # tests/fuzz/corpus/scene (scripts/test.sh's fuzz stage runs them all). Crashes found become
 # regression inputs in tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
-set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations compare dataset cloud)
+set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations trace compare dataset cloud)
 foreach(name ${FUZZ_TARGETS})
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
   target_link_libraries(${name}_fuzz PRIVATE augment render augscope_warnings)
