@@ -225,7 +225,7 @@ RigidTransform solveTransformKeepingContacts(const AugmentationProblem& problem,
                     double step_size) {
     if (!trace) return;
     q.set(problem.moved, X);
-    evaluateObjectives(objectives, q, true, &eval);
+    evaluateObjectives(objectives, q, trace->contributions, &eval);
     trace->steps.push_back(traceStep(iteration++, outer, inner, phase, X, eval, step_size));
   };
 

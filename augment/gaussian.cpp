@@ -8,7 +8,7 @@
 namespace augment {
 
 AugmentationResult gaussianAugmentation(const AugmentationProblem& problem, std::uint64_t seed,
-                                        bool trace) {
+                                        bool trace, bool contributions) {
   const double position_sigma = problem.scene->solver.gaussian_sigma_position;
   const double joint_sigma = problem.scene->solver.gaussian_sigma_joint;
   const auto start = std::chrono::steady_clock::now();
@@ -58,10 +58,11 @@ AugmentationResult gaussianAugmentation(const AugmentationProblem& problem, std:
   q.centroid = problem.moved.centroid;
   q.points = noisy_points.points;
   Evaluation eval;
-  evaluateObjectives(problem.objectives, q, trace, &eval);
+  evaluateObjectives(problem.objectives, q, trace && contributions, &eval);
   result.final_costs = eval.values;
   checkAugmentation(problem, q, robot, result);
   if (result.accepted()) checkResimulation(problem, result);
+  result.trace.contributions = contributions;
   if (trace) {
     TraceStep check;
     check.phase = TracePhase::kCheck;

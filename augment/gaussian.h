@@ -16,6 +16,6 @@
 namespace augment {
 
 AugmentationResult gaussianAugmentation(const AugmentationProblem& problem, std::uint64_t seed,
-                                        bool trace);
+                                        bool trace, bool contributions = true);
 
 }  // namespace augment

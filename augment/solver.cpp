@@ -121,7 +121,7 @@ RigidTransform solveTransform(const AugmentationProblem& problem, const RigidTra
   const SolverSettings& s = problem.scene->solver;
   ObjectiveSet objectives = problem.objectives;
   objectives.target = TargetObjective(X_target);
-  const bool with_contributions = trace != nullptr;
+  const bool with_contributions = trace != nullptr && trace->contributions;
 
   RigidTransform X;
   TransformedPoints q;
@@ -304,12 +304,13 @@ void checkResimulation(const AugmentationProblem& problem, AugmentationResult& r
 }
 
 AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std::uint64_t seed,
-                                        bool trace, SolverKind solver) {
+                                        bool trace, SolverKind solver, bool contributions) {
   const auto start = std::chrono::steady_clock::now();
   AugmentationResult result;
   result.seed = seed;
   result.method = Method::kOptimize;
   result.target = drawTarget(problem.scene->transform_bounds, seed);
+  result.trace.contributions = contributions;
   Trace* tr = trace ? &result.trace : nullptr;
   result.final = solver == SolverKind::kContact
                      ? solveTransformKeepingContacts(problem, result.target, tr)
@@ -323,7 +324,7 @@ AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std:
   objectives.target = TargetObjective(result.target);
   const TransformedPoints q(problem.moved, result.final);
   Evaluation eval;
-  evaluateObjectives(objectives, q, trace, &eval);
+  evaluateObjectives(objectives, q, trace && contributions, &eval);
   result.final_costs = eval.values;
   checkAugmentation(problem, q, robot, result);
   if (result.accepted()) checkResimulation(problem, result);
@@ -338,7 +339,7 @@ AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std:
     ik.X = result.final;
     ik.objectives = eval.values;
     ik.robot_cost = result.robot_cost;
-    for (size_t s = 0; s < robot.tools.size(); ++s) {
+    for (size_t s = 0; contributions && s < robot.tools.size(); ++s) {
       for (int k = 0; k < 2; ++k) {
         const Eigen::Vector3d& held = result.augmented.states[s].rope[problem.held[k]];
         ik.contributions.push_back({problem.moved.layout.gripperIndex(static_cast<int>(s), k),
@@ -364,9 +365,10 @@ AugmentationResult augmentOne(const AugmentationProblem& problem, const AugmentS
     const std::uint64_t seed =
         augmentationSeed(settings.seed, problem.original.name, index, attempt);
     result = settings.method == Method::kGaussian
-                 ? gaussianAugmentation(problem, seed, settings.trace)
+                 ? gaussianAugmentation(problem, seed, settings.trace, settings.trace_contributions)
                  : optimizeAugmentation(problem, seed, settings.trace,
-                                        settings.solver.value_or(problem.scene->solver.kind));
+                                        settings.solver.value_or(problem.scene->solver.kind),
+                                        settings.trace_contributions);
     seconds += result.seconds;
     result.index = index;
     result.attempt = attempt;

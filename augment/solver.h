@@ -64,7 +64,8 @@ struct AugmentSettings {
   int attempts = 1;        // draws per augmentation until one is accepted
   std::uint64_t seed = 0;  // run seed
   Method method = Method::kOptimize;
-  bool trace = true;       // record the trace (off for throughput)
+  bool trace = true;                // record the trace (off for throughput)
+  bool trace_contributions = true;  // and each step's contributions in memory (Trace)
   bool resimulate = true;  // re-simulate candidates (AugmentationProblem::enableResimulation)
   std::optional<SolverKind> solver;  // part-1 solver; unset: the scene's solver.kind
 };
@@ -177,8 +178,10 @@ void checkResimulation(const AugmentationProblem& problem, AugmentationResult& r
 ExactSettings exactSettings(const Scene& scene);
 
 // One full augmentation by optimization (parts 1 and 2 and the check) for a given seed.
+// contributions: Trace::contributions when tracing.
 AugmentationResult optimizeAugmentation(const AugmentationProblem& problem, std::uint64_t seed,
-                                        bool trace, SolverKind solver = SolverKind::kPaper);
+                                        bool trace, SolverKind solver = SolverKind::kPaper,
+                                        bool contributions = true);
 
 // All augmentations of an example: index 0 … count−1, each retried with attempts 1 … attempts−1
 // (new derived seeds) while rejected; the last attempt is kept. Deterministic for given settings.

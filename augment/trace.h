@@ -43,6 +43,9 @@ struct TraceStep {
 
 struct Trace {
   std::vector<TraceStep> steps;
+  // Record each step's per-point contributions in memory. Off, steps keep their costs and
+  // gradients but no contributions, which no file holds anyway (replay recomputes them).
+  bool contributions = true;
 };
 
 // A step at X from the evaluation there (its values and contributions are copied).

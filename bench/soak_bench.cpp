@@ -78,6 +78,7 @@ void BM_SoakAugment(benchmark::State& state) {
       augment::AugmentSettings settings;
       settings.seed = 11;
       settings.trace = true;
+      settings.trace_contributions = false;  // as batch: trace.bin keeps none
       run.augmentations.push_back(augment::augmentOne(*in.problems[p], settings, i % kPerRun));
       accepted += run.augmentations.back().accepted();
       if ((i + 1) % kPerRun == 0) {

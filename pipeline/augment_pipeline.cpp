@@ -28,6 +28,7 @@ augment::AugmentSettings augmentSettings(const AugmentOptions& o) {
   s.seed = o.seed;
   s.method = o.method == "gaussian" ? augment::Method::kGaussian : augment::Method::kOptimize;
   s.trace = !o.no_trace;
+  s.trace_contributions = false;  // the files keep none; readers replay them (trace_replay.h)
   s.resimulate = !o.no_resim;
   if (!o.solver.empty()) {
     augment::SolverKind kind;

@@ -41,7 +41,8 @@ struct Written {
 
 // Augments one bundled recording as `augscope augment` does (exact checks, collision-free IK; no
 // re-simulation, which changes statuses but no trace) and writes the run.
-Written augmentAndWrite(const std::string& name, Method method, SolverKind solver, int count) {
+Written augmentAndWrite(const std::string& name, Method method, SolverKind solver, int count,
+                        bool contributions = true) {
   const testing_common::BundledBay& bay = testing_common::bundledBay();
   const fs::path file = testing_common::sourceDir() / "assets/examples" / (name + ".json");
   Written w;
@@ -54,6 +55,7 @@ Written augmentAndWrite(const std::string& name, Method method, SolverKind solve
   settings.method = method;
   settings.solver = solver;
   settings.trace = true;
+  settings.trace_contributions = contributions;
   w.run.source = file;
   w.run.scene = bay.scene.file;
   w.run.example_name = w.problem->original.name;
@@ -102,6 +104,13 @@ void expectBitIdentical(const AugmentationRun& solved, const AugmentationRun& ba
         EXPECT_TRUE(sameBits(y.objectives[id].weighted, x.objectives[id].weighted));
         EXPECT_TRUE(sameBits(y.objectives[id].gradient, x.objectives[id].gradient));
       }
+      if (!s.contributions) {
+        // Solved as the commands solve (trace.bin's steps only): the same costs and gradients,
+        // the contributions only replayed.
+        EXPECT_TRUE(x.contributions.empty());
+        ++n.steps;
+        continue;
+      }
       ASSERT_EQ(y.contributions.size(), x.contributions.size());
       for (size_t c = 0; c < x.contributions.size(); ++c) {
         EXPECT_EQ(y.contributions[c].point, x.contributions[c].point);
@@ -128,6 +137,12 @@ TEST_P(TraceReplayBundled, EveryStepReplaysBitForBitFromUnder20KBPerAugmentation
     EXPECT_LE(fs::file_size(w.dir / "trace.bin") / 2, 20u * 1024) << "trace.bin per augmentation";
     fs::remove_all(w.dir);
   }
+  // As the commands run it: no contributions in memory during the solve.
+  Counts without;
+  const Written c = augmentAndWrite(GetParam(), Method::kOptimize, SolverKind::kContact, 2, false);
+  expectBitIdentical(c.run, readAndReplay(c), without);
+  EXPECT_GE(without.steps, 2 * 4);
+  fs::remove_all(c.dir);
   const Written g = augmentAndWrite(GetParam(), Method::kGaussian, SolverKind::kContact, 2);
   Counts gaussian;
   expectBitIdentical(g.run, readAndReplay(g), gaussian);
