@@ -195,6 +195,11 @@ Example relocated(const Example& example, const std::filesystem::path& scene,
 void readCompactTrace(const std::filesystem::path& file, const std::vector<int>& steps,
                       AugmentationRun& run) {
   const std::filesystem::path path = file.parent_path() / kTraceFileName;
+  // A run without steps (--no-trace) reads without its trace.bin; its transforms come from the
+  // JSON's tangents then.
+  bool any = false;
+  for (const int n : steps) any = any || n > 0;
+  if (!any && !std::filesystem::exists(path)) return;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw core::InputError(path, "does not exist or cannot be read (" + file.filename().string() +

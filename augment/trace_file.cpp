@@ -20,7 +20,7 @@ namespace {
 
 constexpr std::string_view kMagic = "AUGTRACE";
 constexpr std::uint32_t kMaxHeader = 1 << 16;
-constexpr std::uint64_t kMaxRows = 1ull << 28;
+constexpr std::uint64_t kMaxRows = 1ull << 28;  // steps; augmentations up to 2^20
 // zlib's deflate cannot shrink data by more than about 1032:1, so a stream that claims more is
 // refused before anything is allocated for it.
 constexpr std::uint64_t kMaxInflation = 1100;
@@ -192,7 +192,9 @@ std::vector<TraceRecord> decodeTraceFile(const std::string& bytes,
                         " bytes, the file has " + std::to_string(bytes.size()));
   const nlohmann::json header = nlohmann::json::parse(bytes.begin() + kMagic.size() + 4,
                                                       bytes.begin() + body_start, nullptr, false);
-  if (!header.is_object() || header.value("format", "") != kTraceFileFormat)
+  const auto format = header.is_object() ? header.find("format") : header.end();
+  if (!header.is_object() || format == header.end() || !format->is_string() ||
+      format->get<std::string>() != kTraceFileFormat)
     failTrace(file, std::string("has no header of format ") + kTraceFileFormat);
   if (!header.contains("version") || header["version"] != kTraceFileVersion)
     failTrace(file,
@@ -205,6 +207,8 @@ std::vector<TraceRecord> decodeTraceFile(const std::string& bytes,
     return it->get<std::uint64_t>();
   };
   const std::uint64_t augmentations = count("augmentations"), steps = count("steps");
+  if (augmentations > (1u << 20))
+    failTrace(file, "declares " + std::to_string(augmentations) + " augmentations, more than 2^20");
   nlohmann::json expected = nlohmann::json::array();
   std::uint64_t body_size = 0;
   for (const Column& c : kColumns) {

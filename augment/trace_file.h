@@ -19,7 +19,7 @@
 //   augmentation):
 //     outer <u2 [N]; inner <u2 [N]; phase |u1 [N] (0 target, 1 descent, 2 ik, 3 check);
 //     R <f8 [N,3,3] (row-major); t <f8 [N,3]; step_size <f8 [N]
-// scenes/README.md has a numpy reader.
+// augment/README.md has a numpy reader; python/augscope/trace_file.py is one.
 #pragma once
 
 #include <filesystem>

@@ -49,7 +49,11 @@ Scene sceneWithRunSettings(const Scene& scene, const RunSettings& settings) {
   s.rope = scene.rope;
   s.rope.radius = settings.rope_radius;
   if (!s.valid.model.empty()) {
-    if (scene.valid.learned && scene.valid.model == s.valid.model) {
+    std::error_code ec;
+    const bool same =
+        scene.valid.learned && std::filesystem::weakly_canonical(scene.valid.model, ec) ==
+                                   std::filesystem::weakly_canonical(s.valid.model, ec);
+    if (same) {
       s.valid.learned = scene.valid.learned;
     } else {
       setValidModel(s, s.valid.model);

@@ -1,8 +1,8 @@
 // `augscope augment EXAMPLE.json [--scene S] [-n 25] [--seed N] [--attempts K]
 //  [--method optimize|gaussian] [--no-trace] [--valid-model FILE] --out DIR`: augments one
-// recording and writes DIR/augmentations.json, DIR/aug_NNN.json (accepted ones) and DIR/trace.csv
-// (augment/augmentation_io.h), then prints the summary table. Nothing is written unless every
-// input is valid and every augmentation was computed.
+// recording and writes DIR/augmentations.json, DIR/aug_NNN.json (accepted ones), DIR/trace.bin and
+// DIR/trace.csv (augment/augmentation_io.h), then prints the summary table. Nothing is written
+// unless every input is valid and every augmentation was computed.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -38,8 +38,8 @@ int runAugment(const AugmentCommand& c) {
   // Write.
   augment::writeAugmentationOutputs(run, c.options.out);
   std::fputs(pipeline::summaryTable(run).c_str(), stdout);
-  std::printf("wrote %s/augmentations.json, %d recordings, trace.csv\n", c.options.out.c_str(),
-              run.accepted());
+  std::printf("wrote %s/augmentations.json, %d recordings, trace.bin, trace.csv\n",
+              c.options.out.c_str(), run.accepted());
   return 0;
 }
 

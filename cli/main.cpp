@@ -25,7 +25,7 @@ constexpr CommandEntry kCommands[] = {
      cli::setupFitRope},
     {"generate-scene", "Generate a random engine-bay scene and its recordings from a seed",
      cli::setupGenerateScene},
-    {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.csv",
+    {"augment", "Augment one recording: augmentations.json, aug_NNN.json, trace.bin, trace.csv",
      cli::setupAugment},
     {"batch", "Augment every recording in a folder, on all cores", cli::setupBatch},
     {"merge", "Merge the outputs of batch/render/evaluate --shard I/N into one folder",

@@ -167,7 +167,7 @@ class Scene:
                 out=None, start=0):
         """Augments one example: a recording file (path) or a dict of numpy arrays (see
         recording()). Seeds derive from (seed, example name, index, attempt), as in the CLI.
-        out: also write augmentations.json, aug_NNN.json and trace.csv there, as `augscope
+        out: also write augmentations.json, aug_NNN.json, trace.bin and trace.csv there, as `augscope
         augment --out` does (trace=True records the step-by-step trace for render()).
         start: compute augmentations start..start+n-1 only, equal to that slice of a whole run
         (for splitting one example's work; needs out=None)."""

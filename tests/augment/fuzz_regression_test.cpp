@@ -13,6 +13,7 @@
 #include "augment/pcd_reader.h"
 #include "augment/robot.h"
 #include "augment/scene.h"
+#include "augment/trace_file.h"
 #include "common/run_command.h"
 #include "core/input_error.h"
 #include "render/image_compare.h"
@@ -77,6 +78,8 @@ void load(const std::string& target, const std::string& bytes, const fs::path& d
     augment::RobotModel::load(spec);
   } else if (target == "augmentations") {
     augment::loadAugmentations(place(dir, "augmentations.json", bytes));
+  } else if (target == "trace") {
+    augment::decodeTraceFile(bytes, place(dir, "fuzz_trace.bin", bytes));
   } else if (target == "compare") {
     const cv::Mat image = render::readImageForCompare(place(dir, "fuzz_image.png", bytes));
     render::compareImages(image, image);

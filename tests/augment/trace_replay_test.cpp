@@ -190,6 +190,18 @@ TEST_F(TraceFileTest, EveryCutFileIsRefusedNamingIt) {
   EXPECT_EQ(decodeTraceFile(bytes_, "trace.bin").size(), 2u);
 }
 
+TEST(TraceFile, ARunWithoutStepsReadsWithoutItsTraceFile) {
+  Written w = augmentAndWrite("hanging_free", Method::kOptimize, SolverKind::kContact, 2);
+  for (AugmentationResult& r : w.run.augmentations) r.trace.steps.clear();
+  writeAugmentationOutputs(w.run, w.dir);
+  fs::remove(w.dir / "trace.bin");
+  const AugmentationRun back = loadAugmentations(w.dir / "augmentations.json");
+  ASSERT_EQ(back.augmentations.size(), 2u);
+  EXPECT_TRUE(back.augmentations[1].trace.steps.empty());
+  EXPECT_LT(distance(back.augmentations[1].final, w.run.augmentations[1].final), 1e-12);
+  fs::remove_all(w.dir);
+}
+
 TEST_F(TraceFileTest, AStepMovedAfterTheRunDoesNotReplay) {
   std::vector<TraceRecord> records = decodeTraceFile(bytes_, "trace.bin");
   TraceStep& last = records[1].trace.steps.back();
@@ -236,6 +248,12 @@ TEST_F(TraceFileTest, ForeignHeadersAreRefused) {
   const auto size = static_cast<std::uint32_t>(more_steps.size());
   resized.append(reinterpret_cast<const char*>(&size), 4);
   refusedWith(resized + more_steps + bytes_.substr(12 + header_size), "columns");
+  for (const std::string odd : {"{\"format\":1}", "[1,2]", "{\"format\":null}", "not json"}) {
+    std::string bytes = "AUGTRACE";
+    const auto n = static_cast<std::uint32_t>(odd.size());
+    bytes.append(reinterpret_cast<const char*>(&n), 4);
+    refusedWith(bytes + odd, "has no header of format augscope.trace");
+  }
   std::string huge = bytes_;
   const std::uint32_t big = 1u << 30;
   std::memcpy(huge.data() + 8, &big, 4);
