@@ -247,6 +247,35 @@ RunSettings runSettings(const Scene& scene, const AugmentSettings& augment) {
   return s;
 }
 
+Scene sceneWithRunSettings(const Scene& scene, const RunSettings& settings) {
+  Scene s;
+  s.file = scene.file;
+  s.name = scene.name;
+  s.workspace = settings.workspace;
+  s.transform_bounds = settings.transform_bounds;
+  s.weights = settings.weights;
+  s.solver = settings.solver;
+  s.occupancy = settings.occupancy;
+  s.valid = settings.valid;
+  s.acceptance = settings.acceptance;
+  s.robot = scene.robot;
+  static_cast<RobotSettings&>(s.robot) = settings.robot;
+  s.rope = scene.rope;
+  s.rope.radius = settings.rope_radius;
+  if (!s.valid.model.empty()) {
+    std::error_code ec;
+    const bool same =
+        scene.valid.learned && std::filesystem::weakly_canonical(scene.valid.model, ec) ==
+                                   std::filesystem::weakly_canonical(s.valid.model, ec);
+    if (same) {
+      s.valid.learned = scene.valid.learned;
+    } else {
+      setValidModel(s, s.valid.model);
+    }
+  }
+  return s;
+}
+
 int AugmentationRun::accepted() const {
   int n = 0;
   for (const AugmentationResult& r : augmentations) n += r.accepted();
@@ -483,23 +512,9 @@ void writeAugmentationOutputs(const AugmentationRun& run, const std::filesystem:
       std::filesystem::remove(entry.path());
   }
   writeFileAtomically(dir / "trace.csv", traceCsv(run));
-  std::vector<TraceRecord> records(run.augmentations.size());
-  std::vector<const TraceRecord*> pointers;
-  for (size_t a = 0; a < run.augmentations.size(); ++a) {
-    records[a].target = run.augmentations[a].target;
-    records[a].trace.steps.reserve(run.augmentations[a].trace.steps.size());
-    for (const TraceStep& s : run.augmentations[a].trace.steps) {
-      TraceStep& kept = records[a].trace.steps.emplace_back();
-      kept.iteration = s.iteration;
-      kept.outer = s.outer;
-      kept.inner = s.inner;
-      kept.phase = s.phase;
-      kept.X = s.X;
-      kept.step_size = s.step_size;
-    }
-    pointers.push_back(&records[a]);
-  }
-  writeFileAtomically(dir / kTraceFileName, encodeTraceFile(pointers));
+  std::vector<TraceSource> traces;
+  for (const AugmentationResult& r : run.augmentations) traces.push_back({&r.target, &r.trace});
+  writeFileAtomically(dir / kTraceFileName, encodeTraceFile(traces));
   // Compact (no indentation); pretty-print with `jq . augmentations.json`.
   writeFileAtomically(dir / "augmentations.json", augmentationsToJson(run, dir).dump() + "\n");
 }

@@ -48,6 +48,12 @@ struct RunSettings {
   RobotSettings robot;
 };
 RunSettings runSettings(const Scene& scene, const AugmentSettings& augment);
+// The inverse, for recomputing what the run computed: the scene's file, robot spec and rope with
+// the settings the run recorded in place of the file's current ones (weights, occupancy, valid,
+// acceptance, bounds, workspace, rope radius, robot margins), without its meshes. A learned
+// validity model is reused from `scene` when it is the run's, else loaded (core::InputError naming
+// the model).
+Scene sceneWithRunSettings(const Scene& scene, const RunSettings& settings);
 
 // Per objective (ObjectiveId order): whether a run file has its numbers.
 using ObjectiveMask = std::array<bool, kObjectiveCount>;

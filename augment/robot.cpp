@@ -823,4 +823,15 @@ IkResult RobotModel::solveIkFromHome(const std::array<Eigen::Vector3d, 2>& targe
   return solveIk(targets_W, homeJoints(), tolerance, options);
 }
 
+std::vector<double> robotJoints(const RobotModel& robot, const Example& example, int state) {
+  std::vector<double> q = robot.homeJoints();
+  const std::vector<std::string> names = robot.jointNames();
+  const State& s = example.states[state];
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
+    if (it != example.joint_names.end()) q[i] = s.joints[it - example.joint_names.begin()];
+  }
+  return q;
+}
+
 }  // namespace augment

@@ -43,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "augment/example.h"
 #include "augment/scene.h"
 
 namespace augment {
@@ -159,5 +160,9 @@ class RobotModel {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The robot's joint vector (RobotModel::jointNames order) for one state of an example: its joints
+// where it names them, the robot's home joints elsewhere.
+std::vector<double> robotJoints(const RobotModel& robot, const Example& example, int state);
 
 }  // namespace augment

@@ -126,17 +126,17 @@ std::uint16_t narrow16(int value, const char* what) {
 
 }  // namespace
 
-std::string encodeTraceFile(const std::vector<const TraceRecord*>& records) {
+std::string encodeTraceFile(const std::vector<TraceSource>& sources) {
   std::uint64_t steps = 0;
-  for (const TraceRecord* r : records) steps += r->trace.steps.size();
+  for (const TraceSource& r : sources) steps += r.trace->steps.size();
   std::vector<ColumnBytes> columns;
   for (const Column& c : kColumns) columns.emplace_back(c.item);
-  for (const TraceRecord* r : records) {
-    columns[0].put(static_cast<std::uint32_t>(r->trace.steps.size()));
-    columns[1].putRotation(r->target.R);
-    columns[2].putVector(r->target.t);
-    for (size_t k = 0; k < r->trace.steps.size(); ++k) {
-      const TraceStep& s = r->trace.steps[k];
+  for (const TraceSource& r : sources) {
+    columns[0].put(static_cast<std::uint32_t>(r.trace->steps.size()));
+    columns[1].putRotation(r.target->R);
+    columns[2].putVector(r.target->t);
+    for (size_t k = 0; k < r.trace->steps.size(); ++k) {
+      const TraceStep& s = r.trace->steps[k];
       if (s.iteration != static_cast<int>(k))
         throw std::logic_error("trace step " + std::to_string(k) + " has iteration " +
                                std::to_string(s.iteration));
@@ -154,13 +154,13 @@ std::string encodeTraceFile(const std::vector<const TraceRecord*>& records) {
     const Column& c = kColumns[i];
     list.push_back({{"name", c.name},
                     {"dtype", c.dtype},
-                    {"shape", shapeOf(c, rowsOf(c, records.size(), steps))}});
+                    {"shape", shapeOf(c, rowsOf(c, sources.size(), steps))}});
     body += columns[i].shuffled();
   }
   const std::string header = nlohmann::json{
       {"format", kTraceFileFormat},
       {"version", kTraceFileVersion},
-      {"augmentations", records.size()},
+      {"augmentations", sources.size()},
       {"steps", steps},
       {"columns", list}}.dump();
   uLongf packed_size = compressBound(body.size());

@@ -35,15 +35,21 @@ inline constexpr const char* kTraceFileFormat = "augscope.trace";
 inline constexpr int kTraceFileVersion = 1;
 inline constexpr const char* kTraceFileName = "trace.bin";
 
-// One augmentation's part of the file.
+// One augmentation's part of the file, as read back.
 struct TraceRecord {
   RigidTransform target;
-  Trace trace;  // read back: X, phase, indices and step size of each step (the rest unset)
+  Trace trace;  // X, phase, indices and step size of each step (the rest unset)
+};
+
+// One augmentation's part, as written: read in place, the steps' other fields ignored.
+struct TraceSource {
+  const RigidTransform* target = nullptr;
+  const Trace* trace = nullptr;
 };
 
 // The file's bytes. Throws std::logic_error for a step whose iteration is not its position or
 // whose indices do not fit u16.
-std::string encodeTraceFile(const std::vector<const TraceRecord*>& records);
+std::string encodeTraceFile(const std::vector<TraceSource>& sources);
 // Throws core::InputError naming `file` and the problem for anything malformed: a wrong magic,
 // header, column list or length, a stream that does not inflate to exactly the columns, a phase
 // out of range, a non-finite number or an R that is not a rotation.

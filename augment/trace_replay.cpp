@@ -1,6 +1,5 @@
 #include "augment/trace_replay.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -15,52 +14,7 @@ bool sameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-// The robot's joints of one state, in RobotModel::jointNames() order, from an example that names
-// its joints in any order.
-std::vector<double> robotJoints(const RobotModel& robot, const Example& example, const State& s) {
-  std::vector<double> joints;
-  for (const std::string& name : robot.jointNames()) {
-    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), name);
-    const size_t at = static_cast<size_t>(it - example.joint_names.begin());
-    if (it == example.joint_names.end() || at >= s.joints.size()) {
-      throw core::InputError("example " + example.name + ": lacks the robot's joint '" + name +
-                             "'");
-    }
-    joints.push_back(s.joints[at]);
-  }
-  return joints;
-}
-
 }  // namespace
-
-Scene sceneWithRunSettings(const Scene& scene, const RunSettings& settings) {
-  Scene s;
-  s.file = scene.file;
-  s.name = scene.name;
-  s.workspace = settings.workspace;
-  s.transform_bounds = settings.transform_bounds;
-  s.weights = settings.weights;
-  s.solver = settings.solver;
-  s.occupancy = settings.occupancy;
-  s.valid = settings.valid;
-  s.acceptance = settings.acceptance;
-  s.robot = scene.robot;
-  static_cast<RobotSettings&>(s.robot) = settings.robot;
-  s.rope = scene.rope;
-  s.rope.radius = settings.rope_radius;
-  if (!s.valid.model.empty()) {
-    std::error_code ec;
-    const bool same =
-        scene.valid.learned && std::filesystem::weakly_canonical(scene.valid.model, ec) ==
-                                   std::filesystem::weakly_canonical(s.valid.model, ec);
-    if (same) {
-      s.valid.learned = scene.valid.learned;
-    } else {
-      setValidModel(s, s.valid.model);
-    }
-  }
-  return s;
-}
 
 TraceReplay::TraceReplay(const Scene& scene, const SignedDistanceField& sdf,
                          const MovedPoints& moved_points, const RobotModel* robot_model)
@@ -101,7 +55,7 @@ void replayTrace(const TraceReplay& replay, AugmentationResult& r,
     for (size_t s = 0; s < r.augmented.states.size(); ++s) {
       const State& state = r.augmented.states[s];
       const std::array<Eigen::Vector3d, 2> tools =
-          replay.robot->toolPositions(robotJoints(*replay.robot, r.augmented, state));
+          replay.robot->toolPositions(robotJoints(*replay.robot, r.augmented, static_cast<int>(s)));
       std::array<double, 2> errors{};
       for (int k = 0; k < 2; ++k) {
         const Eigen::Vector3d error = state.rope[replay.held[k]] - tools[k];

@@ -17,12 +17,6 @@
 
 namespace augment {
 
-// The scene's file, robot spec and rope with the settings the run recorded in place of the
-// file's current ones (weights, occupancy, valid, acceptance, bounds, workspace, rope radius,
-// robot margins), without its meshes. A learned validity model is reused from `scene` when it is
-// the run's, else loaded (core::InputError naming the model).
-Scene sceneWithRunSettings(const Scene& scene, const RunSettings& settings);
-
 struct TraceReplay {
   ObjectiveSet objectives;  // the run's (target unset)
   const MovedPoints* moved = nullptr;

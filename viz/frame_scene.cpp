@@ -29,18 +29,6 @@ std::vector<Points> ropes(const augment::Example& example, const augment::RigidT
 
 }  // namespace
 
-std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
-                                int state) {
-  std::vector<double> q = robot.homeJoints();
-  const std::vector<std::string> names = robot.jointNames();
-  const augment::State& s = example.states[state];
-  for (size_t i = 0; i < names.size(); ++i) {
-    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
-    if (it != example.joint_names.end()) q[i] = s.joints[it - example.joint_names.begin()];
-  }
-  return q;
-}
-
 SdfSlice parseSdfSlice(const std::string& text) {
   SdfSlice s;
   if (text == "off") {
@@ -266,7 +254,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   for (const auto& layer : layers_->robot) layer->enabled = draw_robot;
   if (draw_robot) {
     const augment::RobotModel& robot = *data_.resources->robot;
-    const std::vector<double> joints = robotJoints(robot, shown, robot_state);
+    const std::vector<double> joints = augment::robotJoints(robot, shown, robot_state);
     const auto visuals = robot.visuals(joints);
     // Links within the scene's collision margin of the environment are drawn red (the exact
     // check of robot_collision.h at the shown joints).

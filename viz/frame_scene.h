@@ -86,11 +86,6 @@ struct FrameContent {
   std::optional<augment::RigidTransform> X;  // overrides the step's transform (video in-betweens)
 };
 
-// The robot's joint vector (RobotModel::jointNames order) for one state of an example: its joints
-// where it names them, the robot's home joints elsewhere.
-std::vector<double> robotJoints(const augment::RobotModel& robot, const augment::Example& example,
-                                int state);
-
 class FrameScene {
  public:
   explicit FrameScene(const pipeline::RunData& data);

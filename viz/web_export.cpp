@@ -91,7 +91,7 @@ json robotStates(BinaryWriter& bin, const SceneContext& ctx, const augment::Exam
   std::vector<float> poses;
   std::vector<std::uint8_t> red;
   for (int s = 0; s < static_cast<int>(example.states.size()); ++s) {
-    const std::vector<double> joints = robotJoints(*res.robot, example, s);
+    const std::vector<double> joints = augment::robotJoints(*res.robot, example, s);
     std::vector<augment::LinkCollision> colliding;
     if (res.robot_collision) {
       colliding = res.robot_collision->collisions(joints, res.scene.robot.collision_margin);

@@ -206,8 +206,8 @@ TEST_F(TraceFileTest, AStepMovedAfterTheRunDoesNotReplay) {
   std::vector<TraceRecord> records = decodeTraceFile(bytes_, "trace.bin");
   TraceStep& last = records[1].trace.steps.back();
   last.X = perturbLeft(last.X, (Vector6d() << 0.01, 0, 0, 0, 0, 0).finished());
-  std::vector<const TraceRecord*> pointers{&records[0], &records[1]};
-  write(encodeTraceFile(pointers));
+  write(encodeTraceFile(
+      {{&records[0].target, &records[0].trace}, {&records[1].target, &records[1].trace}}));
   try {
     readAndReplay(w_);
     FAIL() << "replayed a moved step";
