@@ -1,7 +1,8 @@
-// Renderer timings at 1280x720 with 4x MSAA: a frame of the bundled engine bay (environment meshes,
-// rope tubes, robot visuals, arrows, workspace box, SDF heatmap) and the floor (clear + resolve +
-// readback only). Each benchmark reports median_ms over its iterations; the frame benchmark also
-// reports the floor's median and the ratio frame / floor.
+// Renderer timings at 1280x720 at the default settings (one sample, FXAA) and with 4x MSAA: a frame
+// of the bundled engine bay (environment meshes, rope tubes, robot visuals, arrows, workspace box,
+// SDF heatmap) and the floor (clear + resolve + readback only). Each benchmark reports median_ms
+// over its iterations; the frame benchmark also reports the floor's median and the ratio frame /
+// floor.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "augment/scene.h"
 #include "bench/wall_timing.h"
 #include "render/colormap.h"
+#include "render/image_compare.h"
 #include "render/layers.h"
 #include "render/renderer.h"
 
@@ -27,6 +29,7 @@ struct BenchScene {
   std::vector<render::Layer*> list;
   render::Camera camera;
   int triangles = 0;
+  int static_layers = 0;  // the first ones: environment and robot
 };
 
 render::Points rope(int n, double y, double z_lift) {
@@ -64,6 +67,7 @@ BenchScene& scene() {
       layer->X_WL = X_WG;
       b.layers.push_back(std::move(layer));
     }
+    b.static_layers = static_cast<int>(b.layers.size());
     const render::Points r0 = rope(sc.rope.points, 0.72, 0.0),
                          r1 = rope(sc.rope.points, 0.62, 0.06);
     b.layers.push_back(std::make_unique<render::TubeLayer>(
@@ -103,6 +107,23 @@ BenchScene& scene() {
 
 using bench::medianMs;
 using bench::timeMs;
+using render::Frame;
+
+std::vector<double> floorMs(BenchScene& s) {
+  std::vector<double> ms;
+  for (int i = 0; i < 15; ++i) ms.push_back(timeMs([&] { s.renderer->clearOnly(s.camera); }));
+  return ms;
+}
+
+// f() with the renderer at `samples`, then back at the default.
+template <typename F>
+auto withSamples(BenchScene& s, int samples, F&& f) {
+  const int before = s.renderer->settings().samples;
+  s.renderer->settings().samples = samples;
+  auto result = f();
+  s.renderer->settings().samples = before;
+  return result;
+}
 
 void BM_RenderFloor(benchmark::State& state) {
   BenchScene& s = scene();
@@ -114,21 +135,62 @@ void BM_RenderFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFloor)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
+// The frame at the default settings (one sample, FXAA), against the floor at the same settings and
+// the 4x multisample floor; its SSIM against the 4x multisample frame (the print quality) says what
+// the speed costs in quality.
 void BM_RenderFrame(benchmark::State& state) {
   BenchScene& s = scene();
+  const Frame msaa = withSamples(s, 4, [&] { return s.renderer->render(s.camera, s.list); });
+  const std::vector<double> floor_msaa = withSamples(s, 4, [&] { return floorMs(s); });
   s.renderer->render(s.camera, s.list);  // build GPU buffers outside the timing
   std::vector<double> ms;
   for (auto _ : state) {
     ms.push_back(timeMs([&] { benchmark::DoNotOptimize(s.renderer->render(s.camera, s.list)); }));
   }
-  std::vector<double> floor;
-  for (int i = 0; i < 15; ++i) floor.push_back(timeMs([&] { s.renderer->clearOnly(s.camera); }));
+  const std::vector<double> floor = floorMs(s);
+  const Frame frame = s.renderer->render(s.camera, s.list);
   state.counters["median_ms"] = medianMs(ms);
   state.counters["floor_ms"] = medianMs(floor);
   state.counters["ratio"] = medianMs(ms) / medianMs(floor);
+  state.counters["msaa_floor_ms"] = medianMs(floor_msaa);
+  state.counters["ratio_to_msaa_floor"] = medianMs(ms) / medianMs(floor_msaa);
+  state.counters["ssim_to_msaa"] = render::meanSsim(frame.color, msaa.color);
   state.counters["triangles"] = s.triangles;
 }
 BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// The print quality: 4x multisampling.
+void BM_RenderFrameMsaa4(benchmark::State& state) {
+  BenchScene& s = scene();
+  withSamples(s, 4, [&] {
+    s.renderer->render(s.camera, s.list);
+    std::vector<double> ms;
+    for (auto _ : state) {
+      ms.push_back(timeMs([&] { benchmark::DoNotOptimize(s.renderer->render(s.camera, s.list)); }));
+    }
+    state.counters["median_ms"] = medianMs(ms);
+    return 0;
+  });
+}
+BENCHMARK(BM_RenderFrameMsaa4)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+// As FrameScene draws it: the environment and the robot cached as the background (render/layer.h).
+void BM_RenderFrameCachedBackground(benchmark::State& state) {
+  BenchScene& s = scene();
+  for (int i = 0; i < s.static_layers; ++i) s.layers[i]->cacheable = true;
+  s.renderer->render(s.camera, s.list);
+  std::vector<double> ms;
+  for (auto _ : state) {
+    ms.push_back(timeMs([&] { benchmark::DoNotOptimize(s.renderer->render(s.camera, s.list)); }));
+  }
+  for (int i = 0; i < s.static_layers; ++i) s.layers[i]->cacheable = false;
+  state.counters["median_ms"] = medianMs(ms);
+  state.counters["ratio"] = medianMs(ms) / medianMs(floorMs(s));
+}
+BENCHMARK(BM_RenderFrameCachedBackground)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 void BM_RenderFrameWithDepthAndMask(benchmark::State& state) {
   BenchScene& s = scene();
@@ -183,20 +245,43 @@ double cpuMs(F&& f) {
 
 namespace {
 
-// The same frame without multisampling (to see what 4x MSAA costs).
-void BM_RenderFrameNoMsaa(benchmark::State& state) {
+// The same frame without FXAA (to see what the smoothing pass costs).
+void BM_RenderFrameNoFxaa(benchmark::State& state) {
   BenchScene& s = scene();
-  const int samples = s.renderer->settings().samples;
-  s.renderer->settings().samples = 1;
+  s.renderer->settings().fxaa = false;
   std::vector<double> ms, cpu;
   for (auto _ : state) {
     ms.push_back(
         timeMs([&] { cpu.push_back(cpuMs([&] { s.renderer->render(s.camera, s.list); })); }));
   }
-  s.renderer->settings().samples = samples;
+  s.renderer->settings().fxaa = true;
   state.counters["median_ms"] = medianMs(ms);
   state.counters["cpu_ms"] = medianMs(cpu);
 }
-BENCHMARK(BM_RenderFrameNoMsaa)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_RenderFrameNoFxaa)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
+}  // namespace
+namespace {
+void BM_TmpPerLayer(benchmark::State& state) {
+  BenchScene& s = scene();
+  s.renderer->settings().fxaa = false;
+  auto t = [&] {
+    std::vector<double> ms;
+    for (int i = 0; i < 30; ++i)
+      ms.push_back(timeMs([&] { s.renderer->render(s.camera, s.list); }));
+    return medianMs(ms);
+  };
+  for (auto _ : state) {
+    const double all = t();
+    std::printf("all %.2f\n", all);
+    for (auto& l : s.layers) {
+      l->enabled = false;
+      std::printf("without %-20s %.2f (tris %d)\n", l->name().c_str(), all - t(),
+                  l->triangleCount());
+      l->enabled = true;
+    }
+  }
+  s.renderer->settings().fxaa = true;
+}
+BENCHMARK(BM_TmpPerLayer)->Iterations(1);
 }  // namespace

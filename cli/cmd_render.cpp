@@ -88,10 +88,16 @@ void checkComparable(const pipeline::RunData& a, const pipeline::RunData& b) {
   }
 }
 
-viz::Figure drawFigure(const RunFigure& f, viz::OffscreenSession& session, unsigned parts) {
+// drawing_seconds (if given): the time of the drawing alone, after the scene's meshes were built.
+viz::Figure drawFigure(const RunFigure& f, viz::OffscreenSession& session, unsigned parts,
+                       double* drawing_seconds = nullptr) {
   session.useScene(f.data->resources->scene);
   viz::FrameScene frame_scene(*f.data);
-  return viz::renderFigure(*f.data, frame_scene, session.renderer(), f.request, parts);
+  const auto start = std::chrono::steady_clock::now();
+  viz::Figure figure =
+      viz::renderFigure(*f.data, frame_scene, session.renderer(), f.request, parts);
+  if (drawing_seconds) *drawing_seconds = pipeline::secondsSince(start);
+  return figure;
 }
 
 // The options that change a gallery's pixels (a shard manifest's "run"; merge requires them equal).
@@ -235,7 +241,8 @@ int runRender(const RenderCommand& c) {
   unsigned parts = render::kColor;
   if (!c.depth.empty()) parts |= render::kDepth;
   if (!c.mask.empty()) parts |= render::kMask;
-  const viz::Figure figure = drawFigure(f, session, parts);
+  double drawing = 0;
+  const viz::Figure figure = drawFigure(f, session, parts, &drawing);
   const double seconds = pipeline::secondsSince(start);
 
   // Write.
@@ -251,8 +258,9 @@ int runRender(const RenderCommand& c) {
   }
   if (!c.mask.empty()) render::writeMaskPng(c.mask, figure.frame.mask, provenance);
   if (!c.camera_json.empty()) render::writeCameraJson(c.camera_json, f.request.camera, provenance);
-  std::printf("wrote %s (%dx%d, layout %s, %.0f ms)\n", c.out.c_str(), figure.image.cols,
-              figure.image.rows, c.figure.layout.c_str(), seconds * 1e3);
+  std::printf("wrote %s (%dx%d, layout %s, %.0f ms, of which drawing %.0f ms)\n", c.out.c_str(),
+              figure.image.cols, figure.image.rows, c.figure.layout.c_str(), seconds * 1e3,
+              drawing * 1e3);
   return 0;
 }
 

@@ -19,6 +19,7 @@
 #include "core/input_error.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "render/video_queue.h"
 #include "viz/figures.h"
 #include "viz/offscreen_session.h"
 
@@ -108,9 +109,10 @@ int runVideo(const VideoCommand& c) {
   render::Renderer& renderer = session.renderer();
   viz::FrameScene frame_scene(data);
   render::VideoWriter writer(c.out, c.fps, cv::Size(first_camera.width(), first_camera.height()));
+  render::VideoQueue encoder(writer);  // encodes on its own thread while the next frame renders
   ProgressBar bar(total);
   int frame = 0;
-  double render_seconds = 0, encode_seconds = 0;
+  double render_seconds = 0;
   int rendered = 0;
   auto emit = [&](const augment::AugmentationResult& r, int step,
                   std::optional<augment::RigidTransform> X, const std::string& note) {
@@ -126,11 +128,9 @@ int runVideo(const VideoCommand& c) {
     request.subtitle = note;
     const auto t0 = std::chrono::steady_clock::now();
     const viz::Figure figure = viz::renderFigure(data, frame_scene, renderer, request);
-    const auto t1 = std::chrono::steady_clock::now();
-    render_seconds += std::chrono::duration<double>(t1 - t0).count();
+    render_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++rendered;
-    writer.write(figure.image);
-    encode_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    encoder.push(figure.image);
     bar.update(++frame);
     return figure.image;
   };
@@ -159,19 +159,19 @@ int runVideo(const VideoCommand& c) {
       if (last.empty() || c.orbit_deg != 0) {
         last = emit(*r, n - 1, std::nullopt, "(final)");
       } else {
-        writer.write(last);
+        encoder.push(last);
         bar.update(++frame);
       }
     }
   }
-  writer.close();
+  encoder.close();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "wrote %s: %d frames %dx%d at %.0f fps (%s), %d steps; %.2f s (rendering %.2f s, encoding "
-      "%.2f s, %.1f ms per rendered frame)\n",
+      "%.2f s beside it, %.1f ms per rendered frame)\n",
       c.out.c_str(), writer.frames(), first_camera.width(), first_camera.height(), c.fps,
-      writer.codec().c_str(), steps, seconds, render_seconds, encode_seconds,
+      writer.codec().c_str(), steps, seconds, render_seconds, encoder.encodeSeconds(),
       1e3 * render_seconds / std::max(1, rendered));
   return 0;
 }

@@ -29,7 +29,15 @@ void addShownOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_option("--robot-state", o.robot_state,
                  "Which state's joints the robot shows (negative: from the end; default -1)");
   sub.add_option("--arrow-length", o.arrow_length,
-                 "Length of the longest arrow, metres (default 0.12)");
+                 "Length of the longest arrow, metres (default 0.12; with --arrow-scale auto)");
+  sub.add_option("--inset", o.inset,
+                 "step, objectives: an orthographic inset, a section just in front of the rope: "
+                 "top, side, front, or auto (across the dominant contact normal: side for ropes on "
+                 "faces, top for ropes against walls); default off");
+  sub.add_option("--arrow-scale", o.arrow_scale,
+                 "auto: the longest arrow of the figure (a video's: of the augmentation) is "
+                 "--arrow-length long; absolute:M: M metres per cost/m in every figure, so figures "
+                 "and runs compare (default auto)");
 }
 
 void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
@@ -41,8 +49,12 @@ void addViewOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_option("--size", o.size, "Size of one panel, WxH (default: the preset's)");
   sub.add_option("--scale", o.scale, "Scale factor for print resolution (default 1)");
   sub.add_flag("--transparent", o.transparent, "Transparent background (PNG alpha)");
-  sub.add_option("--samples", o.samples, "Multisample antialiasing: 1, 2 or 4 (default 4)")
+  sub.add_option(
+         "--samples", o.samples,
+         "Samples per pixel: 1 smooths edges by FXAA (default, fast), 4 multisamples (print "
+         "figures; 2 costs as much as 4)")
       ->check(CLI::IsMember({1, 2, 4}));
+  sub.add_flag("--no-fxaa", o.no_fxaa, "At 1 sample: no edge smoothing (aliased edges)");
   sub.add_option("--sdf-slice", o.sdf_slice,
                  "SDF slice: auto (through the point nearest the environment), off, or AXIS=OFFSET "
                  "such as y=0.7 (default: auto in the objectives layout, else off)");

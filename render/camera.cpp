@@ -71,6 +71,18 @@ Camera Camera::orbit(const Eigen::Vector3d& target, double azimuth, double eleva
   return lookAt(target + distance * dir, target, u, fov_y_deg, width, height);
 }
 
+Camera Camera::orthographicLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                                  const Eigen::Vector3d& up, double view_height, double near,
+                                  double far, int width, int height) {
+  if (!(view_height > 0)) throw std::invalid_argument("orthographic view height must be positive");
+  const Camera pinhole = lookAt(eye, target, up, 60, width, height);
+  Eigen::Matrix3d K = pinhole.K();
+  K(0, 0) = K(1, 1) = height / view_height;
+  Camera c(width, height, K, pinhole.X_CW(), near, far);
+  c.orthographic_ = true;
+  return c;
+}
+
 Eigen::Vector3d Camera::orbitParameters(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                         const Eigen::Vector3d& up) {
   const Eigen::Vector3d u = up.normalized();
@@ -93,13 +105,17 @@ Camera Camera::scaled(double s) const {
   K(1, 1) *= sy;
   K(0, 2) = (K_(0, 2) + 0.5) * sx - 0.5;
   K(1, 2) = (K_(1, 2) + 0.5) * sy - 0.5;
-  return Camera(w, h, K, X_CW_, near_, far_);
+  Camera c(w, h, K, X_CW_, near_, far_);
+  c.orthographic_ = orthographic_;
+  return c;
 }
 
 std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p_W) const {
   const Eigen::Vector3d p_C = X_CW_ * p_W;
   if (p_C.z() <= near_) return std::nullopt;
-  const Eigen::Vector3d q = K_ * (p_C / p_C.z());
+  const Eigen::Vector3d q = orthographic_
+                                ? Eigen::Vector3d(K_ * Eigen::Vector3d(p_C.x(), p_C.y(), 1))
+                                : Eigen::Vector3d(K_ * (p_C / p_C.z()));
   return Eigen::Vector2d(q.x(), q.y());
 }
 
@@ -109,6 +125,17 @@ Eigen::Matrix4f Camera::projectionMatrix() const {
   // (u + 0.5) / w - 1, y_ndc = 2 (v + 0.5) / h - 1.
   const double w = width_, h = height_, n = near_, f = far_;
   Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  if (orthographic_) {  // the same map with x and y not divided by z, and z linear in [n, f]
+    P(0, 0) = 2 * K_(0, 0) / w;
+    P(0, 1) = 2 * K_(0, 1) / w;
+    P(0, 3) = 2 * (K_(0, 2) + 0.5) / w - 1;
+    P(1, 1) = 2 * K_(1, 1) / h;
+    P(1, 3) = 2 * (K_(1, 2) + 0.5) / h - 1;
+    P(2, 2) = 2 / (f - n);
+    P(2, 3) = -(f + n) / (f - n);
+    P(3, 3) = 1;
+    return P.cast<float>();
+  }
   P(0, 0) = 2 * K_(0, 0) / w;
   P(0, 1) = 2 * K_(0, 1) / w;
   P(0, 2) = 2 * (K_(0, 2) + 0.5) / w - 1;

@@ -3,6 +3,8 @@
 // the top-left pixel and v growing downwards, so K = [fx 0 cx; 0 fy cy; 0 0 1]. X_CW maps world
 // points into the camera frame (p_C = X_CW p_W). The GL projection is derived from exactly these
 // numbers, so a rendered point lands on the pixel project() returns.
+// An orthographic camera keeps the same frame and K but drops the division by z: pixel (u, v) =
+// (fx x + cx, fy y + cy), fx = fy pixels per metre at every depth.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +31,11 @@ class Camera {
   static Camera orbit(const Eigen::Vector3d& target, double azimuth, double elevation,
                       double distance, const Eigen::Vector3d& up, double fov_y_deg, int width,
                       int height);
+  // Orthographic: looks from eye at target (as lookAt) and shows view_height metres over the
+  // image's height at every depth, between the planes near and far metres in front of the eye.
+  static Camera orthographicLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                                   const Eigen::Vector3d& up, double view_height, double near,
+                                   double far, int width, int height);
   // The azimuth/elevation/distance of eye about target (inverse of orbit()).
   static Eigen::Vector3d orbitParameters(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                          const Eigen::Vector3d& up);
@@ -44,12 +51,14 @@ class Camera {
   Eigen::Vector3d eye() const { return X_WC().translation(); }
   double near() const { return near_; }
   double far() const { return far_; }
+  bool orthographic() const { return orthographic_; }
 
   // Pixel of a world point, or nothing if the point is not in front of the camera (z <= near).
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_W) const;
   // Pixel units per metre at camera-frame depth z (fy / z): a sphere of radius r at depth z spans
   // about r * fy / z pixels.
-  double pixelsPerMetre(double z) const { return K_(1, 1) / z; }
+  // (Orthographic: fy at every depth.)
+  double pixelsPerMetre(double z) const { return orthographic_ ? K_(1, 1) : K_(1, 1) / z; }
 
   // GL matrices (column-major floats ready for glUniformMatrix4fv). view = X_CW (the camera frame
   // stays OpenCV's); projection maps that frame to GL clip space such that image row v lands in GL
@@ -63,6 +72,7 @@ class Camera {
   Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
   Eigen::Isometry3d X_CW_ = Eigen::Isometry3d::Identity();
   double near_ = 0.01, far_ = 100.0;
+  bool orthographic_ = false;
 };
 
 // The numbers a camera JSON holds, so renders can serve as ground truth. Writing them is the

@@ -13,6 +13,7 @@ struct GlProgram {
   GLuint id = 0;
   GLint mvp = -1, mv = -1, lit = -1, textured = -1, texture = -1, alpha = -1, object_id = -1;
   GLint ambient = -1, headlight = -1, key = -1, key_dir = -1, viewport = -1, width = -1;
+  GLint ortho = -1;
 };
 
 struct GlPrograms {

@@ -139,6 +139,7 @@ void Layer::draw(const Camera& camera, const DrawTarget& target) {
       glUniform1f(p.headlight, target.lighting.headlight);
       glUniform1f(p.key, target.lighting.key);
       glUniform3fv(p.key_dir, 1, target.lighting.key_direction_C.data());
+      glUniform1i(p.ortho, camera.orthographic() ? 1 : 0);
     } else {
       glUniform1ui(p.object_id, id);
     }

@@ -124,6 +124,36 @@ cv::Rect drawLegend(cv::Mat& image, cv::Point top_left, const std::vector<Legend
   return box;
 }
 
+cv::Rect drawScaleBars(cv::Mat& image, cv::Point top_left, const std::vector<ScaleBar>& bars,
+                       const OverlayStyle& s) {
+  const double size = 0.5;
+  const int m = stylePixels(s, 8), gap = stylePixels(s, 8), tick = stylePixels(s, 4);
+  const int thickness = stylePixels(s, 2);
+  int base = 0, label_w = 0, h = 0, bar_w = 0;
+  for (const ScaleBar& b : bars) {
+    const cv::Size t = textSize(b.label, size, s, 1, &base);
+    label_w = std::max(label_w, t.width);
+    h = std::max(h, t.height);
+    bar_w = std::max(bar_w, std::max(2, b.pixels));
+  }
+  const int line = std::max(h + base, stylePixels(s, 14)) + stylePixels(s, 5);
+  const cv::Rect box(top_left.x, top_left.y, bar_w + gap + label_w + 2 * m,
+                     line * static_cast<int>(bars.size()) + 2 * m);
+  if (bars.empty()) return box;
+  panel(image, box, s);
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const int y0 = box.y + m + static_cast<int>(i) * line;
+    const int mid = y0 + (line - stylePixels(s, 5)) / 2;
+    const int x0 = box.x + m, x1 = x0 + std::max(2, bars[i].pixels) - 1;
+    cv::line(image, {x0, mid}, {x1, mid}, s.text, thickness);
+    cv::line(image, {x0, mid - tick}, {x0, mid + tick}, s.text, thickness);
+    cv::line(image, {x1, mid - tick}, {x1, mid + tick}, s.text, thickness);
+    drawText(image, bars[i].label, cv::Point(box.x + m + bar_w + gap, y0 + h + stylePixels(s, 2)),
+             size, s);
+  }
+  return box;
+}
+
 void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& cmap, const std::string& label,
                   const OverlayStyle& s) {
   const double size = 0.45;

@@ -52,6 +52,15 @@ struct LegendEntry {
 cv::Rect drawLegend(cv::Mat& image, cv::Point top_left, const std::vector<LegendEntry>& entries,
                     const OverlayStyle& style = {});
 
+struct ScaleBar {
+  int pixels = 0;     // the bar's length on screen
+  std::string label;  // what that length stands for, e.g. "5 cm = 0.42 cost/m"
+};
+// A panel of horizontal scale bars (end ticks) with their labels on the right; returns its box.
+// Bars are drawn in the style's text colour, at least 2 pixels long.
+cv::Rect drawScaleBars(cv::Mat& image, cv::Point top_left, const std::vector<ScaleBar>& bars,
+                       const OverlayStyle& style = {});
+
 // A vertical colour bar filling bar (max at the top), tick labels for min, max (and 0 for a
 // diverging map that spans it) on its right, the label above it.
 void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& colormap, const std::string& label,

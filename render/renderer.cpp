@@ -7,7 +7,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "render/fxaa.h"
 #include "render/gl_programs.h"
+#include "render/gl_shader.h"
 
 namespace render {
 namespace {
@@ -91,6 +93,7 @@ uniform float u_ambient;
 uniform float u_headlight;
 uniform float u_key;
 uniform vec3 u_key_dir;
+uniform bool u_ortho;
 layout(location = 0) out vec4 o_color;
 void main() {
   vec4 c = v_color;
@@ -98,7 +101,8 @@ void main() {
   vec3 rgb = c.rgb;
   if (u_lit) {
     vec3 n = normalize(v_normal_C);
-    if (dot(n, v_pos_C) > 0.0) n = -n;  // two-sided: face the viewer
+    vec3 view = u_ortho ? vec3(0.0, 0.0, 1.0) : v_pos_C;  // the ray through this fragment
+    if (dot(n, view) > 0.0) n = -n;  // two-sided: face the viewer
     float i = u_ambient + u_headlight * max(0.0, -n.z) + u_key * max(0.0, dot(n, u_key_dir));
     rgb *= min(i, 1.0);
   }
@@ -127,44 +131,14 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
   return s;
 }
 
-GLuint compile(GLenum type, const std::string& source) {
-  const GLuint shader = glCreateShader(type);
-  const char* src = source.c_str();
-  glShaderSource(shader, 1, &src, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    glDeleteShader(shader);
-    throw std::runtime_error(std::string("shader compile failed: ") + log);
-  }
-  return shader;
-}
-
 GlProgram link(bool lines, bool ids) {
   std::vector<GLuint> shaders;
   shaders.push_back(
-      compile(GL_VERTEX_SHADER, replaceAll(kVertexTemplate, "PFX", lines ? "g_" : "v_")));
-  if (lines) shaders.push_back(compile(GL_GEOMETRY_SHADER, kLineGeometry));
-  shaders.push_back(compile(GL_FRAGMENT_SHADER, ids ? kIdsFragment : kColorFragment));
+      compileShader(GL_VERTEX_SHADER, replaceAll(kVertexTemplate, "PFX", lines ? "g_" : "v_")));
+  if (lines) shaders.push_back(compileShader(GL_GEOMETRY_SHADER, kLineGeometry));
+  shaders.push_back(compileShader(GL_FRAGMENT_SHADER, ids ? kIdsFragment : kColorFragment));
   GlProgram p;
-  p.id = glCreateProgram();
-  for (GLuint s : shaders) glAttachShader(p.id, s);
-  glLinkProgram(p.id);
-  for (GLuint s : shaders) {
-    glDetachShader(p.id, s);
-    glDeleteShader(s);
-  }
-  GLint ok = 0;
-  glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetProgramInfoLog(p.id, sizeof(log), nullptr, log);
-    glDeleteProgram(p.id);
-    throw std::runtime_error(std::string("shader link failed: ") + log);
-  }
+  p.id = linkProgram(shaders);
   const auto loc = [&](const char* name) { return glGetUniformLocation(p.id, name); };
   p.mvp = loc("u_mvp");
   p.mv = loc("u_mv");
@@ -177,6 +151,7 @@ GlProgram link(bool lines, bool ids) {
   p.headlight = loc("u_headlight");
   p.key = loc("u_key");
   p.key_dir = loc("u_key_dir");
+  p.ortho = loc("u_ortho");
   p.viewport = loc("u_viewport");
   p.width = loc("u_width");
   return p;
@@ -335,8 +310,11 @@ cv::Mat readPixels(int w, int h, GLenum format, GLenum type, int cv_type) {
   return image;
 }
 
-cv::Mat readColor(int w, int h, bool transparent) {
+// `smooth`: FXAA (render/fxaa.h) before un-premultiplying, over `background`.
+cv::Mat readColor(int w, int h, bool transparent, bool smooth = false,
+                  const Eigen::Vector3f& background = Eigen::Vector3f::Ones()) {
   cv::Mat bgra = readPixels(w, h, GL_BGRA, GL_UNSIGNED_BYTE, CV_8UC4);
+  if (smooth) smoothEdges(bgra, background);
   if (transparent) {
     // Drawn over (0, 0, 0, 0) the buffer holds premultiplied colour; PNG wants straight alpha.
     bgra.forEach<cv::Vec4b>([](cv::Vec4b& p, const int*) {
@@ -452,8 +430,8 @@ void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached, const Cam
   key.numbers.assign(camera.K().data(), camera.K().data() + 9);
   key.numbers.insert(key.numbers.end(), X_CW.data(), X_CW.data() + 16);
   key.numbers.insert(key.numbers.end(),
-                     {double(width), double(height), double(samples), clear_colour.x(),
-                      clear_colour.y(), clear_colour.z(), double(transparent)});
+                     {double(camera.orthographic()), double(width), double(height), double(samples),
+                      clear_colour.x(), clear_colour.y(), clear_colour.z(), double(transparent)});
   for (const Layer* layer : cached) {
     key.layers.push_back(layer);
     key.generations.push_back(layer->generation());
@@ -510,7 +488,8 @@ cv::Mat Renderer::Impl::colorPass(const SortedLayers& sorted, const Camera& came
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
   glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
-  return readColor(width, height, settings.transparent_background);
+  return readColor(width, height, settings.transparent_background, samples == 1 && settings.fxaa,
+                   settings.background);
 }
 
 // The id pass: single-sample, opaque layers only, writing layer ids and camera-frame depth.

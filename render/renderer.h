@@ -1,7 +1,8 @@
-// Renderer: turns a camera and a list of layers into a Frame. Colour is drawn into a 4x multisample
-// framebuffer object and resolved with a blit; depth and the object-id mask come from a second,
-// single-sample pass (only when asked for) that writes each fragment's camera-frame z (metres,
-// exact: no depth-buffer linearization) and its layer id, so both are free of multisampling blends.
+// Renderer: turns a camera and a list of layers into a Frame. Colour is drawn into a framebuffer
+// object (single-sample and smoothed by FXAA after readback, or multisampled and resolved with a
+// blit); depth and the object-id mask come from a second, single-sample pass (only when asked for)
+// that writes each fragment's camera-frame z (metres, exact: no depth-buffer linearization) and its
+// layer id, so both are free of multisampling blends.
 // All images are top-down (row 0 is the top of the view), as OpenCV expects.
 #pragma once
 
@@ -19,7 +20,10 @@ namespace render {
 struct RenderSettings {
   Eigen::Vector3f background{1, 1, 1};
   bool transparent_background = false;  // colour alpha 0 where nothing was drawn (straight alpha)
-  int samples = 4;                      // clamped to GL_MAX_SAMPLES; 1 disables multisampling
+  // Antialiasing. 1 sample with `fxaa` is the fast default (a post-process, render/fxaa.h);
+  // 4 is multisampling for print figures. llvmpipe costs as much at 2 as at 4.
+  int samples = 1;   // clamped to GL_MAX_SAMPLES
+  bool fxaa = true;  // only at 1 sample
   Lighting lighting;
 };
 

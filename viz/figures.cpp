@@ -8,6 +8,7 @@
 #include "augscope_version.h"
 #include "core/input_error.h"
 #include "render/overlay.h"
+#include "viz/arrow_scale_legend.h"
 #include "viz/group_legend.h"
 
 namespace viz {
@@ -127,8 +128,28 @@ struct PanelSpec {
   bool values = true;  // the cost table
   bool legend = true;  // arrow colours
   bool plot = true;    // inset cost plot
+  bool inset = false;  // the orthographic inset, when the view asks for one (inset_view.h)
   std::vector<ArrowGroup> plot_groups;
 };
+
+// The orthographic inset at the panel's bottom left: the same layers from the inset camera, drawn
+// at the panel's size and reduced (area averaging), framed and labelled.
+void drawOrthographicInset(cv::Mat& image, const FrameScene& scene, render::Renderer& renderer,
+                           const render::Camera& camera, InsetView view,
+                           const render::OverlayStyle& style) {
+  const InsetCamera inset = scene.insetCamera(view, camera, camera.width(), camera.height());
+  const cv::Mat full = renderer.render(inset.camera, scene.layers()).color;
+  const int w = image.cols * 3 / 10, h = image.rows * 3 / 10, m = render::stylePixels(style, 10);
+  const cv::Rect box(m, image.rows - h - m, w, h);
+  cv::Mat small;
+  cv::resize(full, small, box.size(), 0, 0, cv::INTER_AREA);
+  small.copyTo(image(box));
+  cv::rectangle(image, box, style.text, std::max(1, render::stylePixels(style, 1)));
+  render::OverlayStyle label = style;
+  label.scale = style.scale * 0.6;
+  cv::Mat inside = image(box);
+  render::drawTitle(inside, inset.label, label);
+}
 
 cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render::Camera& camera,
                     const PanelSpec& p, unsigned parts, render::Frame* frame_out) {
@@ -160,9 +181,16 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
       }
     }
     addMarkEntries(scene.marks(), entries);
-    render::drawLegend(image, {render::stylePixels(style, 10), y}, entries, style);
+    const cv::Rect box =
+        render::drawLegend(image, {render::stylePixels(style, 10), y}, entries, style);
+    if (!entries.empty()) y = box.y + box.height + render::stylePixels(style, 6);
+    render::drawScaleBars(image, {render::stylePixels(style, 10), y},
+                          arrowScaleBars(scene.arrows(), scene.arrowScales(), camera), style);
   }
   if (const auto cmap = scene.sdfColormap()) drawSdfColorbar(image, *cmap, style);
+  if (p.inset && p.view.inset != InsetView::kOff) {
+    drawOrthographicInset(image, scene, renderer, camera, p.view.inset, style);
+  }
   if (p.plot && p.aug && p.step >= 0 && !p.plot_groups.empty()) {
     const int w = image.cols * 3 / 10, h = image.rows / 4;
     render::PlotOptions options;
@@ -371,6 +399,7 @@ cv::Mat stepFigure(const FigureContext& f, const AugmentationResult& r, unsigned
   p.view = f.request.view;
   p.title = augmentationTitle(f.data, r) + "  " + stepTitle(r, p.step) + f.suffix;
   p.plot_groups = allGroups();
+  p.inset = true;
   return renderPanel(f.scene, f.renderer, f.request.camera, p, parts, frame);
 }
 
@@ -405,6 +434,7 @@ cv::Mat objectivesFigure(const FigureContext& f, const AugmentationResult& r) {
         std::string(arrowGroupLabel(groups[i])) + "  " + costText(r.trace.steps[step], groups[i]);
     p.values = false;
     p.plot = false;
+    p.inset = groups[i] == ArrowGroup::kTotal;  // one inset, on the panel of the sum
     tiles.push_back(renderPanel(f.scene, f.renderer, f.request.camera, p, render::kColor, nullptr));
   }
   // The last tile: the cost plot of all objectives with this step marked.
@@ -456,6 +486,10 @@ Figure renderFigure(const pipeline::RunData& data, FrameScene& scene, render::Re
                         renderer.settings().transparent_background,
                         request.subtitle.empty() ? "" : "  " + request.subtitle};
   Figure figure;
+  if (request.view.inset != InsetView::kOff && request.layout != Layout::kStep &&
+      request.layout != Layout::kObjectives) {
+    throw core::InputError("--inset is for the step and objectives layouts");
+  }
   if (request.layout == Layout::kSheet) {
     figure.image = sheetFigure(f);
     return figure;

@@ -126,6 +126,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
                         step->phase == augment::TracePhase::kCheck;
   const augment::Example& shown = aug && (!at_step || after_ik) ? aug->augmented : original;
   std::vector<Points> rope = at_step ? ropes(original, X_, c) : ropes(shown, {}, c);
+  rope_ = rope;
   Points grippers;
   for (int s = 0; s < states; ++s) {
     for (int k = 0; k < 2; ++k) {
@@ -380,6 +381,13 @@ std::vector<render::Layer*> FrameScene::layers() const {
 std::optional<render::Colormap> FrameScene::sdfColormap() const {
   if (!layers_->sdf) return std::nullopt;
   return layers_->sdf->colormap();
+}
+
+InsetCamera FrameScene::insetCamera(InsetView view, const render::Camera& main, int width,
+                                    int height) const {
+  return viz::insetCamera(view, rope_, data_.resources->sdf,
+                          augment::exactSettings(data_.resources->scene).threshold, main, width,
+                          height);
 }
 
 ArrowScales sharedArrowScales(const FrameScene& scene, const augment::AugmentationResult& r,

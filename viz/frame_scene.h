@@ -30,6 +30,7 @@
 #include "render/layer.h"
 #include "viz/contact_marks.h"
 #include "viz/contribution_arrows.h"
+#include "viz/inset_view.h"
 
 namespace viz {
 
@@ -61,6 +62,7 @@ struct ViewOptions {
   ArrowScales arrow_scales{0,
                            0};  // metres per unit by kind; 0: longest of the frame = arrow_length
   double arrow_length = 0.12;
+  InsetView inset = InsetView::kOff;  // the step and objectives layouts' orthographic inset
 };
 
 inline constexpr float kXrayAlpha = 0.3f;  // the hidden rope: see-through, its depth still read
@@ -105,6 +107,8 @@ class FrameScene {
   std::optional<render::Colormap> sdfColormap() const;
   const augment::RigidTransform& transform() const { return X_; }
   const FrameMarks& marks() const { return marks_; }
+  // The orthographic inset's camera for this frame's rope (inset_view.h).
+  InsetCamera insetCamera(InsetView view, const render::Camera& main, int width, int height) const;
 
   // The arrows a content would show (for a figure-wide scale across panels).
   std::vector<Arrow> arrowsFor(const FrameContent& content, const ViewOptions& options) const;
@@ -119,6 +123,7 @@ class FrameScene {
   std::vector<Arrow> arrows_;
   ArrowScales arrow_scales_{1, 1};
   augment::RigidTransform X_;
+  std::vector<std::vector<Eigen::Vector3d>> rope_;  // the shown rope, per state
   FrameMarks marks_;
 };
 

@@ -7,6 +7,7 @@ OffscreenSession::OffscreenSession(const augment::Scene& scene, const ViewSettin
   render::RenderSettings settings;
   settings.background = scene.colors.background;
   settings.samples = view.samples;
+  settings.fxaa = !view.no_fxaa;
   settings.transparent_background = view.transparent;
   renderer_ = std::make_unique<render::Renderer>(*context_, settings);
 }

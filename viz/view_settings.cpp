@@ -19,6 +19,7 @@ nlohmann::json viewSettingsJson(const ViewSettings& o) {
           {"scale", o.scale},
           {"transparent", o.transparent},
           {"samples", o.samples},
+          {"no_fxaa", o.no_fxaa},
           {"objectives", o.objectives},
           {"sdf_slice", o.sdf_slice},
           {"sdf_range", o.sdf_range},
@@ -31,7 +32,9 @@ nlohmann::json viewSettingsJson(const ViewSettings& o) {
           {"no_xray", o.no_xray},
           {"arrows_depth_tested", o.arrows_depth_tested},
           {"robot_state", o.robot_state},
-          {"arrow_length", o.arrow_length}};
+          {"arrow_length", o.arrow_length},
+          {"arrow_scale", o.arrow_scale},
+          {"inset", o.inset}};
 }
 
 std::vector<ArrowGroup> parseGroups(const std::string& list) {
@@ -76,6 +79,26 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
     throw core::InputError("--arrow-length must be in (0, 10) metres");
   }
   v.arrow_length = o.arrow_length;
+  if (o.arrow_scale != "auto") {
+    const std::string prefix = "absolute:";
+    double metres = 0;
+    std::size_t used = 0;
+    try {
+      if (o.arrow_scale.rfind(prefix, 0) == 0) {
+        metres = std::stod(o.arrow_scale.substr(prefix.size()), &used);
+      }
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != o.arrow_scale.size() - prefix.size() ||
+        !(metres > 0 && metres < 1e6)) {
+      throw core::InputError("--arrow-scale is '" + o.arrow_scale +
+                             "', expected auto or absolute:M with M in (0, 1e6) metres per cost/m "
+                             "(e.g. absolute:0.5)");
+    }
+    v.arrow_scales = {metres, metres};
+  }
+  v.inset = parseInsetView(o.inset);
   return v;
 }
 

@@ -22,7 +22,8 @@ struct ViewSettings {
   std::string size;  // "WxH" of one panel; empty: the preset's (halved for multi-panel layouts)
   double scale = 1;  // multiplies the size (print resolution)
   bool transparent = false;
-  int samples = 4;                 // multisampling (1: off)
+  int samples = 1;                 // 1: single sample smoothed by FXAA; 4: multisampling
+  bool no_fxaa = false;            // at 1 sample: raw, aliased edges
   std::string objectives = "all";  // comma list of arrow groups, "all" or "none"
   std::string sdf_slice;           // empty: the layout's default (see viewOptions)
   double sdf_range = 0.1;
@@ -33,6 +34,9 @@ struct ViewSettings {
   bool arrows_depth_tested = false;
   int robot_state = -1;
   double arrow_length = 0.12;
+  std::string arrow_scale = "auto";
+  std::string inset = "off";  // off, auto, top, side or front (step and objectives layouts)  // or
+                              // "absolute:M": M metres of arrow per cost/m, everywhere
 };
 
 // Every setting that changes what is drawn, by name (the run source's settings are left to the

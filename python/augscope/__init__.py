@@ -204,11 +204,12 @@ def render(run, **options):
     """A figure of an augmentation run (augmentations.json or its folder) as an HxWx3 RGB uint8
     array. Options are those of `augscope render` with underscores: layout ("step",
     "objectives", "progress", "sheet"), aug (index, "accepted", "rejected"), step, steps, max,
-    camera, azimuth, elevation, distance, size ("WxH"), scale, samples, transparent (then
-    HxWx4 RGBA), objectives, sdf_slice, sdf_range, rope/robot/original/target/workspace (False
-    hides), xray (False hides the rope's occluded parts), contacts (True marks contact points and
-    support normals), arrows_depth_tested,
-    robot_state, arrow_length, scene, example, cache."""
+    camera, azimuth, elevation, distance, size ("WxH"), scale, samples (1: FXAA-smoothed, the
+    default; 4: multisampled), fxaa (False: raw edges at 1 sample), transparent (then HxWx4 RGBA),
+    objectives, sdf_slice, sdf_range, rope/robot/original/target/workspace (False hides), xray
+    (False hides the rope's occluded parts), contacts (True marks contact points and support
+    normals), arrows_depth_tested, robot_state, arrow_length, arrow_scale ("auto" or
+    "absolute:M"), inset ("off", "auto", "top", "side", "front"), scene, example, cache."""
     return _augscope.render(**_render_kwargs(run, options))
 
 

@@ -142,6 +142,8 @@ RenderArgs renderArgs(const py::kwargs& kwargs) {
       v.transparent = value.cast<bool>();
     else if (key == "samples")
       v.samples = value.cast<int>();
+    else if (key == "fxaa")
+      v.no_fxaa = !value.cast<bool>();
     else if (key == "objectives")
       v.objectives = value.cast<std::string>();
     else if (key == "sdf_slice")
@@ -168,6 +170,10 @@ RenderArgs renderArgs(const py::kwargs& kwargs) {
       v.robot_state = value.cast<int>();
     else if (key == "arrow_length")
       v.arrow_length = value.cast<double>();
+    else if (key == "arrow_scale")
+      v.arrow_scale = value.cast<std::string>();
+    else if (key == "inset")
+      v.inset = value.cast<std::string>();
     else
       throw py::type_error("render() got an unexpected keyword argument '" + key + "'");
   }

@@ -96,7 +96,13 @@ class ExportWeb : public ::testing::Test {
     const fs::path png = root_ / (name + ".png");
     const CommandResult r = chromium(page(hash), {"--screenshot=" + png.string()});
     EXPECT_TRUE(fs::exists(png)) << r.err;
-    return cv::imread(png.string(), cv::IMREAD_COLOR);
+    const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+    EXPECT_EQ(image.size(), cv::Size(kWidth, kHeight)) << png;
+    // A failed screenshot is the failure above; a black window keeps the caller's pixel reads in
+    // bounds instead of crashing on an empty image.
+    return image.size() == cv::Size(kWidth, kHeight)
+               ? image
+               : cv::Mat(kHeight, kWidth, CV_8UC3, cv::Scalar(0));
   }
   static augment::AugmentationRun run() { return testing_common::replayedRun(root_ / "run"); }
   // The recorded rope points of every state at a step of an augmentation (-1: its result).

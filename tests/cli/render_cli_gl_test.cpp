@@ -298,6 +298,49 @@ TEST_F(RenderCommand, ScaleAndTransparency) {
   EXPECT_EQ(image.at<cv::Vec4b>(180, 320)[3], 255);
 }
 
+// The inset replaces the bottom-left corner with a parallel view that shows the rope (its blues),
+// and leaves the rest of the figure as it was.
+TEST_F(RenderCommand, InsetShowsTheRopeInItsCornerOnly) {
+  const fs::path plain = out("no_inset.png"), with = out("inset.png");
+  for (const auto& [path, extra] : {std::pair{plain, std::vector<std::string>{}},
+                                    std::pair{with, std::vector<std::string>{"--inset", "top"}}}) {
+    std::vector<std::string> args = {"--aug",  "1",       "--step", "last",
+                                     "--size", "640x360", "--out",  path.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = render(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const cv::Mat a = readBgra(plain), b = readBgra(with);
+  ASSERT_EQ(a.size(), b.size());
+  // What changed: a box in the bottom-left corner, 30 % of each side (drawOrthographicInset).
+  int min_u = a.cols, max_u = -1, min_v = a.rows, max_v = -1;
+  for (int v = 0; v < a.rows; ++v) {
+    for (int u = 0; u < a.cols; ++u) {
+      if (a.at<cv::Vec4b>(v, u) == b.at<cv::Vec4b>(v, u)) continue;
+      min_u = std::min(min_u, u);
+      max_u = std::max(max_u, u);
+      min_v = std::min(min_v, v);
+      max_v = std::max(max_v, v);
+    }
+  }
+  ASSERT_GE(max_u, 0) << "the inset changed nothing";
+  EXPECT_LT(max_u, 0.32 * a.cols);
+  EXPECT_GT(min_v, 0.68 * a.rows);
+  EXPECT_GT(max_u - min_u, 0.28 * a.cols);
+  EXPECT_GT(max_v - min_v, 0.28 * a.rows);
+  const cv::Rect box(min_u, min_v, max_u - min_u + 1, max_v - min_v + 1);
+  // The rope's colours (the first state's dark blue to the last's light blue) inside the box.
+  int rope = 0;
+  const cv::Mat inset = b(box);
+  for (int v = 0; v < inset.rows; ++v) {
+    for (int u = 0; u < inset.cols; ++u) {
+      const cv::Vec4b p = inset.at<cv::Vec4b>(v, u);
+      rope += p[0] > 120 && p[0] > p[2] + 60 && p[0] > p[1] + 30;  // blue-dominant
+    }
+  }
+  EXPECT_GE(rope, 100);  // a 10 mm rope at about 1.4 px/cm: a few hundred pixels
+}
+
 TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
   const fs::path target = out("bad.png");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
@@ -313,6 +356,9 @@ TEST_F(RenderCommand, BadInputsExitTwoAndWriteNothing) {
       {{"--size", "12x"}, "--size is '12x', expected WxH such as 1280x720"},
       {{"--example", (sourceDir() / "assets/examples/hanging_free.json").string()},
        "hanging_free.json: is example 'hanging_free', but "},
+      {{"--arrow-scale", "absolute:-2"}, "--arrow-scale is 'absolute:-2', expected auto or"},
+      {{"--inset", "diagonal"}, "--inset is 'diagonal', expected off, auto, top, side or front"},
+      {{"--layout", "sheet", "--inset", "top"}, "--inset is for the step and objectives layouts"},
   };
   for (const auto& [option, message] : cases) {
     std::vector<std::string> args = option;

@@ -108,7 +108,7 @@ TEST_F(GalleryRenderCommand, MergedShardsEqualTheUnshardedGallery) {
 
 TEST_F(GalleryRenderCommand, MergeRefusesShardsThatDoNotBelongTogether) {
   const std::vector<std::string> good = shards(2, "good_");
-  const std::vector<std::string> odd = shards(2, "odd_", {"--samples", "1"});
+  const std::vector<std::string> odd = shards(2, "odd_", {"--samples", "4"});
   const fs::path batch_shard = *root_ / "batch_shard";
   const auto b =
       runAugscope({"batch", (sourceDir() / "assets/examples").string(), "-n", "1", "--no-trace",

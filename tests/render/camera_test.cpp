@@ -109,5 +109,36 @@ TEST(Camera, ExportHoldsIntrinsicsAndExtrinsics) {
   EXPECT_NEAR((e.X_CW * Eigen::Vector4d(0, -2, 0, 1)).head<3>().norm(), 0, 1e-12);
 }
 
+TEST(Camera, OrthographicKeepsSizeAtEveryDepthAndAgreesWithItsGlProjection) {
+  // Looking down at the origin from 10 m: 0.5 m over 400 rows is 800 pixels per metre.
+  const Camera cam =
+      Camera::orthographicLookAt({0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 0.5, 9.5, 11, 600, 400);
+  EXPECT_TRUE(cam.orthographic());
+  EXPECT_DOUBLE_EQ(cam.pixelsPerMetre(3), 800);
+  EXPECT_DOUBLE_EQ(cam.pixelsPerMetre(30), 800);
+  const auto centre = cam.project({0, 0, 0});
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(centre->x(), 299.5, 1e-9);
+  EXPECT_NEAR(centre->y(), 199.5, 1e-9);
+  // World +y is up in the image, +x to the right; the height does not move a point.
+  for (const double z : {-0.4, 0.0, 0.4}) {
+    const auto p = cam.project({0.1, 0.05, z});
+    ASSERT_TRUE(p);
+    EXPECT_NEAR(p->x(), 299.5 + 80, 1e-9) << z;
+    EXPECT_NEAR(p->y(), 199.5 - 40, 1e-9) << z;
+    const Eigen::Vector4d clip = (cam.projectionMatrix() * cam.viewMatrix()).cast<double>() *
+                                 Eigen::Vector4d(0.1, 0.05, z, 1);
+    const Eigen::Vector3d ndc = clip.head<3>() / clip.w();
+    EXPECT_NEAR((ndc.x() + 1) / 2 * 600 - 0.5, p->x(), 1e-3) << z;
+    EXPECT_NEAR((ndc.y() + 1) / 2 * 400 - 0.5, p->y(), 1e-3) << z;
+    // Depth is linear between the near plane (10 - 9.5 = z 0.5) and the far one (z -1).
+    EXPECT_NEAR(ndc.z(), 2 * (10 - z - 9.5) / (11 - 9.5) - 1, 1e-5) << z;
+  }
+  EXPECT_FALSE(cam.project({0, 0, 0.6}));  // in front of the near plane
+  const Camera big = cam.scaled(2);
+  EXPECT_TRUE(big.orthographic());
+  EXPECT_DOUBLE_EQ(big.pixelsPerMetre(1), 1600);
+}
+
 }  // namespace
 }  // namespace render

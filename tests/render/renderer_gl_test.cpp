@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "render/gl_context.h"
+#include "render/image_compare.h"
 #include "render/layers.h"
 
 namespace render {
@@ -52,7 +53,7 @@ cv::Vec4b at(const cv::Mat& bgra, int row, int col) {
 TEST(Renderer, ContextIsCoreProfileWithMultisampling) {
   Renderer renderer(context());
   EXPECT_NE(context().description().find("OpenGL"), std::string::npos) << context().description();
-  EXPECT_EQ(renderer.samples(), 4);
+  EXPECT_EQ(renderer.samples(), 1);
 }
 
 TEST(Renderer, SmallSphereCentroidLandsOnProjectedPixel) {
@@ -428,6 +429,83 @@ TEST(RendererBackgroundCache, CachedFramesEqualFramesDrawnFromScratch) {
   const cv::Mat moved_cached = renderer.render(other, layers).color.clone();
   block->cacheable = false;
   EXPECT_TRUE(same(moved_cached, renderer.render(other, layers).color));
+}
+
+}  // namespace
+}  // namespace render
+
+namespace render {
+namespace {
+
+// The default antialiasing (one sample, FXAA) against 4x multisampling as the reference: a scene of
+// slanted edges (a rotated box, a tube, thin lines) at 1280x720.
+TEST(RendererAntialiasing, OneSampleWithFxaaIsCloseToFourTimesMultisampling) {
+  const Camera cam = Camera::lookAt({0.9, -1.6, 0.7}, {0, 0, 0}, {0, 0, 1}, 40, 1280, 720);
+  auto slab = box("slab", {-0.4, -0.3, -0.1}, {0.4, 0.3, 0.0}, {0.6f, 0.4f, 0.2f});
+  auto block = box("block", {-0.1, -0.1, 0.0}, {0.15, 0.12, 0.22}, {0.3f, 0.5f, 0.8f});
+  Points rope;
+  for (int i = 0; i < 25; ++i) {
+    const double s = i / 24.0;
+    rope.emplace_back(-0.35 + 0.7 * s, -0.2 + 0.1 * std::sin(6 * s), 0.05 + 0.25 * s * (1 - s));
+  }
+  TubeLayer tube("rope", {rope}, 0.01, {{0.1f, 0.1f, 0.9f}});
+  LinesLayer lines("lines", {{-0.4, 0.3, 0.3}, {0.4, -0.3, 0.35}}, {{0, 0, 0}}, 1.5f);
+  const std::vector<Layer*> layers = {slab.get(), block.get(), &tube, &lines};
+  Renderer renderer(context());
+  const cv::Mat fxaa = renderer.render(cam, layers).color;
+  renderer.settings().fxaa = false;
+  const cv::Mat raw = renderer.render(cam, layers).color;
+  renderer.settings().samples = 4;
+  ASSERT_EQ(renderer.samples(), 4);
+  const cv::Mat msaa = renderer.render(cam, layers).color;
+  const double ssim_fxaa = meanSsim(fxaa, msaa), ssim_raw = meanSsim(raw, msaa);
+  EXPECT_GE(ssim_fxaa, 0.98);
+  EXPECT_GT(ssim_fxaa, ssim_raw);
+  // On the pixels where the raw and the reference differ (the edges), FXAA is nearer the reference.
+  double err_fxaa = 0, err_raw = 0;
+  int edges = 0;
+  for (int y = 0; y < msaa.rows; ++y) {
+    for (int x = 0; x < msaa.cols; ++x) {
+      const cv::Vec4b m = msaa.at<cv::Vec4b>(y, x), r = raw.at<cv::Vec4b>(y, x);
+      const cv::Vec4b f = fxaa.at<cv::Vec4b>(y, x);
+      const double dr = cv::norm(cv::Vec4d(r) - cv::Vec4d(m), cv::NORM_L1);
+      if (dr < 30) continue;
+      ++edges;
+      err_raw += dr;
+      err_fxaa += cv::norm(cv::Vec4d(f) - cv::Vec4d(m), cv::NORM_L1);
+    }
+  }
+  ASSERT_GE(edges, 1000);
+  EXPECT_LT(err_fxaa, 0.75 * err_raw) << edges << " edge pixels";
+}
+
+// Orthographic: a sphere's size on screen does not depend on its depth, and its centroid lands on
+// the pixel project() gives; the lighting still faces the viewer (both halves lit alike).
+TEST(RendererOrthographic, SpheresKeepTheirSizeAtEveryDepth) {
+  const Camera cam =
+      Camera::orthographicLookAt({0, -5, 0}, {0, 0, 0}, {0, 0, 1}, 1.0, 4, 6, 400, 400);
+  Renderer renderer(context());
+  const Eigen::Vector3d near_centre(-0.2, -0.6, 0.1), far_centre(0.25, 0.7, -0.15);
+  PointsLayer near_sphere("near", {near_centre}, 0.05, {{1, 0, 0}});
+  PointsLayer far_sphere("far", {far_centre}, 0.05, {{1, 0, 0}});
+  near_sphere.id = 1;
+  far_sphere.id = 2;
+  const Frame f = renderer.render(cam, {&near_sphere, &far_sphere}, kColor | kMask);
+  for (const auto& [id, centre] : {std::pair{1, near_centre}, std::pair{2, far_centre}}) {
+    double su = 0, sv = 0, n = 0;
+    for (int r = 0; r < f.mask.rows; ++r) {
+      for (int c = 0; c < f.mask.cols; ++c) {
+        if (f.mask.at<uint16_t>(r, c) == id) su += c, sv += r, n += 1;
+      }
+    }
+    const auto expected = cam.project(centre);
+    ASSERT_TRUE(expected);
+    ASSERT_GT(n, 100) << id;
+    EXPECT_NEAR(su / n, expected->x(), 0.5) << id;
+    EXPECT_NEAR(sv / n, expected->y(), 0.5) << id;
+    // A 12x6 sphere of radius 0.05 m at 400 px/m: about pi (20 px)^2 pixels at any depth.
+    EXPECT_NEAR(n, M_PI * 20 * 20, 0.1 * M_PI * 20 * 20) << id;
+  }
 }
 
 }  // namespace
