@@ -38,19 +38,16 @@ std::string lengthText(double metres) {
 
 std::vector<render::ScaleBar> arrowScaleBars(const std::vector<Arrow>& arrows,
                                              const ArrowScales& scales,
-                                             const render::Camera& camera) {
-  double longest = 0;
+                                             const render::Camera& camera, double arrow_length) {
   std::vector<double> depths;
   for (const Arrow& a : arrows) {
     const double z = (camera.X_CW() * a.origin).z();
-    if (z <= camera.near()) continue;
-    depths.push_back(z);
-    longest = std::max(longest, scales[a.kind] * a.vector.norm());
+    if (z > camera.near()) depths.push_back(z);
   }
-  if (depths.empty() || !(longest > 0)) return {};
+  if (depths.empty() || !(arrow_length > 0)) return {};
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   const double depth = depths[depths.size() / 2];
-  const double length = std::max(1e-3, roundLengthBelow(longest / 2));
+  const double length = std::max(1e-3, roundLengthBelow(arrow_length / 2));
   const int pixels = static_cast<int>(std::lround(length * camera.pixelsPerMetre(depth)));
 
   std::vector<render::ScaleBar> bars;

@@ -4,7 +4,8 @@
 // - objective arrows, per point and rigid, are weighted cost gradients: cost per metre of motion
 //   (contribution_arrows.h), so "5 cm = 0.42 cost/m";
 // - robot arrows are IK errors in metres: "5 cm = 0.012 m IK error".
-// The round length is the largest of 1, 2 or 5 × 10^k not above half the longest arrow drawn.
+// The round length is the largest of 1, 2 or 5 × 10^k not above half the view's arrow length (5 cm
+// by default), the same in every frame of a video and every panel of a figure.
 #pragma once
 
 #include <vector>
@@ -15,11 +16,11 @@
 
 namespace viz {
 
-// scales: metres of arrow per unit, by kind (FrameScene::arrowScales()). Nothing when no arrow is
-// in front of the camera.
+// scales: metres of arrow per unit, by kind (FrameScene::arrowScales()); arrow_length: the view's
+// (ViewOptions::arrow_length). Nothing when no arrow is in front of the camera.
 std::vector<render::ScaleBar> arrowScaleBars(const std::vector<Arrow>& arrows,
                                              const ArrowScales& scales,
-                                             const render::Camera& camera);
+                                             const render::Camera& camera, double arrow_length);
 
 // "5 cm", "2 mm", "1 m": a round length for a label.
 std::string lengthText(double metres);

@@ -184,8 +184,9 @@ cv::Mat renderPanel(FrameScene& scene, render::Renderer& renderer, const render:
     const cv::Rect box =
         render::drawLegend(image, {render::stylePixels(style, 10), y}, entries, style);
     if (!entries.empty()) y = box.y + box.height + render::stylePixels(style, 6);
-    render::drawScaleBars(image, {render::stylePixels(style, 10), y},
-                          arrowScaleBars(scene.arrows(), scene.arrowScales(), camera), style);
+    render::drawScaleBars(
+        image, {render::stylePixels(style, 10), y},
+        arrowScaleBars(scene.arrows(), scene.arrowScales(), camera, p.view.arrow_length), style);
   }
   if (const auto cmap = scene.sdfColormap()) drawSdfColorbar(image, *cmap, style);
   if (p.inset && p.view.inset != InsetView::kOff) {

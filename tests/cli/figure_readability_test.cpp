@@ -24,16 +24,18 @@ TEST(ArrowScaleLegend, ABarIsItsRoundLengthAtTheArrowsDepthAndSaysWhatItStandsFo
   arrows.push_back({{0, 0, 0}, {0.3, 0, 0}, ArrowGroup::kOccupancy, viz::kPointArrows, {}, 0});
   arrows.push_back({{0.1, 0, 0}, {0, 0, 0.1}, ArrowGroup::kTotal, viz::kRigidArrows, {}, 1});
   arrows.push_back({{0.2, 0, 0}, {0.01, 0, 0}, ArrowGroup::kRobot, viz::kPointArrows, {}, 2});
-  const viz::ArrowScales scales = {0.4, 2.0};  // metres per unit: longest drawn 0.4·0.3, 2·0.1
-  const std::vector<render::ScaleBar> bars = viz::arrowScaleBars(arrows, scales, camera);
+  const viz::ArrowScales scales = {0.4, 2.0};  // metres per unit
+  // An arrow length of 0.25 m: the bar is the round length below its half, 0.1 m.
+  const std::vector<render::ScaleBar> bars = viz::arrowScaleBars(arrows, scales, camera, 0.25);
   ASSERT_EQ(bars.size(), 3u);
-  // The longest drawn arrow is 0.2 m: the bar is the round length below its half, 0.1 m.
   const double pixels = 0.1 * camera.K()(1, 1) / 2.0;
   for (const render::ScaleBar& b : bars) EXPECT_EQ(b.pixels, std::lround(pixels)) << b.label;
   EXPECT_EQ(bars[0].label, "10 cm = 0.25 cost/m");          // 0.1 / 0.4
   EXPECT_EQ(bars[1].label, "10 cm = 0.05 cost/m (rigid)");  // 0.1 / 2
   EXPECT_EQ(bars[2].label, "10 cm = 0.25 m IK error");      // the robot's arrows are metres
-  EXPECT_TRUE(viz::arrowScaleBars({}, scales, camera).empty());
+  EXPECT_TRUE(viz::arrowScaleBars({}, scales, camera, 0.25).empty());
+  EXPECT_EQ(viz::arrowScaleBars(arrows, scales, camera, 0.12).front().label,
+            "5 cm = 0.125 cost/m");  // the default arrow length's bar
   EXPECT_EQ(viz::lengthText(0.05), "5 cm");
   EXPECT_EQ(viz::lengthText(0.002), "2 mm");
   EXPECT_EQ(viz::lengthText(2), "2 m");
