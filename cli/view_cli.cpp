@@ -25,7 +25,7 @@ void addShownOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_flag("--no-workspace", o.no_workspace, "Do not draw the workspace box");
   sub.add_flag("--contacts", o.contacts,
                "Mark contact points and their support normals (yellow top face, magenta side, "
-               "cyan underside; the original's grey)");
+               "cyan underside; the original's as grey rings)");
   sub.add_option("--robot-state", o.robot_state,
                  "Which state's joints the robot shows (negative: from the end; default -1)");
   sub.add_option("--arrow-length", o.arrow_length,

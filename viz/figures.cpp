@@ -82,7 +82,7 @@ void addMarkEntries(const FrameMarks& marks, std::vector<render::LegendEntry>& e
     }
   }
   if (!marks.lost.empty()) add("contact lost", kLostContactColor);
-  if (!marks.original_contacts.empty()) add("original contact", kOriginalContactColor);
+  if (!marks.original_contacts.empty()) add("original contact (ring)", kOriginalContactColor);
   if (!marks.penetrations.empty()) add("tube penetration", kCollisionColor);
 }
 

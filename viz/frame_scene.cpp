@@ -223,12 +223,30 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
                                      : supportColor(m.support));
       }
       const std::string name = is_original ? "contacts/original" : "contacts";
-      auto dots = std::make_unique<render::PointsLayer>(
-          name + "/points", points, (is_original ? 0.35 : 0.5) * radius, colors);
+      // The original's contacts are hollow rings in the touched face's plane, the shown rope's
+      // filled dots: where both are, the dot sits in the ring.
+      std::unique_ptr<render::Layer> dots;
+      if (is_original) {
+        Points ring;
+        for (const ContactMark& m : marks) {
+          const Eigen::Vector3d u = m.normal_W.unitOrthogonal(), v = m.normal_W.cross(u);
+          constexpr int kSides = 16;
+          for (int k = 0; k < kSides; ++k) {
+            for (const int j : {k, k + 1}) {
+              const double a = 2 * M_PI * j / kSides;
+              ring.push_back(m.surface_W + 0.9 * radius * (std::cos(a) * u + std::sin(a) * v));
+            }
+          }
+        }
+        dots = std::make_unique<render::LinesLayer>(name + "/rings", ring,
+                                                    Colors{kOriginalContactColor}, 2.0f);
+      } else {
+        dots =
+            std::make_unique<render::PointsLayer>(name + "/points", points, 0.5 * radius, colors);
+      }
       auto arrows = std::make_unique<render::ArrowsLayer>(name + "/normals", origins, normals,
                                                           colors, 1.0, 0.12 * radius);
-      for (render::Layer* layer :
-           {static_cast<render::Layer*>(dots.get()), static_cast<render::Layer*>(arrows.get())}) {
+      for (render::Layer* layer : {dots.get(), static_cast<render::Layer*>(arrows.get())}) {
         layer->id = kArrowId;
         layer->on_top = true;  // the marks lie on the surface under the rope
       }

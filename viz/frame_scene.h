@@ -11,10 +11,10 @@
 // and the contribution arrows (contribution_arrows.h), all scaled by one factor per frame.
 // Rope segments that the acceptance check would call newly penetrating (exact_check.h, on the
 // exact geometry) are drawn red over everything, for the final result and the steps from IK on.
-// With `contacts`, the contact points of the shown rope and of the original are marked with their
-// support normals (contact_marks.h); a contact the original point did not have is pink, and a rope
-// point that lost its original contact is a red dot (the occupancy arrows' repel and attract
-// colours).
+// With `contacts`, the contact points of the shown rope (filled dots) and of the original (hollow
+// rings) are marked with their support normals (contact_marks.h); a contact the original point did
+// not have is pink, and a rope point that lost its original contact is a red dot (the occupancy
+// arrows' repel and attract colours).
 #pragma once
 
 #include <memory>
