@@ -20,11 +20,16 @@ def run_dir(scene, tmp_path_factory):
 @pytest.mark.parametrize("layout,options", [
     ("step", ["--aug", "1", "--step", "middle", "--size", "320x240"]),
     ("objectives", ["--size", "240x180", "--camera", "front"]),
+    ("step", ["--aug", "0", "--size", "320x240", "--inset", "auto", "--arrow-scale",
+              "absolute:0.3", "--samples", "4"]),
 ])
 def test_render_equals_the_cli(run_dir, tmp_path, layout, options):
     png = tmp_path / "cli.png"
     run_cli("render", run_dir, "--layout", layout, *options, "--out", png)
-    kwargs = {options[i].lstrip("-"): options[i + 1] for i in range(0, len(options), 2)}
+    kwargs = {options[i].lstrip("-").replace("-", "_"): options[i + 1]
+              for i in range(0, len(options), 2)}
+    if "samples" in kwargs:
+        kwargs["samples"] = int(kwargs["samples"])
     image = augscope.render(run_dir, layout=layout, **kwargs)
     cli = augscope.read_image(str(png))
     assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
