@@ -429,9 +429,10 @@ void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached, const Cam
   const Eigen::Matrix4d X_CW = camera.X_CW().matrix();
   key.numbers.assign(camera.K().data(), camera.K().data() + 9);
   key.numbers.insert(key.numbers.end(), X_CW.data(), X_CW.data() + 16);
-  key.numbers.insert(key.numbers.end(),
-                     {double(camera.orthographic()), double(width), double(height), double(samples),
-                      clear_colour.x(), clear_colour.y(), clear_colour.z(), double(transparent)});
+  key.numbers.insert(
+      key.numbers.end(),
+      {double(camera.orthographic()), camera.near(), camera.far(), double(width), double(height),
+       double(samples), clear_colour.x(), clear_colour.y(), clear_colour.z(), double(transparent)});
   for (const Layer* layer : cached) {
     key.layers.push_back(layer);
     key.generations.push_back(layer->generation());
