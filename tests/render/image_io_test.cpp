@@ -12,15 +12,17 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "common/run_command.h"
 #include "core/input_error.h"
 
 namespace render {
 namespace {
 namespace fs = std::filesystem;
 
+// One fresh folder per process: a folder named by the pid alone could be a stale one of an earlier
+// process with the same pid, still holding its files.
 fs::path tempDir() {
-  const fs::path dir = fs::temp_directory_path() / ("render_io_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = testing_common::freshDir("render_io_test");
   return dir;
 }
 

@@ -3,18 +3,20 @@
 #include "render/video_queue.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <opencv2/videoio.hpp>
+
+#include "common/run_command.h"
 
 namespace render {
 namespace {
 namespace fs = std::filesystem;
 
+// Under one fresh folder per process (a pid-named folder could be a stale one holding files).
 fs::path tempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("video_queue_test_" + std::to_string(getpid())) / name;
+  static const fs::path root = testing_common::freshDir("video_queue_test");
+  const fs::path dir = root / name;
   fs::create_directories(dir);
   return dir;
 }
