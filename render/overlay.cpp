@@ -98,60 +98,81 @@ cv::Rect drawLabelledValues(cv::Mat& image, cv::Point top_left,
   return box;
 }
 
+namespace {
+
+// A panel of rows, each a key `key_width` wide (swatch, bar) then a label: the box at top_left, the
+// row pitch, and where the first row's key and text sit.
+struct KeyedRows {
+  cv::Rect box;
+  int line = 0, text_height = 0, margin = 0, label_x = 0;
+  int rowTop(std::size_t i) const { return box.y + margin + static_cast<int>(i) * line; }
+};
+
+KeyedRows keyedRows(cv::Point top_left, const std::vector<std::string>& labels, int key_width,
+                    double size, const OverlayStyle& s) {
+  KeyedRows r;
+  r.margin = stylePixels(s, 8);
+  const int gap = stylePixels(s, 8);
+  int base = 0, w = 0;
+  for (const std::string& label : labels) {
+    const cv::Size t = textSize(label, size, s, 1, &base);
+    w = std::max(w, t.width);
+    r.text_height = std::max(r.text_height, t.height);
+  }
+  r.line = std::max(r.text_height + base, stylePixels(s, 14)) + stylePixels(s, 5);
+  r.box = cv::Rect(top_left.x, top_left.y, key_width + gap + w + 2 * r.margin,
+                   r.line * static_cast<int>(labels.size()) + 2 * r.margin);
+  r.label_x = r.box.x + r.margin + key_width + gap;
+  return r;
+}
+
+}  // namespace
+
 cv::Rect drawLegend(cv::Mat& image, cv::Point top_left, const std::vector<LegendEntry>& entries,
                     const OverlayStyle& s) {
   const double size = 0.5;
-  const int m = stylePixels(s, 8), sw = stylePixels(s, 22), gap = stylePixels(s, 8);
-  int base = 0, w = 0, h = 0;
-  for (const LegendEntry& e : entries) {
-    const cv::Size t = textSize(e.label, size, s, 1, &base);
-    w = std::max(w, t.width);
-    h = std::max(h, t.height);
-  }
-  const int line = std::max(h + base, stylePixels(s, 14)) + stylePixels(s, 5);
-  const cv::Rect box(top_left.x, top_left.y, sw + gap + w + 2 * m,
-                     line * static_cast<int>(entries.size()) + 2 * m);
-  if (entries.empty()) return box;
-  panel(image, box, s);
+  const int sw = stylePixels(s, 22);
+  std::vector<std::string> labels;
+  for (const LegendEntry& e : entries) labels.push_back(e.label);
+  const KeyedRows rows = keyedRows(top_left, labels, sw, size, s);
+  if (entries.empty()) return rows.box;
+  panel(image, rows.box, s);
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const int y0 = box.y + m + static_cast<int>(i) * line;
-    const cv::Rect swatch(box.x + m, y0 + stylePixels(s, 2), sw, line - stylePixels(s, 7));
+    const int y0 = rows.rowTop(i);
+    const cv::Rect swatch(rows.box.x + rows.margin, y0 + stylePixels(s, 2), sw,
+                          rows.line - stylePixels(s, 7));
     cv::rectangle(image, swatch, toScalar(entries[i].color), cv::FILLED);
     cv::rectangle(image, swatch, s.text, 1);
-    drawText(image, entries[i].label, cv::Point(swatch.x + sw + gap, y0 + h + stylePixels(s, 2)),
-             size, s);
+    drawText(image, entries[i].label,
+             cv::Point(rows.label_x, y0 + rows.text_height + stylePixels(s, 2)), size, s);
   }
-  return box;
+  return rows.box;
 }
 
 cv::Rect drawScaleBars(cv::Mat& image, cv::Point top_left, const std::vector<ScaleBar>& bars,
                        const OverlayStyle& s) {
   const double size = 0.5;
-  const int m = stylePixels(s, 8), gap = stylePixels(s, 8), tick = stylePixels(s, 4);
-  const int thickness = stylePixels(s, 2);
-  int base = 0, label_w = 0, h = 0, bar_w = 0;
+  const int tick = stylePixels(s, 4), thickness = stylePixels(s, 2);
+  int bar_w = 0;
+  std::vector<std::string> labels;
   for (const ScaleBar& b : bars) {
-    const cv::Size t = textSize(b.label, size, s, 1, &base);
-    label_w = std::max(label_w, t.width);
-    h = std::max(h, t.height);
+    labels.push_back(b.label);
     bar_w = std::max(bar_w, std::max(2, b.pixels));
   }
-  const int line = std::max(h + base, stylePixels(s, 14)) + stylePixels(s, 5);
-  const cv::Rect box(top_left.x, top_left.y, bar_w + gap + label_w + 2 * m,
-                     line * static_cast<int>(bars.size()) + 2 * m);
-  if (bars.empty()) return box;
-  panel(image, box, s);
+  const KeyedRows rows = keyedRows(top_left, labels, bar_w, size, s);
+  if (bars.empty()) return rows.box;
+  panel(image, rows.box, s);
   for (std::size_t i = 0; i < bars.size(); ++i) {
-    const int y0 = box.y + m + static_cast<int>(i) * line;
-    const int mid = y0 + (line - stylePixels(s, 5)) / 2;
-    const int x0 = box.x + m, x1 = x0 + std::max(2, bars[i].pixels) - 1;
+    const int y0 = rows.rowTop(i);
+    const int mid = y0 + (rows.line - stylePixels(s, 5)) / 2;
+    const int x0 = rows.box.x + rows.margin, x1 = x0 + std::max(2, bars[i].pixels) - 1;
     cv::line(image, {x0, mid}, {x1, mid}, s.text, thickness);
     cv::line(image, {x0, mid - tick}, {x0, mid + tick}, s.text, thickness);
     cv::line(image, {x1, mid - tick}, {x1, mid + tick}, s.text, thickness);
-    drawText(image, bars[i].label, cv::Point(box.x + m + bar_w + gap, y0 + h + stylePixels(s, 2)),
-             size, s);
+    drawText(image, bars[i].label,
+             cv::Point(rows.label_x, y0 + rows.text_height + stylePixels(s, 2)), size, s);
   }
-  return box;
+  return rows.box;
 }
 
 void drawColorbar(cv::Mat& image, cv::Rect bar, const Colormap& cmap, const std::string& label,
