@@ -14,7 +14,7 @@ set_target_properties(augscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 # The web viewer's files (web/), embedded as raw string literals (cli/web_assets.h). Editing one
 # re-runs CMake (CMAKE_CONFIGURE_DEPENDS); the generated file is only touched when it changes.
 set(web_asset_entries "")
-foreach(name index.html app.js style.css)
+foreach(name index.html boot.js app.js style.css)
   set(web_file ${PROJECT_SOURCE_DIR}/web/${name})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${web_file})
   file(READ ${web_file} web_text)

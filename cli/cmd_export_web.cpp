@@ -52,9 +52,10 @@ int runExportWeb(const ExportWebCommand& c) {
   const WebViewerWritten written =
       writeWebViewerFolder(run_list, c.inputs.size() == 2 && runs.size() == 2, c.out);
   std::printf(
-      "wrote %s: %zu run(s), %d augmentations, %d steps, %.2f MB (data.js %.2f MB) in %.2f s\n",
+      "wrote %s: %zu run(s), %d augmentations, %d steps, %.2f MB (data.js %.2f MB, contacts.js "
+      "%.2f MB) in %.2f s\n",
       written.dir.c_str(), runs.size(), augmentations, steps, written.bytes / 1e6,
-      written.data_bytes / 1e6, pipeline::secondsSince(start));
+      written.data_bytes / 1e6, written.deferred_bytes / 1e6, pipeline::secondsSince(start));
   return 0;
 }
 

@@ -49,6 +49,7 @@ WebViewerWritten writeWebViewerFolder(const std::vector<const pipeline::RunData*
   viz::WebData web = viz::webData(runs);
   web.header["side_by_side"] = side_by_side;
   const std::string data = viz::webDataScript(web);
+  const std::string deferred = viz::webDeferredScript(web);
 
   // Everything into the stage, then one rename.
   pipeline::StagedDirectory stage(dir, "data.js");
@@ -61,8 +62,9 @@ WebViewerWritten writeWebViewerFolder(const std::vector<const pipeline::RunData*
       throw core::InputError((threeDir() / source).string() + ": cannot copy: " + ec.message());
   }
   writeText(stage.path() / "data.js", data);
+  writeText(stage.path() / "contacts.js", deferred);
   stage.commit();
-  WebViewerWritten written{stage.finalPath(), 0, data.size()};
+  WebViewerWritten written{stage.finalPath(), 0, data.size(), deferred.size()};
   for (const auto& e : fs::directory_iterator(written.dir)) written.bytes += e.file_size();
   return written;
 }

@@ -18,9 +18,11 @@ namespace {
 
 using nlohmann::json;
 
-// Appends typed arrays to one buffer and returns their header references.
+// Appends typed arrays to one buffer and returns their header references. Buffer 0 is data.js's,
+// buffer 1 the one the page loads after its first frame (WebData::deferred).
 class BinaryWriter {
  public:
+  explicit BinaryWriter(int buffer) : buffer_(buffer) {}
   json f32(const std::vector<float>& v) { return add("f32", v.data(), v.size(), 4); }
   json u32(const std::vector<std::uint32_t>& v) { return add("u32", v.data(), v.size(), 4); }
   json u16(const std::vector<std::uint16_t>& v) { return add("u16", v.data(), v.size(), 2); }
@@ -32,8 +34,11 @@ class BinaryWriter {
     bytes_.resize((bytes_.size() + 3) / 4 * 4, '\0');  // every array starts 4-byte aligned
     const size_t offset = bytes_.size();
     bytes_.append(static_cast<const char*>(data), count * size);
-    return {{"type", type}, {"offset", offset}, {"count", count}};
+    json ref = {{"type", type}, {"offset", offset}, {"count", count}};
+    if (buffer_ != 0) ref["buffer"] = buffer_;
+    return ref;
   }
+  int buffer_;
   std::string bytes_;
 };
 
@@ -146,11 +151,12 @@ struct MarkLists {
     }
     penetration_offsets.push_back(static_cast<std::uint32_t>(penetrations.size() / 2));
   }
-  json write(BinaryWriter& bin) const {
-    return {{"contact_offsets", bin.u32(contact_offsets)},
-            {"contact_surface", bin.f32(contact_surface)},
-            {"contact_normal", bin.f32(contact_normal)},
-            {"contact_support", bin.u8(contact_support)},
+  // The contacts into `contacts`, the penetrations (drawn by default) into `bin`.
+  json write(BinaryWriter& bin, BinaryWriter& contacts) const {
+    return {{"contact_offsets", contacts.u32(contact_offsets)},
+            {"contact_surface", contacts.f32(contact_surface)},
+            {"contact_normal", contacts.f32(contact_normal)},
+            {"contact_support", contacts.u8(contact_support)},
             {"penetration_offsets", bin.u32(penetration_offsets)},
             {"penetrations", bin.u16(penetrations)}};
   }
@@ -169,8 +175,9 @@ std::vector<augment::TubePenetration> penetrationsOf(
       .penetrations;
 }
 
-json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData& run,
-                      const augment::ExactReference* reference,
+// The steps' contact marks go to `deferred`: hidden by default, they are two thirds of the data.
+json augmentationJson(BinaryWriter& bin, BinaryWriter& deferred, const SceneContext& ctx,
+                      const pipeline::RunData& run, const augment::ExactReference* reference,
                       const augment::AugmentationResult& r) {
   const Eigen::Vector3d& c = run.moved.centroid;
   const augment::ObjectiveWeights& weights = run.run.settings.weights;
@@ -255,16 +262,17 @@ json augmentationJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline
         {"contribution_point", bin.u32(contribution_point)},
         {"contribution_kind", bin.u8(contribution_kind)},
         {"contribution_vector", bin.f32(contribution_vector)},
-        {"marks", marks.write(bin)}}},
+        {"marks", marks.write(bin, deferred)}}},
       {"result",
        {{"rope", bin.f32(rope)},
         {"grippers", bin.f32(grippers)},
         {"robot", robotStates(bin, ctx, r.augmented)},
-        {"marks", result_marks.write(bin)}}},
+        {"marks", result_marks.write(bin, bin)}}},
   };
 }
 
-json runJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData& run) {
+json runJson(BinaryWriter& bin, BinaryWriter& deferred, const SceneContext& ctx,
+             const pipeline::RunData& run) {
   const augment::MovedPointLayout& layout = run.moved.layout;
   std::vector<float> moved, rope, grippers;
   for (const Eigen::Vector3d& p : run.moved.points) push(moved, p);
@@ -281,7 +289,7 @@ json runJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData
   marks.add(contactMarks(ctx.resources->sdf, ropesOf(run.original), ctx.contact_threshold), {});
   json augs = json::array();
   for (const augment::AugmentationResult& r : run.run.augmentations) {
-    augs.push_back(augmentationJson(bin, ctx, run, reference ? &*reference : nullptr, r));
+    augs.push_back(augmentationJson(bin, deferred, ctx, run, reference ? &*reference : nullptr, r));
   }
   return {
       {"file", run.file.string()},
@@ -297,7 +305,7 @@ json runJson(BinaryWriter& bin, const SceneContext& ctx, const pipeline::RunData
        {{"rope", bin.f32(rope)},
         {"grippers", bin.f32(grippers)},
         {"robot", robotStates(bin, ctx, run.original)},
-        {"marks", marks.write(bin)}}},
+        {"marks", marks.write(bin, bin)}}},
       {"augmentations", augs},
   };
 }
@@ -318,7 +326,7 @@ WebData webData(const std::vector<const pipeline::RunData*>& runs) {
   const augment::Scene& scene = ctx.resources->scene;
   ctx.exact = augment::exactSettings(scene);
   ctx.contact_threshold = ctx.exact.threshold;
-  BinaryWriter bin;
+  BinaryWriter bin(0), deferred(1);
 
   json meshes = json::array();
   for (const augment::EnvironmentMesh& m : scene.environment) {
@@ -376,7 +384,7 @@ WebData webData(const std::vector<const pipeline::RunData*>& runs) {
   }
 
   json run_list = json::array();
-  for (const pipeline::RunData* run : runs) run_list.push_back(runJson(bin, ctx, *run));
+  for (const pipeline::RunData* run : runs) run_list.push_back(runJson(bin, deferred, ctx, *run));
 
   WebData out;
   out.header = {
@@ -404,6 +412,7 @@ WebData webData(const std::vector<const pipeline::RunData*>& runs) {
       {"runs", run_list},
   };
   out.binary = bin.take();
+  out.deferred = deferred.take();
   return out;
 }
 
@@ -446,6 +455,12 @@ std::string webDataScript(const WebData& data) {
          std::to_string(kWebVersion) +
          "): see web/README.md\nwindow.AUGSCOPE_DATA = {\"header\": " + escaped +
          ",\n\"binary\": \"" + base64(data.binary) + "\"};\n";
+}
+
+std::string webDeferredScript(const WebData& data) {
+  return "// augscope export-web data (format " + std::string(kWebFormat) + " v" +
+         std::to_string(kWebVersion) + "), loaded after the first frame: see web/README.md\n" +
+         "window.AUGSCOPE_DEFERRED = \"" + base64(data.deferred) + "\";\n";
 }
 
 }  // namespace viz

@@ -1,6 +1,7 @@
-// augscope web viewer. Reads window.AUGSCOPE_DATA (data.js, written by `augscope export-web`;
-// format in web/README.md) and draws one step of one augmentation with three.js (classic scripts,
-// so the folder works from file://). The page only places what the data gives: forward
+// augscope web viewer, second part (boot.js, the first, made the renderer). Reads
+// window.AUGSCOPE_DATA (data.js, written by `augscope export-web`; format in web/README.md) and draws
+// one step of one augmentation with three.js (classic scripts, so the folder works from file://);
+// the steps' contact marks come after the first frame, from contacts.js. The page only places what the data gives: forward
 // kinematics, contact marks and penetration checks were done in C++.
 //
 // State in the URL hash: #run=0&aug=3&step=40&hide=bbox,contacts&camera=engine&robot=-1&ui=0
@@ -20,24 +21,31 @@
 })();
 
 function main() {
+  const boot = window.augscopeBoot;
+  if (!boot) return;  // boot.js reported why
   const bench = parseInt(new URLSearchParams(location.hash.slice(1)).get("bench"), 10);
-  const marks = { start: performance.now() };
+  const marks = Object.assign({}, boot.marks, { start: performance.now() });
   window.augscopeTimings = marks;
   const data = window.AUGSCOPE_DATA;
   const header = data.header;
 
-  // ---- The binary buffer and its typed arrays.
-  const bytes = (function decode(text) {
+  // ---- The binary buffers and their typed arrays: data.js's, and contacts.js's once loaded.
+  function decode(text) {
     const raw = atob(text);
     const out = new Uint8Array(raw.length);
     for (let i = 0; i < raw.length; ++i) out[i] = raw.charCodeAt(i);
     return out;
-  })(data.binary);
+  }
+  const bytes = decode(data.binary);
+  let deferredBytes = null;
   marks.decoded = performance.now();
   const kTypes = { f32: Float32Array, u32: Uint32Array, u16: Uint16Array, u8: Uint8Array };
+  // null for an array of contacts.js before it has loaded.
   function arr(ref) {
+    const buffer = ref.buffer === 1 ? deferredBytes : bytes;
+    if (!buffer) return null;
     const T = kTypes[ref.type];
-    return new T(bytes.buffer, ref.offset, ref.count);
+    return new T(buffer.buffer, ref.offset, ref.count);
   }
 
   const scene = header.scene;
@@ -52,7 +60,7 @@ function main() {
     ["contacts", "contacts"], ["penetrations", "penetrations"],
   ];
   const kArrowLength = 0.12;  // the longest arrow of each kind, metres (render's --arrow-length)
-  const color3 = (c) => new THREE.Color(c[0], c[1], c[2]);
+  const { renderer, color3, lambert, unlit } = boot;
   const css = (c) => "rgb(" + c.map((v) => Math.round(255 * v)).join(",") + ")";
 
   // ---- State.
@@ -104,11 +112,6 @@ function main() {
   }
 
   // ---- three.js scene.
-  const view = document.getElementById("view");
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(1);
-  view.appendChild(renderer.domElement);
-  marks.context = performance.now();
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 100);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.enableKeys = false;  // the arrow keys step the timeline
@@ -123,15 +126,9 @@ function main() {
     flat.computeVertexNormals();
     return flat;
   }
-  // Every mesh is an InstancedMesh with a double-sided Lambert material, or a basic (unlit) one
-  // for arrows, marks and the workspace, so the page compiles two shader programs: software WebGL
-  // (SwiftShader) takes a good part of a second per program.
-  function lambert(rgb, options) {
-    return new THREE.MeshLambertMaterial(Object.assign({ color: color3(rgb), side: THREE.DoubleSide }, options));
-  }
-  function unlit(rgb, onTop) {
-    return new THREE.MeshBasicMaterial({ color: color3(rgb), side: THREE.DoubleSide, depthTest: !onTop, depthWrite: !onTop });
-  }
+  // Every mesh is an InstancedMesh with boot.js's lambert or unlit material, so the page uses the
+  // two shader programs boot.js compiled: software WebGL (SwiftShader) takes a good part of a
+  // second per program.
   // One placed copy of a geometry (a pose of the robot's links: setPose).
   function single(geometry, material) {
     const mesh = new THREE.InstancedMesh(geometry.clone(), material, 1);  // see Instances
@@ -319,6 +316,7 @@ function main() {
     if (!cache.has(key)) {
       const a = runs[run].augmentations[aug];
       const s = a.steps, m = s.marks;
+      // Contact arrays are null until contacts.js has loaded (the cache is cleared then).
       const marks = (mk) => ({
         contactOffsets: arr(mk.contact_offsets), contactSurface: arr(mk.contact_surface),
         contactNormal: arr(mk.contact_normal), contactSupport: arr(mk.contact_support),
@@ -347,14 +345,7 @@ function main() {
     constructor() {
       const world = this.world = new THREE.Scene();
       world.background = color3(scene.colors.background);
-      world.add(new THREE.AmbientLight(0xffffff, 0.45));
-      // A light from above the lens (placed from the camera each frame) and a fixed key light.
-      this.headlight = new THREE.DirectionalLight(0xffffff, 0.55);
-      world.add(this.headlight);
-      world.add(this.headlight.target);
-      const key = new THREE.DirectionalLight(0xffffff, 0.25);
-      key.position.set(0.3, -0.5, 1);
-      world.add(key);
+      this.headlight = boot.lights(world);
       meshGeometries.forEach((g, i) => world.add(single(g, meshMaterials[i])));
       this.workspace = new Tube(world, [workspaceMaterial], 0.0007);
       this.workspace.set(workspaceEdges, () => 0);
@@ -406,7 +397,8 @@ function main() {
       const mk = result ? a.resultMarks : a.marks;
       const f = result ? 0 : k;
       const dots = [], normals = [];  // normals: 4 rope radii long, as render --contacts
-      for (let i = mk.contactOffsets[f]; i < mk.contactOffsets[f + 1]; ++i) {
+      for (let i = mk.contactOffsets ? mk.contactOffsets[f] : 0;
+        mk.contactOffsets && i < mk.contactOffsets[f + 1]; ++i) {
         dots.push({ p: moved(mk.contactSurface, null, i, 1), m: mk.contactSupport[i] });
         normals.push({ p: dots[dots.length - 1].p[0], n: moved(mk.contactNormal, null, i, 1)[0],
           color: header.supports[mk.contactSupport[i]].color });
@@ -584,12 +576,14 @@ function main() {
       renderer.render(panes[i].world, camera);
     }
     updateLabels();
+    drawPlot();
     if (firstFrame) {
       firstFrame = false;
-      // Load time to the first frame, for the browser tests and the README's figure.
+      // Load time to the first frame, drawn (finish: WebGL only queues the commands), for the
+      // browser tests and docs/benchmarks.md.
+      renderer.getContext().finish();
       document.body.dataset.firstFrameMs = performance.now().toFixed(1);
     }
-    drawPlot();
   }
 
   // ---- Panel.
@@ -866,12 +860,19 @@ function main() {
   marks.built = performance.now();
   readHash();
   applyCamera();
-  ready = true;
-  if (currentAug()) update(); else draw();
-  marks.first_frame = performance.now();
-  // #bench=N: step through N frames after the first (each update() renders one), for the
-  // scrubbing frame rate.
-  if (bench > 0 && stepCount() > 0) {
+  const writeTimings = () => {
+    document.body.dataset.timings = JSON.stringify(marks, (k, v) => typeof v === "number" ? +v.toFixed(1) : v);
+  };
+  function drawFirstFrame() {
+    ready = true;
+    if (currentAug()) update(); else draw();
+    marks.first_frame = performance.now();
+    writeTimings();
+  }
+  // #bench=N: step through N frames once everything has loaded (each update() renders one), for
+  // the scrubbing frame rate.
+  function runBench() {
+    if (!(bench > 0 && stepCount() > 0)) return;
     const t0 = performance.now();
     for (let i = 0; i < bench; ++i) {
       state.step = (state.step + 1) % stepCount();
@@ -880,5 +881,26 @@ function main() {
     renderer.getContext().finish();
     marks.bench_ms_per_frame = (performance.now() - t0) / bench;
   }
-  document.body.dataset.timings = JSON.stringify(marks, (k, v) => typeof v === "number" ? +v.toFixed(1) : v);
+  // The steps' contact marks: hidden by default and two thirds of the data, so they load after the
+  // first frame, unless the first frame shows them. (A dynamically added script delays the page's
+  // load event as a parsed one does, so a screenshot taken at load has them.)
+  const showContactsFirst = shown("contacts");
+  const script = document.createElement("script");
+  script.src = "contacts.js";
+  script.onload = () => {
+    try {
+      deferredBytes = decode(window.AUGSCOPE_DEFERRED);
+      window.AUGSCOPE_DEFERRED = null;
+      cache.clear();
+      marks.contacts = performance.now();
+      if (showContactsFirst) drawFirstFrame(); else if (shown("contacts")) update();
+      runBench();
+      writeTimings();
+    } catch (e) {
+      window.augscopeReport(e && e.stack ? e.stack : e);
+    }
+  };
+  script.onerror = () => window.augscopeReport("contacts.js: could not be loaded (the steps' contact marks)");
+  if (!showContactsFirst) drawFirstFrame();
+  document.body.appendChild(script);
 }

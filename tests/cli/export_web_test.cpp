@@ -1,12 +1,14 @@
 // `augscope export-web` end to end, in a real browser (Debian's chromium, headless, software
 // WebGL): the exported folder loads from file:// without errors and draws the scene; the arrow
-// toggles show and hide their group; the URL hash restores the same view; a name with markup in
+// toggles show and hide their group; the steps' contact marks arrive after the first frame and draw
+// when shown; the URL hash restores the same view; a name with markup in
 // it reaches the page as text; bad input exits 2 with one line and
 // leaves no folder (export_web_gl_test.cpp compares the page with
 // `augscope render`). Under CI=true a missing chromium fails the tests instead of skipping them.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,6 +17,7 @@
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
 #include "cli/export_web_browser.h"
+#include "viz/contact_marks.h"
 
 namespace {
 
@@ -28,8 +31,9 @@ using namespace export_web;
 
 TEST_F(ExportWeb, WritesAPortableFolder) {
   const std::vector<std::string> files = testing_common::filesIn(root_ / "web");
-  EXPECT_EQ(files, (std::vector<std::string>{"OrbitControls.js", "app.js", "data.js", "index.html",
-                                             "style.css", "three.min.js"}));
+  EXPECT_EQ(files,
+            (std::vector<std::string>{"OrbitControls.js", "app.js", "boot.js", "contacts.js",
+                                      "data.js", "index.html", "style.css", "three.min.js"}));
   const std::string html = slurp(root_ / "web/index.html");
   // Nothing from the network: every script and style is a file beside the page.
   EXPECT_EQ(html.find("http"), std::string::npos);
@@ -39,7 +43,70 @@ TEST_F(ExportWeb, WritesAPortableFolder) {
        ++it, ++links) {
     EXPECT_TRUE(fs::is_regular_file(root_ / "web" / (*it)[2].str())) << (*it)[2].str();
   }
-  EXPECT_EQ(links, 5);
+  EXPECT_EQ(links, 6);  // contacts.js is loaded by app.js
+}
+
+// The bytes a script's base64 string decodes to: the text between the first pair of quotes after
+// `key`.
+size_t base64Bytes(const std::string& script, const std::string& key) {
+  const size_t at = script.find(key);
+  const size_t open = script.find('"', at + key.size());
+  const size_t close = script.find('"', open + 1);
+  if (at == std::string::npos || open == std::string::npos || close == std::string::npos) return 0;
+  const std::string text = script.substr(open + 1, close - open - 1);
+  const size_t padding = text.size() - text.find_last_not_of('=') - 1;
+  return text.size() / 4 * 3 - padding;
+}
+
+// Every array reference of the header, with the path of keys to it.
+void arrayRefs(const nlohmann::json& j, const std::string& path,
+               std::vector<std::pair<std::string, nlohmann::json>>& out) {
+  if (j.is_object() && j.contains("type") && j.contains("offset") && j.contains("count")) {
+    out.emplace_back(path, j);
+    return;
+  }
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) arrayRefs(value, path + "/" + key, out);
+  } else if (j.is_array()) {
+    for (const auto& value : j) arrayRefs(value, path + "/[]", out);
+  }
+}
+
+TEST_F(ExportWeb, EveryArrayLiesInItsBufferAndOnlyStepContactsAreDeferred) {
+  const std::string data = slurp(root_ / "web/data.js");
+  const std::string contacts = slurp(root_ / "web/contacts.js");
+  const size_t header_at = data.find("{\"header\": ") + 11;
+  const size_t header_end = data.find(",\n\"binary\": ");
+  ASSERT_LT(header_at, header_end);
+  const nlohmann::json header =
+      nlohmann::json::parse(data.substr(header_at, header_end - header_at));
+  EXPECT_EQ(header.at("version"), 2);
+  const size_t sizes[2] = {base64Bytes(data, "\"binary\": "),
+                           base64Bytes(contacts, "AUGSCOPE_DEFERRED = ")};
+  ASSERT_GT(sizes[0], 0u);
+  ASSERT_GT(sizes[1], 0u);
+  std::vector<std::pair<std::string, nlohmann::json>> refs;
+  arrayRefs(header, "", refs);
+  const std::map<std::string, size_t> element{{"f32", 4}, {"u32", 4}, {"u16", 2}, {"u8", 1}};
+  int deferred = 0;
+  size_t ends[2] = {0, 0};
+  for (const auto& [path, ref] : refs) {
+    const int buffer = ref.value("buffer", 0);
+    ASSERT_TRUE(buffer == 0 || buffer == 1) << path;
+    const size_t end =
+        ref.at("offset").get<size_t>() + ref.at("count").get<size_t>() * element.at(ref.at("type"));
+    EXPECT_LE(end, sizes[buffer]) << path;
+    EXPECT_EQ(ref.at("offset").get<size_t>() % 4, 0u) << path;
+    ends[buffer] = std::max(ends[buffer], end);
+    // Deferred: exactly the contact arrays of a trace's steps.
+    const bool step_contact =
+        path.find("/augmentations/[]/steps/marks/contact_") != std::string::npos;
+    EXPECT_EQ(buffer == 1, step_contact) << path;
+    deferred += buffer == 1;
+  }
+  // 3 augmentations × 4 contact arrays; each buffer is used to its end (up to alignment).
+  EXPECT_EQ(deferred, 3 * 4);
+  for (int b = 0; b < 2; ++b) EXPECT_LE(sizes[b] - ends[b], 3u) << "buffer " << b;
 }
 
 TEST_F(ExportWeb, PageLoadsWithoutErrorsAndDrawsTheScene) {
@@ -111,6 +178,42 @@ TEST_F(ExportWeb, ArrowToggleShowsAndHidesItsGroup) {
   // The rope is drawn the same either way; the total's black arrows are hidden in both.
   EXPECT_GT(cv::countNonZero(ropeMask(off)), 1000);
   EXPECT_LT(countColor(on, total, 8), 20);
+}
+
+// A number of the page's timings (data-timings: milliseconds from navigation start).
+double timing(const std::string& dom, const std::string& key) {
+  std::smatch m;
+  const std::regex pattern("&quot;" + key + "&quot;:([0-9.]+)");
+  return std::regex_search(dom, m, pattern) ? std::stod(m[1].str()) : -1;
+}
+
+TEST_F(ExportWeb, ContactMarksLoadAfterTheFirstFrameUnlessShown) {
+  // Step 0 of aug 0 is the recording draped over the engine: its marks include top-face contacts.
+  const std::string at =
+      "aug=0&step=0&camera=engine&ui=0&hide=target,bbox,valid,occupancy,"
+      "delta_min_distance,robot,total,original,target_ghost,robot_model,"
+      "grippers,workspace,penetrations";
+  const CommandResult hidden = chromium(page(at + ",contacts"), {"--dump-dom"});
+  const CommandResult shown = chromium(page(at), {"--dump-dom"});
+  ASSERT_EQ(hidden.exit_code, 0) << hidden.err;
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  for (const CommandResult* dom : {&hidden, &shown}) {
+    EXPECT_NE(dom->out.find("<pre id=\"errors\"></pre>"), std::string::npos)
+        << dom->out.substr(dom->out.find("id=\"errors\""), 400);
+    EXPECT_GT(timing(dom->out, "contacts"), 0) << "contacts.js never loaded";
+  }
+  // Hidden: the first frame comes before contacts.js; shown: the page waits for it.
+  EXPECT_LT(timing(hidden.out, "first_frame"), timing(hidden.out, "contacts"));
+  EXPECT_GT(timing(shown.out, "first_frame"), timing(shown.out, "contacts"));
+  const Eigen::Vector3f top = viz::supportColor(viz::Support::kTop);
+  const cv::Vec3i yellow{static_cast<int>(std::lround(255 * top.x())),
+                         static_cast<int>(std::lround(255 * top.y())),
+                         static_cast<int>(std::lround(255 * top.z()))};
+  const int with = countColor(screenshot(at, "contacts_on"), yellow);
+  const int without = countColor(screenshot(at + ",contacts", "contacts_off"), yellow);
+  std::printf("top-contact yellow pixels: %d shown, %d hidden\n", with, without);
+  EXPECT_GT(with, 200);
+  EXPECT_LT(without, 10);
 }
 
 TEST_F(ExportWeb, HashRestoresTheSameView) {
