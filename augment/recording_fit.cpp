@@ -7,9 +7,8 @@
 #include "core/input_error.h"
 
 namespace augment {
-namespace {
 
-std::vector<std::string> rejections(const RopeFitDiagnostics& d, const FitThresholds& t) {
+std::vector<std::string> fitRejections(const RopeFitDiagnostics& d, const FitThresholds& t) {
   std::vector<std::string> out;
   if (!(d.residual_mean <= t.max_residual_mean))
     out.push_back("residual mean " + format("%.4g", d.residual_mean) + " m > " +
@@ -25,8 +24,6 @@ std::vector<std::string> rejections(const RopeFitDiagnostics& d, const FitThresh
                   format("%.4g", t.max_stretch));
   return out;
 }
-
-}  // namespace
 
 std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
                                    const CloudExclusion* exclusion,
@@ -59,7 +56,7 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
     in.prior = k > 0 ? &fits[k - 1].fit.rope : nullptr;
     fits[k].fit = fitRope(in, options.fit);
     if (!fits[k].fit.error.empty()) fail(k, fits[k].fit.error);
-    fits[k].rejections = rejections(fits[k].fit.diagnostics, scene.fit);
+    fits[k].rejections = fitRejections(fits[k].fit.diagnostics, scene.fit);
   }
   return fits;
 }

@@ -31,6 +31,10 @@ struct StateFit {
   std::vector<std::string> rejections;  // empty: within the scene's thresholds
 };
 
+// Why a fit's diagnostics pass the scene's thresholds, one phrase each (empty: within them).
+std::vector<std::string> fitRejections(const RopeFitDiagnostics& diagnostics,
+                                       const FitThresholds& thresholds);
+
 // Runs work(i) for every i in [0, count), in any order and on any threads (results go to slot i).
 using ForEach = std::function<void(int count, const std::function<void(int)>& work)>;
 

@@ -22,7 +22,7 @@
 #include "cli/commands.h"
 #include "core/input_error.h"
 #include "pipeline/augment_pipeline.h"
-#include "pipeline/parallel_for.h"
+#include "pipeline/rope_fitting.h"
 #include "viz/fit_figure.h"
 
 namespace cli {
@@ -34,19 +34,6 @@ struct FitRopeOptions {
   int figure_state = -1;
   bool allow_rejected = false;
 };
-
-// State k's joints in the robot's order (its home joints where the recording names none).
-std::vector<double> robotOrder(const augment::RobotModel& robot, const augment::Example& example,
-                               int k) {
-  std::vector<double> q = robot.homeJoints();
-  const std::vector<std::string> names = robot.jointNames();
-  for (size_t i = 0; i < names.size(); ++i) {
-    const auto it = std::find(example.joint_names.begin(), example.joint_names.end(), names[i]);
-    if (it != example.joint_names.end())
-      q[i] = example.states[k].joints[it - example.joint_names.begin()];
-  }
-  return q;
-}
 
 int runFitRope(const FitRopeOptions& o) {
   namespace fs = std::filesystem;
@@ -60,32 +47,13 @@ int runFitRope(const FitRopeOptions& o) {
   const auto resources = pipeline::loadSceneResources(scene_file, o.cache);
   const augment::Scene& scene = resources->scene;
   augment::RawRecording raw = augment::loadRawRecording(raw_file, scene.rope.points);
-  const augment::RobotSpec& spec = scene.robot;
-  if (spec.grippers[0].rope_index != 0 || spec.grippers[1].rope_index != scene.rope.points - 1)
-    throw core::InputError(scene.file, "robot.grippers hold rope points " +
-                                           std::to_string(spec.grippers[0].rope_index) + " and " +
-                                           std::to_string(spec.grippers[1].rope_index) +
-                                           ", fit-rope needs the rope's ends (0 and " +
-                                           std::to_string(scene.rope.points - 1) + ")");
-  std::vector<std::vector<double>> joints;
-  const augment::RobotModel* robot = resources->robot ? &*resources->robot : nullptr;
-  if (robot != nullptr) {
-    augment::checkJointNames(raw.example, robot->jointNames(), raw_file);
-    for (size_t k = 0; k < raw.example.states.size(); ++k)
-      joints.push_back(robotOrder(*robot, raw.example, static_cast<int>(k)));
-  }
   const int states = static_cast<int>(raw.example.states.size());
   if (o.figure_state < -states || o.figure_state >= states)
     throw core::InputError("--figure-state " + std::to_string(o.figure_state) +
                            " is out of range for " + std::to_string(states) + " states");
 
   // Compute.
-  const augment::RecordingFitOptions options;
-  const augment::CloudExclusion exclusion(&resources->sdf, options.environment_margin, robot);
-  const auto fits = augment::fitRecording(raw, scene, &exclusion, joints, options,
-                                          [&](int count, const std::function<void(int)>& work) {
-                                            pipeline::parallelFor(count, o.threads, work);
-                                          });
+  const auto fits = pipeline::fitRawRecording(*resources, raw, o.threads);
   int rejected = 0;
   for (int k = 0; k < states; ++k) {
     const augment::RopeFitDiagnostics& d = fits[k].fit.diagnostics;

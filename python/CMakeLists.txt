@@ -34,13 +34,14 @@ endforeach()
 add_custom_target(augscope_python_files ALL DEPENDS ${PY_COPIES})
 add_dependencies(_augscope augscope_python_files)
 
-# pytest through ctest: the module must be built (it depends on the augscope CLI for comparisons).
-add_dependencies(_augscope augscope)
+# pytest through ctest: the module must be built (it depends on the augscope CLI for comparisons,
+# and on tools/synthetic_clouds for the fit-rope tests' clouds).
+add_dependencies(_augscope augscope synthetic_clouds)
 add_test(NAME PythonPackage
          COMMAND ${Python3_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/tests -q -p no:cacheprovider
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonPackage PROPERTIES
-  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${AUGSCOPE_PYTHON_DIR};AUGSCOPE_BINARY=$<TARGET_FILE:augscope>;AUGSCOPE_CACHE=${CMAKE_BINARY_DIR}/test-cache;AUGSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${AUGSCOPE_PYTHON_DIR};AUGSCOPE_BINARY=$<TARGET_FILE:augscope>;AUGSCOPE_SYNTHETIC_CLOUDS=$<TARGET_FILE:synthetic_clouds>;AUGSCOPE_CACHE=${CMAKE_BINARY_DIR}/test-cache;AUGSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   TIMEOUT 600 LABELS RENDERS_GL)  # its render() tests draw through OSMesa
 
 # `cmake --install build --component python` puts the package where Debian's /usr/bin/python3 finds

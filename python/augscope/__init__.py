@@ -11,6 +11,8 @@ The compiled core (augscope._augscope) runs the same code as the ``augscope`` co
     aug.rope.shape            # (25, T, 25, 3); aug.accepted, aug.reasons, aug.transform, aug.costs
     values, gradients = scene.sdf(aug.rope[0, 0])
     image = augscope.render(run="out/run", layout="objectives", aug="accepted")  # HxWx3 uint8
+    fits = scene.fit_rope("out/raw/draped_engine.json")  # depth-camera clouds -> ordered ropes
+    aug = scene.augment(fits.recording, n=25, seed=0)     # as `augscope fit-rope`, then augment
 """
 
 import json
@@ -31,7 +33,7 @@ def __getattr__(name):
     raise AttributeError(f"module 'augscope' has no attribute {name!r}")
 
 
-__all__ = ["Scene", "Augmentations", "InputError", "recording", "render", "render_png",
+__all__ = ["Scene", "Augmentations", "RopeFits", "InputError", "recording", "render", "render_png",
            "evaluate", "read_image", "read_trace", "trace_steps", "__version__"]
 
 
@@ -86,6 +88,48 @@ class Augmentations:
     def results(self):
         """Everything but the timings, for comparing runs."""
         return {k: v for k, v in self.__dict__.items() if k not in ("seconds", "total_seconds")}
+
+
+class RopeFits:
+    """A raw recording fitted as `augscope fit-rope` fits it (T states, P rope points).
+
+    rope [T, P, 3]: the ordered rope points, gripper 0 to gripper 1; residual_mean, residual_max
+    [T] (metres, cloud to fitted curve), coverage [T] (share of the curve with cloud points within
+    1 cm), stretch [T] (curve length / rope length), cloud_points and raw_points [T] (points the
+    fit saw, of the cloud's), from_prior [T] (the previous state's fit won); occluded: per state an
+    [K, 2] array of arc-length spans (metres from point 0) with no cloud point near, bridged by the
+    fit; kept: per state the rope's points the filter kept [M, 3]; rejections: per state the
+    scene's fit thresholds it passes (empty: within them); cloud_names: as the raw recording names
+    them; recording: the fitted recording (a dict, scenes/README.md format, diagnostics under
+    "fit"), which Scene.augment takes; recording_json: its text, byte for byte the file
+    `augscope fit-rope --out` writes."""
+
+    def __init__(self, fields):
+        states = fields["states"]
+        self.rope = np.stack([s["rope"] for s in states])
+        for key in ("residual_mean", "residual_max", "coverage", "stretch"):
+            setattr(self, key, np.array([s[key] for s in states], dtype=np.float64))
+        for key in ("cloud_points", "raw_points"):
+            setattr(self, key, np.array([s[key] for s in states], dtype=np.int64))
+        self.from_prior = np.array([s["from_prior"] for s in states], dtype=bool)
+        self.occluded = [s["occluded"] for s in states]
+        self.kept = [s["kept"] for s in states]
+        self.rejections = [list(s["rejections"]) for s in states]
+        self.cloud_names = list(fields["cloud_names"])
+        self.recording_json = fields["recording_json"]
+        self.recording = json.loads(self.recording_json)
+
+    def __len__(self):
+        return len(self.rejections)
+
+    @property
+    def rejected(self):
+        """The indices of the states beyond the scene's fit thresholds."""
+        return [k for k, r in enumerate(self.rejections) if r]
+
+    def __repr__(self):
+        return (f"<RopeFits of {self.recording.get('name')!r}: {len(self)} states, "
+                f"{len(self.rejected)} rejected>")
 
 
 def _array(example, key, shape, where):
@@ -181,6 +225,36 @@ class Scene:
                                                     str(doc.get("name", "example")), n, seed,
                                                     method, attempts, trace, out, start)
         return Augmentations(fields)
+
+    def fit_rope(self, raw, threads=0, out=None, allow_rejected=False):
+        """Fits a raw recording (states with "rope": {"cloud": "FILE.pcd"}) as `augscope fit-rope`
+        does: the same filter, exclusion, fit and diagnostics, the same output for every thread
+        count. Returns RopeFits. out: also write the fitted recording there (through a temporary
+        file), refused with InputError when a state is beyond the scene's fit thresholds unless
+        allow_rejected. A cloud without a rope raises InputError naming the file and state."""
+        out = None if out is None else os.fspath(out)
+        fits = RopeFits(_augscope.fit_rope(self._native, os.fspath(raw), threads, out or ""))
+        if out is not None:
+            if fits.rejected and not allow_rejected:
+                raise InputError(f"{os.fspath(raw)}: {len(fits.rejected)} of {len(fits)} states "
+                                 "rejected, nothing written (allow_rejected=True writes them)")
+            parent = os.path.dirname(os.path.abspath(out))
+            os.makedirs(parent, exist_ok=True)
+            _write_atomically(out, fits.recording_json.encode())
+        return fits
+
+    def fit_cloud(self, cloud, grippers, joints=None, prior=None, label="cloud"):
+        """Fits one depth-camera cloud [N, 3] (world frame, metres) held by grippers [2, 3] (left,
+        right): the method of fit_rope for one state. joints: the robot's joints in joint_names
+        order (default: its home posture), for dropping points on the gripper links; prior: the
+        previous frame's fitted points [P, 3]. Returns a dict: rope [P, 3], kept [M, 3],
+        residual_mean, residual_max, coverage, stretch, cloud_points, raw_points, from_prior,
+        occluded [K, 2], rejections."""
+        joints = [] if joints is None else [float(q) for q in np.asarray(joints).ravel()]
+        prior = None if prior is None else np.asarray(prior, dtype=np.float64)
+        return _augscope.fit_cloud(self._native, np.asarray(cloud, dtype=np.float64),
+                                   np.asarray(grippers, dtype=np.float64), joints, prior,
+                                   str(label))
 
     def sdf(self, points):
         """Signed distances [N] (metres, negative inside) and their gradients [N, 3] at points

@@ -3,9 +3,19 @@
 
 #include <pybind11/pybind11.h>
 
+#include <memory>
+
+#include "pipeline/augment_pipeline.h"
+
 namespace augscope_python {
 
+// A loaded scene: what every call on a Scene shares (Python: augscope.Scene wraps it).
+struct NativeScene {
+  std::shared_ptr<const pipeline::SceneResources> resources;
+};
+
 void bindScene(pybind11::module_& m);     // scene_binding.cpp: Scene.load, augment, sdf
+void bindFit(pybind11::module_& m);       // fit_binding.cpp: fit_rope, fit_cloud (after bindScene)
 void bindRender(pybind11::module_& m);    // render_binding.cpp: render, render_png, read_image
 void bindEvaluate(pybind11::module_& m);  // evaluate_binding.cpp: evaluate
 

@@ -14,6 +14,7 @@ PYBIND11_MODULE(_augscope, m) {
   m.attr("__version__") = AUGSCOPE_VERSION;
   pybind11::register_exception<core::InputError>(m, "InputError", PyExc_ValueError);
   augscope_python::bindScene(m);
+  augscope_python::bindFit(m);
   augscope_python::bindRender(m);
   augscope_python::bindEvaluate(m);
 }

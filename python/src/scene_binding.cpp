@@ -19,10 +19,6 @@ namespace py = pybind11;
 namespace augscope_python {
 namespace {
 
-struct NativeScene {
-  std::shared_ptr<const pipeline::SceneResources> resources;
-};
-
 struct AugmentArgs {
   int count = 25;
   std::uint64_t seed = 0;
