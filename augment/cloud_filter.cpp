@@ -3,9 +3,8 @@
 #include <pcl/console/print.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/search/octree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
@@ -21,6 +20,15 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 // Coordinates beyond this (metres) are no scene of ours; PCL's float voxel indices and squared
 // distances would overflow on them.
 constexpr double kMaxCoordinate = 1e3;
+
+// The clustering's radius searches go through PCL's octree, not its k-d tree: the k-d tree searches
+// through FLANN, which opens an OpenMP parallel region for every single-point query, at a futex
+// system call each. Both are exact. (The outlier filter keeps its k-d tree: for its k-nearest
+// searches the octree is slower than the system calls.)
+pcl::search::Octree<pcl::PointXYZ>::Ptr octreeSearch(double resolution) {
+  return pcl::search::Octree<pcl::PointXYZ>::Ptr(
+      new pcl::search::Octree<pcl::PointXYZ>(resolution));
+}
 
 }  // namespace
 
@@ -79,7 +87,7 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
     return out;
   }
 
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  const auto tree = octreeSearch(4 * options.cluster_tolerance);
   tree->setInputCloud(inliers);
   std::vector<pcl::PointIndices> clusters;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
