@@ -242,10 +242,13 @@ void writeCameraJson(const fs::path& path, const Camera& camera, const Provenanc
     j["X_CW"].push_back({e.X_CW(r, 0), e.X_CW(r, 1), e.X_CW(r, 2), e.X_CW(r, 3)});
   j["near"] = e.near;
   j["far"] = e.far;
-  j["convention"] =
-      "OpenCV pinhole: x right, y down, z forward; pixel (0,0) is the centre of the top-left "
-      "pixel; "
-      "p_C = X_CW p_W; matrices row-major; metres";
+  j["projection"] = camera.orthographic() ? "orthographic" : "pinhole";
+  j["convention"] = std::string(camera.orthographic()
+                                    ? "orthographic: (u, v) = (fx x + cx, fy y + cy), no division "
+                                      "by z; "
+                                    : "OpenCV pinhole: (u, v) = (fx x/z + cx, fy y/z + cy); ") +
+                    "x right, y down, z forward; pixel (0,0) is the centre of the top-left pixel; "
+                    "p_C = X_CW p_W; matrices row-major; metres";
   if (!provenance.empty()) {
     for (const auto& [k, v] : provenance) j["provenance"][k] = v;
   }

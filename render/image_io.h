@@ -47,7 +47,8 @@ void writeMaskPng(const std::filesystem::path& path, const cv::Mat& mask,
 // "<path>.json" holding the provenance map.
 void writeProvenanceSidecar(const std::filesystem::path& path, const Provenance& provenance);
 // Camera JSON: {"width", "height", "K" (3x3 row-major), "X_CW" (4x4 row-major, world -> camera,
-// OpenCV axes: x right, y down, z forward), "near", "far", "convention"}.
+// OpenCV axes: x right, y down, z forward), "near", "far", "projection" ("pinhole", or
+// "orthographic": K without the division by z), "convention"}.
 void writeCameraJson(const std::filesystem::path& path, const Camera& camera,
                      const Provenance& provenance = {});
 

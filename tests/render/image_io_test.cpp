@@ -138,6 +138,33 @@ TEST(ImageIo, CameraJsonAndSidecar) {
   EXPECT_NEAR(j.at("X_CW")[2][1].get<double>(), 1.0, 1e-12);
   EXPECT_NEAR(j.at("X_CW")[2][3].get<double>(), 2.0, 1e-12);
   EXPECT_EQ(j.at("provenance").at("scene"), "s");
+  EXPECT_EQ(j.at("projection"), "pinhole");
+
+  // An orthographic camera says so, and its K maps camera-frame points without dividing by z.
+  const Camera ortho =
+      Camera::orthographicLookAt({0, -2, 0.5}, {0, 0, 0.5}, {0, 0, 1}, 0.8, 0.1, 5, 640, 480);
+  writeCameraJson(dir / "ortho.json", ortho);
+  std::ifstream ortho_in(dir / "ortho.json");
+  const nlohmann::json o = nlohmann::json::parse(ortho_in);
+  EXPECT_EQ(o.at("projection"), "orthographic");
+  EXPECT_NE(o.at("convention").get<std::string>().find("no division by z"), std::string::npos);
+  int checked = 0;
+  for (const Eigen::Vector3d& p_W :
+       {Eigen::Vector3d(0.1, 0.3, 0.6), Eigen::Vector3d(-0.2, 1.5, 0.3)}) {
+    Eigen::Vector4d p_C = Eigen::Vector4d::Zero();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 3; ++c) p_C[r] += o.at("X_CW")[r][c].get<double>() * p_W[c];
+      p_C[r] += o.at("X_CW")[r][3].get<double>();
+    }
+    const double u = o.at("K")[0][0].get<double>() * p_C.x() + o.at("K")[0][2].get<double>();
+    const double v = o.at("K")[1][1].get<double>() * p_C.y() + o.at("K")[1][2].get<double>();
+    const std::optional<Eigen::Vector2d> px = ortho.project(p_W);
+    ASSERT_TRUE(px.has_value());
+    EXPECT_NEAR(px->x(), u, 1e-9);
+    EXPECT_NEAR(px->y(), v, 1e-9);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
 
   writeProvenanceSidecar(dir / "depth.tiff", {{"seed", "1"}});
   std::ifstream side(dir / "depth.tiff.json");
