@@ -172,6 +172,62 @@ TEST_F(ExportCommand, AcceptedOnlyByDefaultAndSameBytesForTheSameSeed) {
   EXPECT_EQ(dataset.masks.at("accepted").size() + 2, dataset.demos.size());
 }
 
+// The raw float32 bytes of a demo's per-sample arrays (obs and next_obs: rope, grippers, joints;
+// actions, rewards, dones), as docs/datasets.md counts them.
+size_t rawFloat32Bytes(const pipeline::Demo& d) {
+  const size_t n = d.example.actions.size();
+  const size_t p = d.example.states.front().rope.size(), j = d.example.joint_names.size();
+  return 4 * (2 * n * (3 * p + 6 + j) + 6 * n + 2 * n);
+}
+
+TEST_F(ExportCommand, DemosOfSeventeenSamplesStayWithinOneAndAHalfTimesTheirRawSize) {
+  // The bundled draped-over-engine script with 8 steps between its waypoints: 17 actions.
+  nlohmann::json script = nlohmann::json::parse(
+      testing_common::slurp(sourceDir() / "assets/examples/scripts/draped_engine.json"));
+  const nlohmann::json waypoints = script.at("waypoints");
+  nlohmann::json dense = nlohmann::json::array();
+  for (size_t w = 0; w + 1 < waypoints.size(); ++w) {
+    for (int k = 0; k < 8; ++k) {
+      const double t = k / 8.0;
+      nlohmann::json step;
+      for (const char* side : {"left", "right"}) {
+        for (int c = 0; c < 3; ++c) {
+          step[side].push_back((1 - t) * waypoints[w][side][c].get<double>() +
+                               t * waypoints[w + 1][side][c].get<double>());
+        }
+      }
+      dense.push_back(step);
+    }
+  }
+  dense.push_back(waypoints.back());
+  script["waypoints"] = dense;
+  script["name"] = "draped_engine_long";
+  script["scene"] = (sourceDir() / "scenes/engine_bay.json").string();
+  const fs::path dir = *dir_ / "long";
+  fs::create_directories(dir);
+  std::ofstream(dir / "script.json") << script.dump();
+  auto r = runAugscope({"simulate", (dir / "script.json").string(), "--cache",
+                        testing_common::testCacheDir(), "--out", (dir / "rec").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = runAugscope({"augment", (dir / "rec/draped_engine_long.json").string(), "-n", "25",
+                   "--no-trace", "--no-resim", "--cache", testing_common::testCacheDir(), "--out",
+                   (dir / "run").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = runAugscope({"export", (dir / "run").string(), "--include-rejected", "--out",
+                   (dir / "long.hdf5").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const pipeline::Dataset dataset = pipeline::readHdf5Dataset(dir / "long.hdf5");
+  ASSERT_EQ(dataset.demos.size(), 26u);  // the original and 25 augmentations
+  size_t raw = 0;
+  for (const pipeline::Demo& d : dataset.demos) {
+    EXPECT_EQ(d.example.actions.size(), 17u);
+    raw += rawFloat32Bytes(d);
+  }
+  const double ratio = static_cast<double>(fs::file_size(dir / "long.hdf5")) / raw;
+  std::printf("17-sample demos: %zu bytes of raw float32, file %.2fx\n", raw, ratio);
+  EXPECT_LE(ratio, 1.5);
+}
+
 TEST_F(ExportCommand, OddCharactersInPathsAreStoredExactly) {
   const fs::path odd = *dir_ / "odd ä 'q' \"x\"";
   fs::create_directories(odd);
