@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "augment/json_reader.h"
 #include "augment/text_format.h"
 #include "core/input_error.h"
 
@@ -61,7 +62,8 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
   return fits;
 }
 
-nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<StateFit>& fits) {
+nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<StateFit>& fits,
+                                   const std::filesystem::path& raw_reference) {
   Example example = raw.example;
   nlohmann::json states = nlohmann::json::array();
   for (size_t k = 0; k < fits.size(); ++k) {
@@ -86,8 +88,38 @@ nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<St
                       {"rejections", fits[k].rejections}});
   }
   nlohmann::json j = exampleToJson(example);
-  j["fit"] = {{"method", "augscope fit-rope"}, {"states", states}};
+  j["fit"] = {{"method", "augscope fit-rope"}, {"raw", raw_reference.string()}, {"states", states}};
   return j;
+}
+
+std::optional<RecordedFit> readRecordedFit(const std::filesystem::path& fitted_file,
+                                           int rope_points) {
+  const nlohmann::json doc = readJsonFile(fitted_file);
+  if (!doc.is_object() || !doc.contains("fit")) return std::nullopt;
+  const nlohmann::json& fit = doc["fit"];
+  const auto bad = [&](const std::string& why) { return core::InputError(fitted_file, why); };
+  if (!fit.is_object() || !fit.contains("raw") || !fit["raw"].is_string())
+    throw bad("fit.raw is missing (a recording fitted before 2026-12-24: fit it again)");
+  if (!fit.contains("states") || !fit["states"].is_array()) throw bad("fit.states is not a list");
+  RecordedFit out;
+  const std::filesystem::path raw = fit["raw"].get<std::string>();
+  out.raw = raw.is_absolute() ? raw : fitted_file.parent_path() / raw;
+  out.clouds = loadRawRecording(out.raw, rope_points).clouds;
+  if (fit["states"].size() != out.clouds.size())
+    throw bad("fit.states has " + std::to_string(fit["states"].size()) + " states, " +
+              out.raw.string() + " " + std::to_string(out.clouds.size()));
+  for (size_t k = 0; k < fit["states"].size(); ++k) {
+    if (!fit["states"][k].is_object())
+      throw bad("fit.states[" + std::to_string(k) + "] is not an object");
+    const nlohmann::json& spans = fit["states"][k].value("occluded", nlohmann::json::array());
+    std::vector<OccludedSpan>& state = out.occluded.emplace_back();
+    for (const nlohmann::json& span : spans) {
+      if (!span.is_array() || span.size() != 2 || !span[0].is_number() || !span[1].is_number())
+        throw bad("fit.states[" + std::to_string(k) + "].occluded holds a span that is not [a, b]");
+      state.push_back({span[0].get<double>(), span[1].get<double>()});
+    }
+  }
+  return out;
 }
 
 }  // namespace augment

@@ -6,8 +6,10 @@
 // a scene threshold (Scene::fit) is an outcome: its reasons are listed, one phrase each.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,7 +48,21 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
                                    const RecordingFitOptions& options,
                                    const ForEach& for_each = {});
 
-// The standard recording: the raw one with the fitted ropes, and the diagnostics under "fit".
-nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<StateFit>& fits);
+// The standard recording: the raw one with the fitted ropes, and the diagnostics under "fit", with
+// "raw": raw_reference (the raw recording as seen from where the fitted one is written).
+nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<StateFit>& fits,
+                                   const std::filesystem::path& raw_reference);
+
+// What a fitted recording keeps of its fit, for drawing it (`render --cloud`): every state's raw
+// cloud (read again from the raw recording its "fit.raw" names, relative to the fitted file's
+// folder) and the spans of the rope the fit bridged. nullopt: the recording has no "fit" block.
+// Throws core::InputError naming the file for a malformed block or an unreadable raw recording.
+struct RecordedFit {
+  std::filesystem::path raw;
+  std::vector<Points> clouds;
+  std::vector<std::vector<OccludedSpan>> occluded;
+};
+std::optional<RecordedFit> readRecordedFit(const std::filesystem::path& fitted_file,
+                                           int rope_points);
 
 }  // namespace augment

@@ -85,7 +85,10 @@ int runFitRope(const FitRopeOptions& o) {
     const int k = o.figure_state < 0 ? states + o.figure_state : o.figure_state;
     viz::writeFitFigure(scene, raw.clouds[k], fits[k], o.figure);
   }
-  augment::writeFileAtomically(out, augment::fittedRecordingJson(raw, fits).dump(1) + "\n");
+  const fs::path raw_reference =
+      fs::absolute(raw_file).lexically_normal().lexically_relative(out.parent_path());
+  augment::writeFileAtomically(
+      out, augment::fittedRecordingJson(raw, fits, raw_reference).dump(1) + "\n");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("wrote %s (%d states) in %.2f s\n", out.c_str(), states, seconds);

@@ -26,6 +26,9 @@ void addShownOptions(CLI::App& sub, viz::ViewSettings& o) {
   sub.add_flag("--contacts", o.contacts,
                "Mark contact points and their support normals (yellow top face, magenta side, "
                "cyan underside; the original's as grey rings)");
+  sub.add_flag("--cloud", o.cloud,
+               "For a recording fitted by fit-rope: each state's depth-camera cloud as points "
+               "(moved with the rope) and the spans the fit bridged in orange");
   sub.add_option("--robot-state", o.robot_state,
                  "Which state's joints the robot shows (negative: from the end; default -1)");
   sub.add_option("--arrow-length", o.arrow_length,

@@ -86,6 +86,7 @@ RunData loadRunData(const RunSource& source, SceneCache& scenes) {
   d.resources = scenes.get(sceneFile(d, source.scene), source.cache);
   const fs::path example_file = sourceFile(d, source.example);
   d.original = loadExampleFor(example_file, *d.resources);
+  d.original_file = example_file;
 
   // Cross-checks: a run drawn over the wrong example or scene would put every arrow on the wrong
   // point, silently.

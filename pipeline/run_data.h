@@ -24,7 +24,8 @@ struct RunData {
   augment::AugmentationRun run;
   std::shared_ptr<const SceneResources> resources;
   augment::Example original;
-  augment::MovedPoints moved;  // of `original`, in the run's layout
+  std::filesystem::path original_file;  // the recording `original` was read from
+  augment::MovedPoints moved;           // of `original`, in the run's layout
 };
 
 struct RunSource {

@@ -84,6 +84,8 @@ void addMarkEntries(const FrameMarks& marks, std::vector<render::LegendEntry>& e
   if (!marks.lost.empty()) add("contact lost", kLostContactColor);
   if (!marks.original_contacts.empty()) add("original contact (ring)", kOriginalContactColor);
   if (!marks.penetrations.empty()) add("tube penetration", kCollisionColor);
+  if (marks.cloud_points > 0) add("depth cloud", kCloudColor);
+  if (marks.occluded) add("occluded, bridged by the fit", kOccludedColor);
 }
 
 void drawSdfColorbar(cv::Mat& image, const render::Colormap& cmap,

@@ -12,15 +12,14 @@
 #include "render/layers.h"
 #include "render/renderer.h"
 #include "viz/environment_layers.h"
+#include "viz/frame_scene.h"
 #include "viz/offscreen_session.h"
 
 namespace viz {
 namespace {
 
-const Eigen::Vector3f kCloudColor{0.35f, 0.35f, 0.38f};
 const Eigen::Vector3f kKeptColor{0.55f, 0.55f, 0.58f};
 const Eigen::Vector3f kRopeColor{0.1f, 0.25f, 0.85f};
-const Eigen::Vector3f kOccludedColor{1.0f, 0.55f, 0.0f};
 const Eigen::Vector3f kFitPointColor{0.02f, 0.02f, 0.1f};
 
 void title(cv::Mat& image, const std::string& text) {

@@ -7,6 +7,7 @@
 #include "augment/mesh.h"
 #include "core/input_error.h"
 #include "render/layers.h"
+#include "viz/cloud_layers.h"
 #include "viz/environment_layers.h"
 #include "viz/robot_visual_mesh.h"
 
@@ -62,6 +63,8 @@ struct FrameScene::Layers {
   // The original's tube depths, so penetrations are judged as the acceptance check judges them.
   std::optional<augment::ExactReference> exact;
   augment::ExactSettings exact_settings;
+  // The fitted recording's clouds and occluded spans, read on the first frame that shows them.
+  std::optional<augment::RecordedFit> fit;
 };
 
 FrameScene::FrameScene(const pipeline::RunData& data)
@@ -169,6 +172,27 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   // (the final result, or a step from IK on; during the descent the occupancy arrows show
   // penetration), and with `contacts` the contact points with their support normals.
   marks_ = {};
+  if (options.cloud) {
+    if (!layers_->fit) {
+      layers_->fit = augment::readRecordedFit(data_.original_file, scene.rope.points);
+      if (!layers_->fit) {
+        throw core::InputError(data_.original_file,
+                               "has no \"fit\" block: --cloud draws the depth clouds of a "
+                               "recording fitted by fit-rope");
+      }
+    }
+    auto cloud = cloudLayer(*layers_->fit, X_, c);
+    cloud->id = kCloudId;
+    for (const Points& points : layers_->fit->clouds)
+      marks_.cloud_points += static_cast<int>(points.size());
+    dynamic.push_back(std::move(cloud));
+    if (auto spans = occludedLayer(*layers_->fit, rope, radius)) {
+      spans->id = kRopeId;
+      spans->on_top = true;  // a mark, as the penetrations: the rope's x-ray would tint it
+      marks_.occluded = true;
+      dynamic.push_back(std::move(spans));
+    }
+  }
   if (aug && after_ik && layers_->exact) {
     // exactCheck reads the ropes from an example and the occupancy from moved points; only the
     // ropes matter here (a Gaussian result is not a rigid move of the moved points).

@@ -14,7 +14,8 @@
 // With `contacts`, the contact points of the shown rope (filled dots) and of the original (hollow
 // rings) are marked with their support normals (contact_marks.h); a contact the original point did
 // not have is pink, and a rope point that lost its original contact is a red dot (the occupancy
-// arrows' repel and attract colours).
+// arrows' repel and attract colours). With `cloud`, a recording fitted by fit-rope shows its depth
+// clouds and the spans the fit bridged (cloud_layers.h).
 #pragma once
 
 #include <memory>
@@ -54,6 +55,7 @@ struct ViewOptions {
   bool workspace = true;
   bool arrows_on_top = true;  // arrows drawn over everything (points inside a mesh show theirs)
   bool contacts = false;      // contact points and support normals (shown rope and original)
+  bool cloud = false;         // a fitted recording's depth clouds and occluded spans
   bool xray = true;           // the rope shows through what hides it (render/layer.h xray_alpha)
   SdfSlice sdf;
   std::vector<ArrowGroup> groups;  // arrows to draw
@@ -71,6 +73,10 @@ inline const Eigen::Vector3f kOriginalContactColor{0.25f, 0.25f, 0.28f};
 // As the occupancy arrows: attract (a lost contact) and repel (a new one).
 inline const Eigen::Vector3f kLostContactColor{0.839f, 0.153f, 0.157f};
 inline const Eigen::Vector3f kGainedContactColor{1.0f, 0.596f, 0.588f};
+// A fitted recording's spans with no cloud point near, which the fit bridged (as fit-rope's
+// figure).
+inline const Eigen::Vector3f kOccludedColor{1.0f, 0.55f, 0.0f};
+inline const Eigen::Vector3f kCloudColor{0.35f, 0.35f, 0.38f};
 
 // What a frame marked, for legends and titles.
 struct FrameMarks {
@@ -78,6 +84,8 @@ struct FrameMarks {
   std::vector<ContactMark> original_contacts;  // of the original (contacts and its ghost shown)
   std::vector<Eigen::Vector3d> lost;  // shown rope points whose original point was in contact
   std::vector<augment::TubePenetration> penetrations;  // of the shown rope, deepest first
+  int cloud_points = 0;                                // with ViewOptions::cloud
+  bool occluded = false;                               // an occluded span was drawn
 };
 
 // What a frame shows. aug == nullptr: the original example. step < 0: the augmentation's final
@@ -114,7 +122,8 @@ class FrameScene {
   std::vector<Arrow> arrowsFor(const FrameContent& content, const ViewOptions& options) const;
 
   // Mask ids (render/'s object-id mask): environment meshes 1..n in scene order, then these.
-  static constexpr std::uint16_t kRopeId = 100, kGripperId = 101, kRobotId = 102, kArrowId = 103;
+  static constexpr std::uint16_t kRopeId = 100, kGripperId = 101, kRobotId = 102, kArrowId = 103,
+                                 kCloudId = 104;
 
  private:
   struct Layers;

@@ -29,6 +29,7 @@ nlohmann::json viewSettingsJson(const ViewSettings& o) {
           {"no_target", o.no_target},
           {"no_workspace", o.no_workspace},
           {"contacts", o.contacts},
+          {"cloud", o.cloud},
           {"no_xray", o.no_xray},
           {"arrows_depth_tested", o.arrows_depth_tested},
           {"robot_state", o.robot_state},
@@ -72,6 +73,7 @@ ViewOptions viewOptions(const ViewSettings& o, const std::string& default_slice)
   v.target_ghost = !o.no_target;
   v.workspace = !o.no_workspace;
   v.contacts = o.contacts;
+  v.cloud = o.cloud;
   v.xray = !o.no_xray;
   v.arrows_on_top = !o.arrows_depth_tested;
   v.robot_state = o.robot_state;

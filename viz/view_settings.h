@@ -30,6 +30,7 @@ struct ViewSettings {
   bool no_rope = false, no_robot = false, no_original = false, no_target = false,
        no_workspace = false;
   bool contacts = false;
+  bool cloud = false;  // a fitted recording's depth clouds and occluded spans (fit-rope)
   bool no_xray = false;
   bool arrows_depth_tested = false;
   int robot_state = -1;

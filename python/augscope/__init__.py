@@ -282,7 +282,8 @@ def render(run, **options):
     default; 4: multisampled), fxaa (False: raw edges at 1 sample), transparent (then HxWx4 RGBA),
     objectives, sdf_slice, sdf_range, rope/robot/original/target/workspace (False hides), xray
     (False hides the rope's occluded parts), contacts (True marks contact points and support
-    normals), arrows_depth_tested, robot_state, arrow_length, arrow_scale ("auto" or
+    normals), cloud (True: a fitted recording's depth clouds and the spans the fit bridged),
+    arrows_depth_tested, robot_state, arrow_length, arrow_scale ("auto" or
     "absolute:M"), inset ("off", "auto", "top", "side", "front"), scene, example, cache."""
     return _augscope.render(**_render_kwargs(run, options))
 

@@ -81,12 +81,16 @@ void bindFit(py::module_& m) {
           py::gil_scoped_release release;
           raw = augment::loadRawRecording(raw_file, scene.resources->scene.rope.points);
           fits = pipeline::fitRawRecording(*scene.resources, raw, threads);
-          // The scene as `fit-rope --out` names it: relative to the output's folder, else absolute.
-          const fs::path scene_file = fs::absolute(scene.resources->scene.file).lexically_normal();
-          raw.example.scene = out.empty() ? scene_file
-                                          : scene_file.lexically_relative(
-                                                fs::absolute(out).lexically_normal().parent_path());
-          text = augment::fittedRecordingJson(raw, fits).dump(1) + "\n";
+          // The scene and the raw recording as `fit-rope --out` names them: relative to the
+          // output's folder, else absolute.
+          const auto reference = [&](const fs::path& file) {
+            const fs::path absolute = fs::absolute(file).lexically_normal();
+            return out.empty() ? absolute
+                               : absolute.lexically_relative(
+                                     fs::absolute(out).lexically_normal().parent_path());
+          };
+          raw.example.scene = reference(scene.resources->scene.file);
+          text = augment::fittedRecordingJson(raw, fits, reference(raw_file)).dump(1) + "\n";
         }
         py::list states;
         for (const augment::StateFit& s : fits) states.append(stateDict(s));

@@ -162,6 +162,8 @@ RenderArgs renderArgs(const py::kwargs& kwargs) {
       v.no_workspace = !value.cast<bool>();
     else if (key == "contacts")
       v.contacts = value.cast<bool>();
+    else if (key == "cloud")
+      v.cloud = value.cast<bool>();
     else if (key == "xray")
       v.no_xray = !value.cast<bool>();
     else if (key == "arrows_depth_tested")

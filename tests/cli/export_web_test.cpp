@@ -17,12 +17,14 @@
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
 #include "cli/export_web_browser.h"
+#include "common/image_difference.h"
 #include "viz/contact_marks.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using testing_common::CommandResult;
+using testing_common::countColor;
 using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
@@ -135,19 +137,6 @@ TEST_F(ExportWeb, PageLoadsWithoutErrorsAndDrawsTheScene) {
   }
   EXPECT_GT(drawn, kWidth * kHeight / 5);
   EXPECT_GT(cv::countNonZero(ropeMask(image)), 1000);
-}
-
-// Pixels within `tolerance` of an RGB colour (arrows are drawn unlit, in their group's colour).
-int countColor(const cv::Mat& bgr, const cv::Vec3i& rgb, int tolerance = 12) {
-  int n = 0;
-  for (int v = 0; v < bgr.rows; ++v) {
-    for (int u = 0; u < bgr.cols; ++u) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
-      n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
-           std::abs(p[0] - rgb[2]) <= tolerance;
-    }
-  }
-  return n;
 }
 
 TEST_F(ExportWeb, ArrowToggleShowsAndHidesItsGroup) {

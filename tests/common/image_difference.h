@@ -1,11 +1,25 @@
-// How much two images of the same size differ, for tests that compare renders, screenshots and
-// decoded video frames.
+// How much two images of the same size differ, and how many pixels have a colour, for tests that
+// compare renders, screenshots and decoded video frames.
 #pragma once
 
+#include <cstdlib>
 #include <opencv2/core.hpp>
 #include <vector>
 
 namespace testing_common {
+
+// Pixels of a BGR image within `tolerance` per channel of an RGB colour.
+inline int countColor(const cv::Mat& bgr, const cv::Vec3i& rgb, int tolerance = 12) {
+  int n = 0;
+  for (int v = 0; v < bgr.rows; ++v) {
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
+           std::abs(p[0] - rgb[2]) <= tolerance;
+    }
+  }
+  return n;
+}
 
 // Fraction of pixels whose largest channel difference exceeds `threshold`.
 inline double differingFraction(const cv::Mat& a, const cv::Mat& b, int threshold = 24) {
