@@ -80,7 +80,12 @@ void preflightHeader(const std::filesystem::path& path, size_t file_size) {
     std::istringstream tokens(line);
     std::string key, token;
     if (!(tokens >> key) || startsWith(key, "#")) continue;
-    if (startsWith(key, "DATA")) break;
+    // PCL reads on past a DATA line as long as the lines are header lines ("DATA x" followed by
+    // "SIZE 555555554 ..." was sized by the SIZE: found by tests/fuzz, regressions/pcd/
+    // header_after_data); the first other line ends its header, and this one.
+    if (startsWith(key, "DATA") || startsWith(key, "VERSION") || startsWith(key, "TYPE") ||
+        startsWith(key, "VIEWPOINT"))
+      continue;
     std::vector<size_t> values;
     auto readValues = [&](size_t lo, size_t hi) {
       while (tokens >> token) {
@@ -115,6 +120,8 @@ void preflightHeader(const std::filesystem::path& path, size_t file_size) {
       if (values.size() != 1)
         throw core::InputError(path, "PCD header " + key.substr(0, 16) + " needs one value");
       if (startsWith(key, "POINTS")) points = std::max(points, values[0]);
+    } else {
+      break;
     }
   }
   // The largest point step PCL can hold when it reads POINTS: from FIELDS, SIZE or COUNT.
