@@ -26,6 +26,18 @@ std::vector<std::string> fitRejections(const RopeFitDiagnostics& d, const FitThr
   return out;
 }
 
+RopeFitInput ropeFitInput(const Scene& scene, const Points& rope_points,
+                          const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior) {
+  RopeFitInput in;
+  in.cloud = &rope_points;
+  in.grippers = grippers;
+  in.points = scene.rope.points;
+  in.length = scene.rope.length;
+  in.radius = scene.rope.radius;
+  in.prior = prior;
+  return in;
+}
+
 std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
                                    const CloudExclusion* exclusion,
                                    const std::vector<std::vector<double>>& joints,
@@ -48,14 +60,10 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
   };
   for (int k = 0; k < n; ++k) {
     if (!fits[k].filtered.error.empty()) fail(k, fits[k].filtered.error);
-    RopeFitInput in;
-    in.cloud = &fits[k].filtered.points;
-    in.grippers = raw.example.states[k].grippers;
-    in.points = scene.rope.points;
-    in.length = scene.rope.length;
-    in.radius = scene.rope.radius;
-    in.prior = k > 0 ? &fits[k - 1].fit.rope : nullptr;
-    fits[k].fit = fitRope(in, options.fit);
+    fits[k].fit =
+        fitRope(ropeFitInput(scene, fits[k].filtered.points, raw.example.states[k].grippers,
+                             k > 0 ? &fits[k - 1].fit.rope : nullptr),
+                options.fit);
     if (!fits[k].fit.error.empty()) fail(k, fits[k].fit.error);
     fits[k].rejections = fitRejections(fits[k].fit.diagnostics, scene.fit);
   }

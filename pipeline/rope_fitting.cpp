@@ -84,14 +84,8 @@ augment::StateFit fitCloud(const SceneResources& resources, const augment::Point
   augment::StateFit out;
   out.filtered = augment::filterRopeCloud(cloud, options.filter, exclusion.forState(q));
   if (!out.filtered.error.empty()) throw core::InputError(label + ": " + out.filtered.error);
-  augment::RopeFitInput in;
-  in.cloud = &out.filtered.points;
-  in.grippers = grippers;
-  in.points = scene.rope.points;
-  in.length = scene.rope.length;
-  in.radius = scene.rope.radius;
-  in.prior = prior;
-  out.fit = augment::fitRope(in, options.fit);
+  out.fit = augment::fitRope(augment::ropeFitInput(scene, out.filtered.points, grippers, prior),
+                             options.fit);
   if (!out.fit.error.empty()) throw core::InputError(label + ": " + out.fit.error);
   out.rejections = augment::fitRejections(out.fit.diagnostics, scene.fit);
   return out;
