@@ -32,6 +32,7 @@ endif()
 if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
   set_source_files_properties(
     ${OBJECTIVE_SOURCES} objectives.cpp sdf_batch.cpp moved_points.cpp solver.cpp se3.cpp
+    batched_kd_tree.cpp statistical_outliers.cpp rope_fit.cpp
     DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 endif()

@@ -1,15 +1,15 @@
 #include "augment/cloud_filter.h"
 
 #include <pcl/console/print.h>
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
-#include <pcl/search/octree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "augment/batched_kd_tree.h"
+#include "augment/statistical_outliers.h"
 #include "augment/text_format.h"
 
 namespace augment {
@@ -20,15 +20,6 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 // Coordinates beyond this (metres) are no scene of ours; PCL's float voxel indices and squared
 // distances would overflow on them.
 constexpr double kMaxCoordinate = 1e3;
-
-// The clustering's radius searches go through PCL's octree, not its k-d tree: the k-d tree searches
-// through FLANN, which opens an OpenMP parallel region for every single-point query, at a futex
-// system call each. Both are exact. (The outlier filter keeps its k-d tree: for its k-nearest
-// searches the octree is slower than the system calls.)
-pcl::search::Octree<pcl::PointXYZ>::Ptr octreeSearch(double resolution) {
-  return pcl::search::Octree<pcl::PointXYZ>::Ptr(
-      new pcl::search::Octree<pcl::PointXYZ>(resolution));
-}
 
 }  // namespace
 
@@ -73,11 +64,7 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
 
   Cloud::Ptr inliers(new Cloud);
   if (static_cast<int>(kept->size()) > options.outlier_neighbors) {
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-    sor.setInputCloud(kept);
-    sor.setMeanK(options.outlier_neighbors);
-    sor.setStddevMulThresh(options.outlier_stddev);
-    sor.filter(*inliers);
+    *inliers = statisticalInliers(kept, options.outlier_neighbors, options.outlier_stddev);
   } else {
     *inliers = *kept;
   }
@@ -87,7 +74,7 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
     return out;
   }
 
-  const auto tree = octreeSearch(4 * options.cluster_tolerance);
+  const BatchedKdTree::Ptr tree(new BatchedKdTree);
   tree->setInputCloud(inliers);
   std::vector<pcl::PointIndices> clusters;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;

@@ -4,9 +4,11 @@
 // 1. a voxel grid (one centroid per occupied voxel of `voxel` metres), so that the density no
 //    longer depends on the camera's distance and the later steps cost the same for any cloud;
 // 2. exclusion: points the caller's predicate calls inside the environment or a gripper link;
-// 3. statistical outlier removal: a point whose mean distance to its k nearest neighbours is more
-//    than `outlier_stddev` standard deviations above the cloud's mean of that distance is dropped;
-// 4. Euclidean clustering on a kd-tree (points closer than `cluster_tolerance` join a cluster):
+// 3. statistical outlier removal (statistical_outliers.h, PCL's statistic): a point whose mean
+//    distance to its k nearest neighbours is more than `outlier_stddev` standard deviations above
+//    the cloud's mean of that distance is dropped;
+// 4. PCL's Euclidean clustering on a k-d tree (batched_kd_tree.h; points closer than
+//    `cluster_tolerance` join a cluster):
 //    clusters of fewer than `min_cluster_points` points are dropped. Occlusion gaps split the rope
 //    into several clusters, so all large clusters are kept; the cloud is rejected when none spans
 //    `min_rope_span` (the diagonal of its bounding box, metres).

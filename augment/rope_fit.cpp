@@ -114,7 +114,11 @@ Points orderedPath(const Points& nodes, const std::array<Vector3d, 2>& grippers)
   p.insert(p.end(), nodes.begin(), nodes.end());
   p.push_back(grippers[1]);
   const int n = static_cast<int>(p.size());
-  const auto d = [&](int a, int b) { return (p[a] - p[b]).norm(); };
+  // The insertion and the or-opt moves ask for the same distances O(n³) times: a table.
+  std::vector<double> table(static_cast<size_t>(n) * n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) table[static_cast<size_t>(a) * n + b] = (p[a] - p[b]).norm();
+  const auto d = [&](int a, int b) { return table[static_cast<size_t>(a) * n + b]; };
   std::vector<int> order{0, n - 1};
   std::vector<double> to_path(n, INFINITY);  // distance of each node to the nodes in the path
   std::vector<bool> in(n, false);

@@ -66,6 +66,11 @@ foreach(folder augment render cli golden)
       # unit tests of the command line; assimp reads back what export-gltf writes
       target_link_libraries(${binary} PRIVATE augscope_cli assimp::assimp)
     endif()
+    if(folder STREQUAL "augment")
+      # the cloud filter's search and outlier statistic are checked against PCL's own
+      target_include_directories(${binary} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+      target_link_libraries(${binary} PRIVATE ${PCL_LIBRARIES})
+    endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
     target_compile_definitions(${binary} PRIVATE
       AUGSCOPE_BINARY_PATH="$<TARGET_FILE:augscope>" AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
