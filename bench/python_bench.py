@@ -7,6 +7,9 @@ CLI: `augscope augment EXAMPLE --no-trace` per recording (the compute time it re
 timing.seconds, and the processes' wall time), and `augscope batch FOLDER -j 1` (its summary's time). Python: Scene.augment over the same recordings in one process (scene loaded
 once, like the batch), wall time including the conversion to numpy. Dask: augment_dataset on a
 LocalCluster (processes, 1 thread each) after a warm-up that loads the scene in every worker.
+fit_cloud: one camera frame per call (tube-surface clouds of every bundled state made in numpy,
+the previous frame's fit as prior), the median per frame against a floor of Scene.sdf over the
+same points (one pass of the binding over the cloud).
 """
 
 import argparse
@@ -15,11 +18,17 @@ import json
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import time
 
+import numpy as np
+
 import augscope
 import augscope.dask
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python", "tests"))
+from test_fit_rope import tube_cloud  # noqa: E402  (the tests' numpy clouds)
 
 
 def cli_batch(augscope_bin, folder, scene, n, seed):
@@ -53,6 +62,29 @@ def python_loop(scene, examples, n, seed):
     start = time.perf_counter()
     inside = sum(scene.augment(e, n=n, seed=seed).total_seconds for e in examples)
     return time.perf_counter() - start, inside
+
+
+def fit_cloud_frames(scene, examples, repeats):
+    """(median ms per fit_cloud frame, median ms of the floor, frames)."""
+    rng = np.random.default_rng(0)
+    frames = []
+    for example in examples:
+        with open(example) as f:
+            states = json.load(f)["states"]
+        frames.append([(tube_cloud(np.array(s["rope"]), rng), np.array(s["rope"])[[0, -1]])
+                       for s in states])
+    fit, floor = [], []
+    for _ in range(repeats):
+        for recording in frames:
+            prior = None
+            for cloud, grippers in recording:
+                start = time.perf_counter()
+                prior = scene.fit_cloud(cloud, grippers, prior=prior)["rope"]
+                fit.append(time.perf_counter() - start)
+                start = time.perf_counter()
+                scene.sdf(cloud)
+                floor.append(time.perf_counter() - start)
+    return 1e3 * float(np.median(fit)), 1e3 * float(np.median(floor)), len(fit)
 
 
 def dask_run(workers, examples, scene_file, n, seed):
@@ -101,6 +133,9 @@ def main():
     print(f"python Scene.augment loop: {best_py:.3f} s ({total / best_py:.1f} aug/s), "
           f"{100 * (best_py / best_cli - 1):+.1f}% vs cli augment compute; binding overhead (wall "
           f"vs C++ compute of the same calls) {100 * binding:+.2f}%")
+    fit_ms, floor_ms, frames = fit_cloud_frames(scene, examples, args.repeats)
+    print(f"python Scene.fit_cloud: {fit_ms:.2f} ms per frame (median of {frames}), floor "
+          f"Scene.sdf over the same points {floor_ms:.3f} ms, ratio {fit_ms / floor_ms:.1f}")
     if not args.no_dask:
         one = min(dask_run(1, examples, args.scene, args.n, args.seed)
                   for _ in range(args.repeats))

@@ -56,11 +56,24 @@ std::vector<augment::StateFit> fitRawRecording(const SceneResources& resources,
       [&](int count, const std::function<void(int)>& work) { parallelFor(count, threads, work); });
 }
 
-augment::StateFit fitCloud(const SceneResources& resources, const augment::Points& cloud,
-                           const std::array<Eigen::Vector3d, 2>& grippers,
-                           const std::vector<double>& joints, const augment::Points* prior,
-                           const std::string& label) {
-  const augment::Scene& scene = resources.scene;
+namespace {
+
+const augment::RobotModel* robotOf(const SceneResources& resources) {
+  return resources.robot ? &*resources.robot : nullptr;
+}
+
+}  // namespace
+
+CloudFitter::CloudFitter(std::shared_ptr<const SceneResources> resources)
+    : resources_(std::move(resources)),
+      exclusion_(&resources_->sdf, augment::RecordingFitOptions().environment_margin,
+                 robotOf(*resources_)) {}
+
+augment::StateFit CloudFitter::fit(const augment::Points& cloud,
+                                   const std::array<Eigen::Vector3d, 2>& grippers,
+                                   const std::vector<double>& joints, const augment::Points* prior,
+                                   const std::string& label) const {
+  const augment::Scene& scene = resources_->scene;
   checkGrippersHoldTheEnds(scene);
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (!cloud[i].allFinite())
@@ -72,7 +85,7 @@ augment::StateFit fitCloud(const SceneResources& resources, const augment::Point
   if (prior != nullptr && static_cast<int>(prior->size()) != scene.rope.points)
     throw core::InputError(label + ": the prior has " + std::to_string(prior->size()) +
                            " points, the scene's rope " + std::to_string(scene.rope.points));
-  const augment::RobotModel* robot = resources.robot ? &*resources.robot : nullptr;
+  const augment::RobotModel* robot = robotOf(*resources_);
   std::vector<double> q = joints;
   if (robot != nullptr && q.empty()) q = robot->homeJoints();
   if (robot != nullptr && q.size() != robot->jointNames().size())
@@ -80,9 +93,8 @@ augment::StateFit fitCloud(const SceneResources& resources, const augment::Point
                            std::to_string(robot->jointNames().size()));
   // The method of fitRecording for one state (its filter, exclusion and fit, the same options).
   const augment::RecordingFitOptions options;
-  const augment::CloudExclusion exclusion(&resources.sdf, options.environment_margin, robot);
   augment::StateFit out;
-  out.filtered = augment::filterRopeCloud(cloud, options.filter, exclusion.forState(q));
+  out.filtered = augment::filterRopeCloud(cloud, options.filter, exclusion_.forState(q));
   if (!out.filtered.error.empty()) throw core::InputError(label + ": " + out.filtered.error);
   out.fit = augment::fitRope(augment::ropeFitInput(scene, out.filtered.points, grippers, prior),
                              options.fit);

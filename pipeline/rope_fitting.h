@@ -6,8 +6,11 @@
 
 #include <array>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "augment/cloud_exclusion.h"
 #include "augment/raw_recording.h"
 #include "augment/recording_fit.h"
 #include "pipeline/augment_pipeline.h"
@@ -20,12 +23,23 @@ namespace pipeline {
 std::vector<augment::StateFit> fitRawRecording(const SceneResources& resources,
                                                const augment::RawRecording& raw, int threads);
 
-// One cloud (a camera frame), world frame: joints in the robot's jointNames() order (empty: its
-// home joints), prior: the previous frame's fitted points or null. `label` names the cloud in a
-// core::InputError (a non-finite point, no rope in it).
-augment::StateFit fitCloud(const SceneResources& resources, const augment::Points& cloud,
-                           const std::array<Eigen::Vector3d, 2>& grippers,
-                           const std::vector<double>& joints, const augment::Points* prior,
-                           const std::string& label);
+// One cloud (a camera frame) at a time, as a live camera loop fits them: the exclusion's gripper
+// link meshes are read once, when the fitter is made, not for every frame.
+class CloudFitter {
+ public:
+  explicit CloudFitter(std::shared_ptr<const SceneResources> resources);
+
+  // World frame: joints in the robot's jointNames() order (empty: its home joints), prior: the
+  // previous frame's fitted points or null. `label` names the cloud in a core::InputError (a
+  // non-finite point, no rope in it). Thread-safe: the fitter is not changed by a fit.
+  augment::StateFit fit(const augment::Points& cloud,
+                        const std::array<Eigen::Vector3d, 2>& grippers,
+                        const std::vector<double>& joints, const augment::Points* prior,
+                        const std::string& label) const;
+
+ private:
+  std::shared_ptr<const SceneResources> resources_;
+  augment::CloudExclusion exclusion_;
+};
 
 }  // namespace pipeline

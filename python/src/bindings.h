@@ -6,12 +6,15 @@
 #include <memory>
 
 #include "pipeline/augment_pipeline.h"
+#include "pipeline/rope_fitting.h"
 
 namespace augscope_python {
 
 // A loaded scene: what every call on a Scene shares (Python: augscope.Scene wraps it).
 struct NativeScene {
   std::shared_ptr<const pipeline::SceneResources> resources;
+  // fit_cloud's, made with the scene: it reads the gripper link meshes once, not every frame.
+  std::shared_ptr<const pipeline::CloudFitter> cloud_fitter;
 };
 
 void bindScene(pybind11::module_& m);     // scene_binding.cpp: Scene.load, augment, sdf

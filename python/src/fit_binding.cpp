@@ -116,8 +116,8 @@ void bindFit(py::module_& m) {
         augment::StateFit fit;
         {
           py::gil_scoped_release release;
-          fit = pipeline::fitCloud(*scene.resources, points, {held[0], held[1]}, joints,
-                                   previous ? &*previous : nullptr, label);
+          fit = scene.cloud_fitter->fit(points, {held[0], held[1]}, joints,
+                                        previous ? &*previous : nullptr, label);
         }
         return stateDict(fit);
       },

@@ -190,6 +190,7 @@ void bindScene(py::module_& m) {
             NativeScene s;
             py::gil_scoped_release release;
             s.resources = pipeline::loadSceneResources(path, cache);
+            s.cloud_fitter = std::make_shared<pipeline::CloudFitter>(s.resources);
             return s;
           },
           py::arg("path"), py::arg("cache") = "")

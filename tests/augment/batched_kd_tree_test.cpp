@@ -38,7 +38,7 @@ std::vector<Cloud::Ptr> voxelizedClouds() {
         augment::SyntheticCloudOptions o;
         o.outlier_share = outliers;
         const augment::Points points = augment::syntheticRopeCloud(
-            ex.states[k].rope, 0.005, o, augment::splitmix64(k ^ augment::fnv1a64(ex.name)));
+            ex.states[k].rope, 0.01, o, augment::splitmix64(k ^ augment::fnv1a64(ex.name)));
         Cloud::Ptr raw(new Cloud);
         for (const Eigen::Vector3d& p : points)
           raw->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
