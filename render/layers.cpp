@@ -300,7 +300,7 @@ PointsLayer::PointsLayer(std::string name, Points points, double radius, Colors 
 std::vector<Batch> PointsLayer::build() const {
   Batch batch;
   for (std::size_t i = 0; i < points_.size(); ++i) {
-    appendSphere(batch, points_[i], radius_, pick(colors_, i), 12, 6);
+    appendSphere(batch, points_[i], radius_, pick(colors_, i), slices, stacks);
   }
   return {std::move(batch)};
 }

@@ -58,6 +58,9 @@ class TubeLayer : public Layer {
 class PointsLayer : public Layer {
  public:
   PointsLayer(std::string name, Points points, double radius, Colors colors);
+  // Each point's sphere: `slices` around its axis, `stacks` from pole to pole. Points a few
+  // pixels wide (a depth camera's cloud) look the same with far fewer.
+  int slices = 12, stacks = 6;
   std::vector<Batch> build() const override;
 
  private:

@@ -14,8 +14,12 @@ std::unique_ptr<render::PointsLayer> cloudLayer(const augment::RecordedFit& fit,
     for (const Eigen::Vector3d& p : cloud) points.push_back(X.apply(p, c));
   }
   const size_t count = points.size();
-  return std::make_unique<render::PointsLayer>("cloud", std::move(points), 0.0012,
-                                               render::Colors(count, kCloudColor));
+  auto layer = std::make_unique<render::PointsLayer>("cloud", std::move(points), 0.0012,
+                                                     render::Colors(count, kCloudColor));
+  // A few pixels across: 24 triangles per point draw the same dots as 120 at a fifth the cost.
+  layer->slices = 6;
+  layer->stacks = 3;
+  return layer;
 }
 
 render::Points polylineSpan(const render::Points& line, double a, double b) {
