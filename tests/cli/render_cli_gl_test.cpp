@@ -11,6 +11,7 @@
 
 #include "augment/augmentation_io.h"
 #include "augment/example.h"
+#include "common/image_difference.h"
 #include "common/run_command.h"
 #include "common/scene_copy.h"
 #include "render/image_io.h"
@@ -45,20 +46,6 @@ class RenderCommand : public ::testing::Test {
   static fs::path root_;
 };
 fs::path RenderCommand::root_;
-
-// Pixels within `tolerance` (per channel, BGR) of an RGB colour.
-int countColor(const cv::Mat& bgra, cv::Rect roi, const Eigen::Vector3i& rgb, int tolerance = 12) {
-  int n = 0;
-  const cv::Mat m = bgra(roi);
-  for (int v = 0; v < m.rows; ++v) {
-    for (int u = 0; u < m.cols; ++u) {
-      const cv::Vec4b p = m.at<cv::Vec4b>(v, u);
-      n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
-           std::abs(p[0] - rgb[2]) <= tolerance;
-    }
-  }
-  return n;
-}
 
 cv::Mat readBgra(const fs::path& p) {
   cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
@@ -178,14 +165,14 @@ TEST_F(RenderCommand, ObjectivesPanelsShowOnlyTheirOwnArrows) {
   // tiles of 640 x 360 with 2-pixel gaps below a 31-pixel title band (overlay scale 0.6).
   ASSERT_EQ(image.size(), cv::Size(4 * 640 + 3 * 2, 31 + 2 * 360 + 2));
   auto tile = [](int i) { return cv::Rect((i % 4) * 642, 31 + (i / 4) * 362, 640, 360); };
-  const Eigen::Vector3i attract(0xd6, 0x27, 0x28);  // occupancy red, lit: compare loosely
-  const int in_occupancy = countColor(image, tile(3), attract, 40);
+  const cv::Vec3i attract(0xd6, 0x27, 0x28);  // occupancy red, lit: compare loosely
+  const int in_occupancy = testing_common::countColor(image(tile(3)), attract, 40);
   EXPECT_GT(in_occupancy, 30);
   // No occupancy-red arrows in the target and bbox panels (the environment is brown, not red).
-  EXPECT_LT(countColor(image, tile(0), attract, 40), in_occupancy / 10 + 5);
-  EXPECT_LT(countColor(image, tile(1), attract, 40), in_occupancy / 10 + 5);
+  EXPECT_LT(testing_common::countColor(image(tile(0)), attract, 40), in_occupancy / 10 + 5);
+  EXPECT_LT(testing_common::countColor(image(tile(1)), attract, 40), in_occupancy / 10 + 5);
   // The total panel has its black arrows.
-  EXPECT_GT(countColor(image, tile(6), Eigen::Vector3i(0x11, 0x11, 0x11), 25), 20);
+  EXPECT_GT(testing_common::countColor(image(tile(6)), cv::Vec3i(0x11, 0x11, 0x11), 25), 20);
 }
 
 TEST_F(RenderCommand, ProgressPutsTheStepsSideBySide) {

@@ -8,12 +8,16 @@
 
 namespace testing_common {
 
-// Pixels of a BGR image within `tolerance` per channel of an RGB colour.
+// Pixels of a BGR or BGRA image (or a region of one) within `tolerance` per channel of an RGB
+// colour; alpha is not looked at.
 inline int countColor(const cv::Mat& bgr, const cv::Vec3i& rgb, int tolerance = 12) {
+  CV_Assert(bgr.depth() == CV_8U && (bgr.channels() == 3 || bgr.channels() == 4));
+  const int channels = bgr.channels();
   int n = 0;
   for (int v = 0; v < bgr.rows; ++v) {
+    const unsigned char* row = bgr.ptr<unsigned char>(v);
     for (int u = 0; u < bgr.cols; ++u) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      const unsigned char* p = row + u * channels;
       n += std::abs(p[2] - rgb[0]) <= tolerance && std::abs(p[1] - rgb[1]) <= tolerance &&
            std::abs(p[0] - rgb[2]) <= tolerance;
     }
