@@ -7,15 +7,15 @@
 
 namespace augment {
 
-// The batch of one kind of query: row i holds the neighbours of point i, nearest first.
-struct Batch {
-  bool valid = false;
-  double parameter = 0;  // k or the radius
-  std::vector<std::vector<size_t>> indices;
-  std::vector<std::vector<float>> sqr_distances;
-};
-
 struct BatchedKdTree::Impl {
+  // The answers to one kind of query: row i holds the neighbours of point i, nearest first.
+  struct Batch {
+    bool valid = false;
+    double parameter = 0;  // k or the radius
+    std::vector<std::vector<size_t>> indices;
+    std::vector<std::vector<float>> sqr_distances;
+  };
+
   std::vector<float> coordinates;  // x, y, z of each point, FLANN's row-major matrix
   std::unique_ptr<flann::Index<flann::L2_Simple<float>>> index;
   Batch knn, radius;
@@ -55,8 +55,8 @@ void BatchedKdTree::setInputCloud(const PointCloudConstPtr& cloud, const Indices
         throw std::invalid_argument("BatchedKdTree: a subset of indices is not supported");
   input_ = cloud;
   indices_ = indices;
-  impl_->knn = Batch();
-  impl_->radius = Batch();
+  impl_->knn = Impl::Batch();
+  impl_->radius = Impl::Batch();
   impl_->coordinates.clear();
   impl_->coordinates.reserve(3 * cloud->size());
   for (const pcl::PointXYZ& p : *cloud) {
@@ -74,7 +74,7 @@ void BatchedKdTree::setInputCloud(const PointCloudConstPtr& cloud, const Indices
 
 int BatchedKdTree::nearestKSearch(pcl::index_t index, int k, pcl::Indices& k_indices,
                                   std::vector<float>& k_sqr_distances) const {
-  Batch& batch = impl_->knn;
+  Impl::Batch& batch = impl_->knn;
   if (!impl_->index || k <= 0) return 0;
   if (!batch.valid || batch.parameter != k) {
     batch.valid = true;
@@ -88,7 +88,7 @@ int BatchedKdTree::nearestKSearch(pcl::index_t index, int k, pcl::Indices& k_ind
 
 int BatchedKdTree::radiusSearch(pcl::index_t index, double radius, pcl::Indices& k_indices,
                                 std::vector<float>& k_sqr_distances, unsigned int max_nn) const {
-  Batch& batch = impl_->radius;
+  Impl::Batch& batch = impl_->radius;
   if (!impl_->index) return 0;
   if (!batch.valid || batch.parameter != radius) {
     batch.valid = true;
