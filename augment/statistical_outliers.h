@@ -2,7 +2,7 @@
 // over BatchedKdTree: for each point the mean distance d_i to its k nearest neighbours (itself
 // excluded); with μ and σ the mean and the sample standard deviation of the d_i, the points with
 // d_i > μ + stddev_mul · σ are dropped. Same arithmetic, same order, so the same points as PCL's
-// filter keeps (tests/augment/statistical_outliers_test.cpp holds it to that); PCL's filter cannot
+// filter keeps (tests/augment/batched_kd_tree_test.cpp holds it to that); PCL's filter cannot
 // be given another search, and its own k-d tree costs a system call per point.
 #pragma once
 

@@ -21,6 +21,10 @@ void checkGrippersHoldTheEnds(const augment::Scene& scene) {
                                            std::to_string(scene.rope.points - 1) + ")");
 }
 
+const augment::RobotModel* robotOf(const SceneResources& resources) {
+  return resources.robot ? &*resources.robot : nullptr;
+}
+
 // State k's joints in the robot's order (its home joints where the recording names none).
 std::vector<double> robotOrder(const augment::RobotModel& robot, const augment::Example& example,
                                int k) {
@@ -41,7 +45,7 @@ std::vector<augment::StateFit> fitRawRecording(const SceneResources& resources,
   if (threads < 0) throw core::InputError("threads is negative, expected >= 0");
   checkGrippersHoldTheEnds(resources.scene);
   std::vector<std::vector<double>> joints;
-  const augment::RobotModel* robot = resources.robot ? &*resources.robot : nullptr;
+  const augment::RobotModel* robot = robotOf(resources);
   if (robot != nullptr) {
     augment::checkJointNames(raw.example, robot->jointNames(), raw.file);
     for (size_t k = 0; k < raw.example.states.size(); ++k)
@@ -55,14 +59,6 @@ std::vector<augment::StateFit> fitRawRecording(const SceneResources& resources,
       raw, resources.scene, &exclusion, joints, options,
       [&](int count, const std::function<void(int)>& work) { parallelFor(count, threads, work); });
 }
-
-namespace {
-
-const augment::RobotModel* robotOf(const SceneResources& resources) {
-  return resources.robot ? &*resources.robot : nullptr;
-}
-
-}  // namespace
 
 CloudFitter::CloudFitter(std::shared_ptr<const SceneResources> resources)
     : resources_(std::move(resources)),

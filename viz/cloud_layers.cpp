@@ -16,7 +16,7 @@ std::unique_ptr<render::PointsLayer> cloudLayer(const augment::RecordedFit& fit,
   const size_t count = points.size();
   auto layer = std::make_unique<render::PointsLayer>("cloud", std::move(points), 0.0012,
                                                      render::Colors(count, kCloudColor));
-  // A few pixels across: 24 triangles per point draw the same dots as 120 at a fifth the cost.
+  // A few pixels across: 24 triangles per point draw the same dots as the default 120.
   layer->slices = 6;
   layer->stacks = 3;
   return layer;
