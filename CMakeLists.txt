@@ -51,6 +51,8 @@ find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# FFmpeg's libraries for MP4 writing (render/video_writer.h): x264's preset is set through them.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 # PCL without VTK/Qt: PCD files, kd-trees, and the filters and clustering of fit-rope.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation)

@@ -2,14 +2,18 @@
 // of the bundled engine bay (environment meshes, rope tubes, robot visuals, arrows, workspace box,
 // SDF heatmap) and the floor (clear + resolve + readback only). Each benchmark reports median_ms
 // over its iterations; the frame benchmark also reports the floor's median and the ratio frame /
-// floor.
+// floor. BM_RenderCostPerLayer prints what each layer costs; BM_VideoEncodeFrame times the MP4
+// writer on rendered frames.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "augment/mesh.h"
 #include "augment/robot.h"
@@ -19,6 +23,7 @@
 #include "render/image_compare.h"
 #include "render/layers.h"
 #include "render/renderer.h"
+#include "render/video_writer.h"
 
 namespace {
 
@@ -262,26 +267,68 @@ BENCHMARK(BM_RenderFrameNoFxaa)->Unit(benchmark::kMillisecond)->UseRealTime()->M
 
 }  // namespace
 namespace {
-void BM_TmpPerLayer(benchmark::State& state) {
+
+// What each layer of the frame costs: the frame's median without it, subtracted from the whole
+// (one sample, no FXAA), printed per layer with its triangle count.
+void BM_RenderCostPerLayer(benchmark::State& state) {
   BenchScene& s = scene();
   s.renderer->settings().fxaa = false;
-  auto t = [&] {
+  auto median = [&] {
     std::vector<double> ms;
     for (int i = 0; i < 30; ++i)
       ms.push_back(timeMs([&] { s.renderer->render(s.camera, s.list); }));
     return medianMs(ms);
   };
   for (auto _ : state) {
-    const double all = t();
-    std::printf("all %.2f\n", all);
+    const double all = median();
+    state.counters["all_ms"] = all;
     for (auto& l : s.layers) {
       l->enabled = false;
-      std::printf("without %-20s %.2f (tris %d)\n", l->name().c_str(), all - t(),
+      std::printf("without %-20s saves %.2f ms (%d triangles)\n", l->name().c_str(), all - median(),
                   l->triangleCount());
       l->enabled = true;
     }
   }
   s.renderer->settings().fxaa = true;
 }
-BENCHMARK(BM_TmpPerLayer)->Iterations(1);
+BENCHMARK(BM_RenderCostPerLayer)->Iterations(1);
+
+// Encoding a 1280x720 video of the frame with the rope moving (30 frames, rendered once): per
+// frame, at the writer's default preset (0) and at x264's "medium" (1, FFmpeg's default, what
+// OpenCV's writer used), with the render floor of the same run for the ratio.
+void BM_VideoEncodeFrame(benchmark::State& state) {
+  BenchScene& s = scene();
+  render::TubeLayer* tube = nullptr;
+  for (auto& l : s.layers) {
+    if (l->name() == "rope") tube = dynamic_cast<render::TubeLayer*>(l.get());
+  }
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 30; ++i) {
+    tube->setPolylines({rope(25, 0.72 - 0.004 * i, 0.002 * i), rope(25, 0.62, 0.06)});
+    frames.push_back(s.renderer->render(s.camera, s.list).color.clone());
+  }
+  render::VideoEncoding encoding;
+  if (state.range(0) == 1) encoding.preset = "medium";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("augscope_bench_" + std::to_string(getpid()) + ".mp4");
+  std::vector<double> ms;
+  for (auto _ : state) {
+    render::VideoWriter writer(path, 30, frames[0].size(), encoding);
+    const double total = timeMs([&] {
+      for (const cv::Mat& frame : frames) writer.write(frame);
+      writer.close();
+    });
+    ms.push_back(total / frames.size());
+  }
+  std::filesystem::remove(path);
+  state.counters["median_ms"] = medianMs(ms);
+  state.counters["ratio_to_render_floor"] = medianMs(ms) / medianMs(floorMs(s));
+}
+BENCHMARK(BM_VideoEncodeFrame)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+
 }  // namespace

@@ -6,8 +6,8 @@ add_library(render STATIC ${RENDER_SOURCES})
 target_include_directories(render PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(render PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(render
-  PUBLIC augscope_core Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-  PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json augscope_warnings)
+  PUBLIC augscope_core Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV nlohmann_json::nlohmann_json augscope_warnings)
 target_include_directories(render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's fixed-size expressions in the tube
 # builder; keep it a warning there so -Werror builds pass.

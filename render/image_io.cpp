@@ -1,7 +1,6 @@
 #include "render/image_io.h"
 
 #include <fcntl.h>
-#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <array>
@@ -12,13 +11,19 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <stdexcept>
 
 #include "core/input_error.h"
 
 namespace render {
 namespace fs = std::filesystem;
+
+fs::path temporaryPathFor(const fs::path& path) {
+  fs::path t = path;
+  t.replace_filename("." + path.stem().string() + ".tmp" + std::to_string(getpid()) +
+                     path.extension().string());
+  return t;
+}
 
 namespace {
 
@@ -32,14 +37,6 @@ std::uint32_t readBe32(const unsigned char* p) {
 void appendBe32(std::vector<unsigned char>& out, std::uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8)
     out.push_back(static_cast<unsigned char>(v >> shift));
-}
-
-// A temporary name beside path, keeping the extension (encoders pick the format by it).
-fs::path tempPath(const fs::path& path) {
-  fs::path t = path;
-  t.replace_filename("." + path.stem().string() + ".tmp" + std::to_string(getpid()) +
-                     path.extension().string());
-  return t;
 }
 
 std::vector<unsigned char> encode(const fs::path& path, const std::string& ext, const cv::Mat& m) {
@@ -57,17 +54,6 @@ std::vector<unsigned char> encode(const fs::path& path, const std::string& ext, 
 void writeJsonAtomic(const fs::path& path, const nlohmann::json& j) {
   const std::string text = j.dump(2) + "\n";
   writeFileAtomic(path, std::vector<unsigned char>(text.begin(), text.end()));
-}
-
-// FFmpeg reports no write errors through OpenCV, so when a video fails, say whether its disk is
-// full: ": No space left on device", or nothing.
-std::string diskFullNote(const fs::path& file) {
-  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  struct statvfs disk {};
-  if (::statvfs(dir.c_str(), &disk) == 0 && disk.f_bavail == 0) {
-    return std::string(": ") + std::strerror(ENOSPC);
-  }
-  return "";
 }
 
 void requireType(const fs::path& path, const cv::Mat& m, int type, const char* what) {
@@ -95,7 +81,7 @@ std::uint32_t crc32(const unsigned char* data, std::size_t size, std::uint32_t c
 }
 
 void writeFileAtomic(const fs::path& path, const std::vector<unsigned char>& bytes) {
-  const fs::path temp = tempPath(path);
+  const fs::path temp = temporaryPathFor(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     throw core::InputError(
@@ -253,92 +239,6 @@ void writeCameraJson(const fs::path& path, const Camera& camera, const Provenanc
     for (const auto& [k, v] : provenance) j["provenance"][k] = v;
   }
   writeJsonAtomic(path, j);
-}
-
-// ---- VideoWriter
-struct VideoWriter::Impl {
-  cv::VideoWriter writer;
-};
-
-VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size)
-    : path_(std::move(path)), size_(size), impl_(std::make_unique<Impl>()) {
-  if (size.width <= 0 || size.height <= 0 || size.width % 2 || size.height % 2) {
-    throw std::invalid_argument(path_.filename().string() + ": video frame size " +
-                                std::to_string(size.width) + "x" + std::to_string(size.height) +
-                                " must be positive and even");
-  }
-  if (!(fps > 0)) throw std::invalid_argument(path_.filename().string() + ": fps must be positive");
-  temp_ = tempPath(path_);
-  for (const char* codec : {"avc1", "mp4v"}) {
-    const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
-    if (impl_->writer.open(temp_.string(), cv::CAP_FFMPEG, fourcc, fps, size, true) &&
-        impl_->writer.isOpened()) {
-      codec_ = codec;
-      break;
-    }
-    impl_->writer.release();
-    std::error_code ec;
-    fs::remove(temp_, ec);
-  }
-  if (codec_.empty()) {
-    throw core::InputError(
-        path_, "cannot open a video writer (tried avc1 and mp4v via FFmpeg)" + diskFullNote(temp_));
-  }
-}
-
-VideoWriter::~VideoWriter() {
-  if (impl_->writer.isOpened()) {
-    impl_->writer.release();
-    std::error_code ec;
-    fs::remove(temp_, ec);
-  }
-}
-
-void VideoWriter::write(const cv::Mat& frame) {
-  if (!impl_->writer.isOpened()) {
-    throw std::logic_error(path_.filename().string() + ": write after close");
-  }
-  if (frame.size() != size_ || frame.depth() != CV_8U ||
-      (frame.channels() != 3 && frame.channels() != 4)) {
-    throw std::invalid_argument(path_.filename().string() + ": frame " +
-                                std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-                                " with " + std::to_string(frame.channels()) +
-                                " channels, expected 8-bit BGR(A) " + std::to_string(size_.width) +
-                                "x" + std::to_string(size_.height));
-  }
-  if (frame.channels() == 4) {
-    cv::Mat bgr;
-    cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
-    impl_->writer.write(bgr);
-  } else {
-    impl_->writer.write(frame);
-  }
-  ++frames_;
-}
-
-void VideoWriter::close() {
-  if (!impl_->writer.isOpened()) return;
-  impl_->writer.release();
-  // FFmpeg's muxer reports no write errors through OpenCV (a full disk gives a truncated MP4 with
-  // no index), so read the container back before it may take the final name.
-  const int readable = [&] {
-    cv::VideoCapture check(temp_.string(), cv::CAP_FFMPEG);
-    return check.isOpened() ? static_cast<int>(check.get(cv::CAP_PROP_FRAME_COUNT)) : -1;
-  }();
-  if (readable != frames_) {
-    std::error_code ec;
-    fs::remove(temp_, ec);
-    throw core::InputError(
-        path_, "the encoded video is incomplete (" +
-                   (readable < 0 ? std::string("unreadable") : std::to_string(readable)) + " of " +
-                   std::to_string(frames_) + " frames)" + diskFullNote(temp_));
-  }
-  std::error_code ec;
-  fs::rename(temp_, path_, ec);
-  if (ec) {
-    fs::remove(temp_, ec);
-    throw core::InputError(path_, "cannot rename temporary video into place");
-  }
 }
 
 }  // namespace render

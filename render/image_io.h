@@ -20,6 +20,10 @@ namespace render {
 
 using Provenance = std::map<std::string, std::string>;
 
+// A temporary name beside path, keeping the extension (encoders pick the format by it), for
+// writing a file that a rename then puts into place.
+std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
+
 // Writes bytes to path via a temporary file and rename.
 void writeFileAtomic(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
 
@@ -51,30 +55,5 @@ void writeProvenanceSidecar(const std::filesystem::path& path, const Provenance&
 // "orthographic": K without the division by z), "convention"}.
 void writeCameraJson(const std::filesystem::path& path, const Camera& camera,
                      const Provenance& provenance = {});
-
-// An MP4 writer: H.264 ('avc1') where FFmpeg has it, else MPEG-4 Part 2 ('mp4v'). Frames go to a
-// temporary file that close() renames into place; destroying a writer that was not closed deletes
-// the temporary file (no partial videos). Frame sizes must be even (4:2:0 chroma).
-class VideoWriter {
- public:
-  VideoWriter(std::filesystem::path path, double fps, cv::Size size);
-  ~VideoWriter();
-  VideoWriter(const VideoWriter&) = delete;
-  VideoWriter& operator=(const VideoWriter&) = delete;
-
-  // BGR or BGRA (alpha dropped) 8-bit frame of exactly the writer's size.
-  void write(const cv::Mat& frame);
-  void close();
-  const std::string& codec() const { return codec_; }
-  int frames() const { return frames_; }
-
- private:
-  struct Impl;
-  std::filesystem::path path_, temp_;
-  cv::Size size_;
-  std::string codec_;
-  int frames_ = 0;
-  std::unique_ptr<Impl> impl_;
-};
 
 }  // namespace render

@@ -196,8 +196,11 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint ids_fbo = 0, ids_id = 0, ids_z = 0, ids_depth = 0;
-  // The cached background (Layer::cacheable): a multisample copy of colour and depth after the
-  // cacheable opaque layers were drawn, and what it was drawn from.
+  // The cached background (Layer::cacheable): a multisample copy of the colour after the cacheable
+  // opaque layers and the leading cacheable translucent ones were drawn, and of the depth before
+  // the translucent ones (later opaque layers are tested against opaque depth only), and what it
+  // was drawn from. The depth buffers carry a stencil: later opaque layers mark where they drew,
+  // and the cached translucent layers are drawn again there only.
   GLuint bg_fbo = 0, bg_color = 0, bg_depth = 0;
   struct BackgroundKey {
     std::vector<double> numbers;  // camera, size, samples, clear colour, layer poses and alpha
@@ -207,10 +210,10 @@ struct Renderer::Impl {
   };
   std::optional<BackgroundKey> bg_key;
 
-  void drawBackground(const std::vector<Layer*>& cached, const Camera& camera,
-                      const DrawTarget& target, const Eigen::Vector3f& clear_colour,
-                      bool transparent);
-  void copyBackground(bool to_background);
+  void drawBackground(const std::vector<Layer*>& cached, const std::vector<Layer*>& translucent,
+                      const Camera& camera, const DrawTarget& target,
+                      const Eigen::Vector3f& clear_colour, bool transparent);
+  void copyBackground(bool to_background, GLbitfield buffers);
   cv::Mat colorPass(const SortedLayers& sorted, const Camera& camera, DrawTarget& target,
                     const RenderSettings& settings);
   void idsPass(const std::vector<Layer*>& opaque, const Camera& camera, DrawTarget& target,
@@ -237,19 +240,21 @@ struct Renderer::Impl {
     height = h;
     samples = s;
     msaa_color = renderbuffer(s, GL_RGBA8, w, h);
-    msaa_depth = renderbuffer(s, GL_DEPTH_COMPONENT24, w, h);
+    msaa_depth = renderbuffer(s, GL_DEPTH24_STENCIL8, w, h);
     glGenFramebuffers(1, &msaa_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              msaa_depth);
     checkFramebuffer("colour");
 
     bg_color = renderbuffer(s, GL_RGBA8, w, h);
-    bg_depth = renderbuffer(s, GL_DEPTH_COMPONENT24, w, h);
+    bg_depth = renderbuffer(s, GL_DEPTH24_STENCIL8, w, h);
     glGenFramebuffers(1, &bg_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, bg_fbo);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, bg_color);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, bg_depth);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              bg_depth);
     checkFramebuffer("background");
 
     resolve_color = renderbuffer(1, GL_RGBA8, w, h);
@@ -414,15 +419,18 @@ void drawOnTop(const std::vector<Layer*>& on_top, const Camera& camera, const Dr
 
 }  // namespace
 
-// The cacheable opaque layers, from the cached background when it was drawn from the same camera,
-// clear colour, layers, generations, poses and alphas (the depth test makes the result
-// independent of the order opaque layers are drawn in, up to exact ties); else cleared and drawn,
-// and cached.
-void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached, const Camera& camera,
+// The cacheable opaque layers and the leading cacheable translucent ones, from the cached
+// background when it was drawn from the same camera, clear colour, layers, generations, poses and
+// alphas (the depth test makes the result independent of the order opaque layers are drawn in, up
+// to exact ties); else cleared and drawn, and cached. Leaves the opaque layers' depth and a zero
+// stencil.
+void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached,
+                                    const std::vector<Layer*>& translucent, const Camera& camera,
                                     const DrawTarget& target, const Eigen::Vector3f& clear_colour,
                                     bool transparent) {
-  if (cached.empty()) {
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const GLbitfield all = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT;
+  if (cached.empty() && translucent.empty()) {
+    glClear(all);
     return;
   }
   BackgroundKey key;
@@ -433,33 +441,42 @@ void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached, const Cam
       key.numbers.end(),
       {double(camera.orthographic()), camera.near(), camera.far(), double(width), double(height),
        double(samples), clear_colour.x(), clear_colour.y(), clear_colour.z(), double(transparent)});
-  for (const Layer* layer : cached) {
-    key.layers.push_back(layer);
-    key.generations.push_back(layer->generation());
-    const Eigen::Matrix4d X = layer->X_WL.matrix();
-    key.numbers.insert(key.numbers.end(), X.data(), X.data() + 16);
-    key.numbers.push_back(layer->alpha);
+  for (const std::vector<Layer*>* group : {&cached, &translucent}) {
+    for (const Layer* layer : *group) {
+      key.layers.push_back(layer);
+      key.generations.push_back(layer->generation());
+      const Eigen::Matrix4d X = layer->X_WL.matrix();
+      key.numbers.insert(key.numbers.end(), X.data(), X.data() + 16);
+      key.numbers.push_back(layer->alpha);
+      key.numbers.push_back(layer->depth_prepass);
+    }
+    key.layers.push_back(nullptr);  // where the opaque ones end
   }
-  if (bg_key && *bg_key == key) {
-    copyBackground(/*to_background=*/false);
-    return;
+  if (!bg_key || !(*bg_key == key)) {
+    glClear(all);
+    for (Layer* layer : cached) layer->draw(camera, target);
+    copyBackground(/*to_background=*/true, GL_DEPTH_BUFFER_BIT);
+    drawTranslucent(translucent, camera, target);
+    copyBackground(/*to_background=*/true, GL_COLOR_BUFFER_BIT);
+    bg_key = std::move(key);
   }
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  for (Layer* layer : cached) layer->draw(camera, target);
-  copyBackground(/*to_background=*/true);
-  bg_key = std::move(key);
+  copyBackground(/*to_background=*/false, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 }
 
-// A raw copy of the multisample renderbuffers to or from the cached background (GL 4.3
-// glCopyImageSubData: a memcpy on llvmpipe, where a multisample depth blit costs more than
-// redrawing the layers).
-void Renderer::Impl::copyBackground(bool to_background) {
+// A raw copy of the multisample colour or depth-stencil renderbuffer to or from the cached
+// background (GL 4.3 glCopyImageSubData: a memcpy on llvmpipe, where a multisample depth blit
+// costs more than redrawing the layers).
+void Renderer::Impl::copyBackground(bool to_background, GLbitfield buffers) {
   const GLuint color[2] = {msaa_color, bg_color}, depth[2] = {msaa_depth, bg_depth};
   const int from = to_background ? 0 : 1, to = 1 - from;
-  glCopyImageSubData(color[from], GL_RENDERBUFFER, 0, 0, 0, 0, color[to], GL_RENDERBUFFER, 0, 0, 0,
-                     0, width, height, 1);
-  glCopyImageSubData(depth[from], GL_RENDERBUFFER, 0, 0, 0, 0, depth[to], GL_RENDERBUFFER, 0, 0, 0,
-                     0, width, height, 1);
+  if (buffers & GL_COLOR_BUFFER_BIT) {
+    glCopyImageSubData(color[from], GL_RENDERBUFFER, 0, 0, 0, 0, color[to], GL_RENDERBUFFER, 0, 0,
+                       0, 0, width, height, 1);
+  }
+  if (buffers & GL_DEPTH_BUFFER_BIT) {
+    glCopyImageSubData(depth[from], GL_RENDERBUFFER, 0, 0, 0, 0, depth[to], GL_RENDERBUFFER, 0, 0,
+                       0, 0, width, height, 1);
+  }
 }
 
 // The colour pass: multisampled, blended; background, the other opaque layers, the translucent
@@ -479,9 +496,38 @@ cv::Mat Renderer::Impl::colorPass(const SortedLayers& sorted, const Camera& came
   target.pass = Pass::kColor;
   std::vector<Layer*> cached, rest;
   for (Layer* layer : sorted.opaque) (layer->cacheable ? cached : rest).push_back(layer);
-  drawBackground(cached, camera, target, bg, settings.transparent_background);
-  for (Layer* layer : rest) layer->draw(camera, target);
-  drawTranslucent(sorted.translucent, camera, target);
+  // The leading cacheable translucent layers are part of the cached background; the others are
+  // drawn after them, as the caller ordered them.
+  const auto first_uncached = std::find_if(sorted.translucent.begin(), sorted.translucent.end(),
+                                           [](const Layer* layer) { return !layer->cacheable; });
+  const std::vector<Layer*> cached_translucent(sorted.translucent.begin(), first_uncached),
+      translucent(first_uncached, sorted.translucent.end());
+  drawBackground(cached, cached_translucent, camera, target, bg, settings.transparent_background);
+  if (cached_translucent.empty()) {
+    for (Layer* layer : rest) layer->draw(camera, target);
+  } else {
+    // Where a later opaque layer drew (stencil 1) the cached translucent colour is stale: draw
+    // those layers again there only. Elsewhere the cached colour is what drawing them gives.
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    for (Layer* layer : rest) layer->draw(camera, target);
+    glStencilFunc(GL_EQUAL, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    drawTranslucent(cached_translucent, camera, target);
+    glDisable(GL_STENCIL_TEST);
+    // Later passes test against the translucent layers' depth too (their pre-pass writes it),
+    // which the cache does not hold: write it everywhere when a later pass could see it.
+    const bool depth_read = !translucent.empty() ||
+                            std::any_of(cached.begin(), cached.end(),
+                                        [](const Layer* layer) { return layer->xray_alpha > 0; });
+    if (depth_read) {
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      for (Layer* layer : cached_translucent) layer->draw(camera, target);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    }
+  }
+  drawTranslucent(translucent, camera, target);
   drawXray(sorted.opaque, camera, target);
   drawOnTop(sorted.on_top, camera, target);
   glDisable(GL_BLEND);

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <thread>
 
-#include "render/image_io.h"
+#include "render/video_writer.h"
 
 namespace render {
 

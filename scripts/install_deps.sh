@@ -9,7 +9,7 @@ packages=(
   libfcl-dev             # FCL: exact point-to-mesh distance (SDF narrow band)
   libpcl-dev             # PCL: PCD point-cloud I/O, kd-trees
   libosmesa6-dev         # OSMesa: offscreen OpenGL 3.3 core on llvmpipe
-  libopencv-dev          # OpenCV: PNG/TIFF/video writing, overlays, HighGUI window
+  libopencv-dev          # OpenCV: PNG/TIFF writing, overlays, HighGUI window, tests' video reading
   libassimp-dev          # assimp: OBJ/STL/PLY/DAE mesh loading
   liburdfdom-dev         # urdfdom: URDF parsing
   libtinyxml-dev         # TinyXML: the test oracle's own URDF reader (tests/common/urdf_kinematics)
@@ -20,7 +20,8 @@ packages=(
   libcli11-dev           # CLI11: command line
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
-  ffmpeg                 # H.264/MPEG-4 encoders behind OpenCV's VideoWriter
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # FFmpeg: the MP4 writer
+  ffmpeg                 # ffprobe and frame extraction: the video tests
   xvfb xdotool imagemagick x11-utils  # the `view` test: virtual display, keys, window screenshots
   python3-dev pybind11-dev python3-numpy python3-pytest  # the Python package and its tests
   python3-distributed    # Dask: dataset-scale runs across worker processes or machines

@@ -55,7 +55,8 @@ foreach(folder augment render cli golden)
   endif()
   foreach(binary ${binaries})
     target_include_directories(${binary} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${binary} PRIVATE augment render augscope_test_support
+    # opencv_videoio: tests decode the videos the writer made with another library than its own
+    target_link_libraries(${binary} PRIVATE augment render augscope_test_support opencv_videoio
                           GTest::gtest_main GTest::gmock augscope_warnings)
     augscope_test_pch(${binary})
     if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)

@@ -54,10 +54,14 @@ SdfSlice parseSdfSlice(const std::string& text) {
 struct FrameScene::Layers {
   std::vector<std::unique_ptr<render::Layer>> environment;
   std::vector<std::unique_ptr<render::MeshLayer>>
-      robot;                                            // one per robot visual, in visuals() order
-  std::vector<std::string> robot_links;                 // the link of each robot layer
-  std::vector<size_t> robot_vertices;                   // vertex count of each robot layer
-  std::vector<char> robot_red;                          // drawn red: the link collides
+      robot;                             // one per robot visual, in visuals() order
+  std::vector<std::string> robot_links;  // the link of each robot layer
+  std::vector<size_t> robot_vertices;    // vertex count of each robot layer
+  std::vector<char> robot_red;           // drawn red: the link collides
+  // The original rope and the target: the same for every step of an augmentation, so kept (and
+  // cached by the renderer) until the target changes.
+  std::unique_ptr<render::TubeLayer> original_ghost, target_ghost;
+  Eigen::Matrix4d target_ghost_X = Eigen::Matrix4d::Zero();
   std::vector<std::unique_ptr<render::Layer>> dynamic;  // rebuilt by show()
   std::unique_ptr<render::HeatmapPlaneLayer> sdf;
   // The original's tube depths, so penetrations are judged as the acceptance check judges them.
@@ -150,18 +154,24 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
     layer->id = kGripperId;
     dynamic.push_back(std::move(layer));
   }
-  if (aug && options.original_ghost) {
-    auto ghost = std::make_unique<render::TubeLayer>("original", ropes(original, {}, c), radius,
-                                                     state_colors);
-    ghost->alpha = 0.28f;
-    dynamic.push_back(std::move(ghost));
+  if (!layers_->original_ghost) {
+    layers_->original_ghost = std::make_unique<render::TubeLayer>(
+        "original", ropes(original, {}, c), radius, state_colors);
+    layers_->original_ghost->alpha = 0.28f;
+    layers_->original_ghost->cacheable = true;
   }
-  if (aug && options.target_ghost && aug->method == augment::Method::kOptimize) {
-    auto ghost = std::make_unique<render::TubeLayer>("target", ropes(original, aug->target, c),
-                                                     radius, state_colors);
-    ghost->alpha = 0.14f;
-    dynamic.push_back(std::move(ghost));
+  layers_->original_ghost->enabled = aug && options.original_ghost;
+  const bool target_ghost =
+      aug && options.target_ghost && aug->method == augment::Method::kOptimize;
+  if (target_ghost &&
+      (!layers_->target_ghost || layers_->target_ghost_X != aug->target.worldMatrix(c))) {
+    layers_->target_ghost = std::make_unique<render::TubeLayer>(
+        "target", ropes(original, aug->target, c), radius, state_colors);
+    layers_->target_ghost->alpha = 0.14f;
+    layers_->target_ghost->cacheable = true;
+    layers_->target_ghost_X = aug->target.worldMatrix(c);
   }
+  if (layers_->target_ghost) layers_->target_ghost->enabled = target_ghost;
   if (options.workspace) {
     dynamic.push_back(std::make_unique<render::BoxWireframeLayer>(
         "workspace", scene.workspace.min, scene.workspace.max, Eigen::Vector3f(0.35f, 0.35f, 0.4f),
@@ -415,6 +425,9 @@ std::vector<render::Layer*> FrameScene::layers() const {
   std::vector<render::Layer*> out;
   for (const auto& l : layers_->environment) out.push_back(l.get());
   for (const auto& l : layers_->robot) out.push_back(l.get());
+  for (render::Layer* ghost : {layers_->original_ghost.get(), layers_->target_ghost.get()}) {
+    if (ghost) out.push_back(ghost);
+  }
   for (const auto& l : layers_->dynamic) out.push_back(l.get());
   if (layers_->sdf) out.push_back(layers_->sdf.get());
   return out;

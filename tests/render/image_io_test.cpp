@@ -1,5 +1,5 @@
 // Writers: PNG text chunks read back by parsing the file, CRC, depth and mask formats, atomic
-// writes, videos decoded by OpenCV.
+// writes.
 #include "render/image_io.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "common/run_command.h"
 #include "core/input_error.h"
@@ -169,53 +168,6 @@ TEST(ImageIo, CameraJsonAndSidecar) {
   writeProvenanceSidecar(dir / "depth.tiff", {{"seed", "1"}});
   std::ifstream side(dir / "depth.tiff.json");
   EXPECT_EQ(nlohmann::json::parse(side).at("seed"), "1");
-}
-
-TEST(ImageIo, VideoDecodesWithExpectedFramesAndSize) {
-  const fs::path dir = tempDir() / "video";
-  fs::create_directories(dir);
-  const fs::path path = dir / "clip.mp4";
-  {
-    VideoWriter video(path, 25.0, cv::Size(160, 96));
-    EXPECT_TRUE(video.codec() == "avc1" || video.codec() == "mp4v") << video.codec();
-    for (int i = 0; i < 12; ++i) {
-      cv::Mat frame(96, 160, CV_8UC4, cv::Scalar(20 * i, 100, 255 - 20 * i, 255));
-      video.write(frame);
-    }
-    EXPECT_THROW(video.write(cv::Mat(96, 162, CV_8UC3)), std::invalid_argument);
-    EXPECT_FALSE(fs::exists(path));  // only the temporary exists until close()
-    video.close();
-    EXPECT_EQ(video.frames(), 12);
-  }
-  ASSERT_TRUE(fs::exists(path));
-  EXPECT_EQ(filesIn(dir), 1);
-  cv::VideoCapture cap(path.string());
-  ASSERT_TRUE(cap.isOpened());
-  int frames = 0;
-  cv::Mat frame, last;
-  while (cap.read(frame)) {
-    EXPECT_EQ(frame.size(), cv::Size(160, 96));
-    last = frame.clone();
-    ++frames;
-  }
-  EXPECT_EQ(frames, 12);
-  ASSERT_FALSE(last.empty());
-  // The last frame is (B, G, R) = (220, 100, 35): lossy, so within a few levels.
-  const cv::Scalar mean = cv::mean(last);
-  EXPECT_NEAR(mean[0], 220, 6);
-  EXPECT_NEAR(mean[1], 100, 6);
-  EXPECT_NEAR(mean[2], 35, 6);
-}
-
-TEST(ImageIo, AbandonedVideoLeavesNothing) {
-  const fs::path dir = tempDir() / "abandoned";
-  fs::create_directories(dir);
-  {
-    VideoWriter video(dir / "clip.mp4", 10.0, cv::Size(64, 64));
-    video.write(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
-  }
-  EXPECT_EQ(filesIn(dir), 0);
-  EXPECT_THROW(VideoWriter(dir / "odd.mp4", 10.0, cv::Size(63, 64)), std::invalid_argument);
 }
 
 }  // namespace

@@ -431,6 +431,53 @@ TEST(RendererBackgroundCache, CachedFramesEqualFramesDrawnFromScratch) {
   EXPECT_TRUE(same(moved_cached, renderer.render(other, layers).color));
 }
 
+// Cacheable translucent layers (the ghosts, the robot before IK) are part of the cached
+// background and drawn again only where a later opaque layer drew. The frames must still equal
+// those drawn from scratch, bit for bit, with the moving box in front of a ghost, behind it and
+// inside it, showing through the block (x-ray), and with an uncached translucent layer after the
+// cached ones (it must be hidden by the ghosts' depth as when drawn from scratch).
+TEST(RendererBackgroundCache, CachedTranslucentLayersEqualLayersDrawnFromScratch) {
+  for (const int samples : {1, 4}) {
+    SCOPED_TRACE("samples " + std::to_string(samples));
+    RenderSettings settings;
+    settings.samples = samples;
+    Renderer renderer(context(), settings);
+    auto floor = box("floor", {-0.5, -0.5, -0.3}, {0.5, 0.5, -0.2}, {0.55f, 0.36f, 0.2f});
+    auto block = box("block", {-0.1, -0.1, -0.2}, {0.1, 0.1, 0.0}, {0.6f, 0.4f, 0.3f});
+    auto mover = box("mover", {-0.03, -0.03, -0.03}, {0.03, 0.03, 0.03}, {0.2f, 0.3f, 0.9f});
+    mover->xray_alpha = 0.3f;
+    auto ghost = box("ghost", {0.05, -0.35, -0.1}, {0.25, -0.15, 0.1}, {0.9f, 0.1f, 0.1f});
+    ghost->alpha = 0.4f;
+    auto faint = box("faint", {-0.3, -0.3, -0.15}, {0.0, 0.0, 0.15}, {0.1f, 0.8f, 0.1f});
+    faint->alpha = 0.2f;
+    auto late = box("late", {0.1, -0.3, -0.05}, {0.3, -0.1, 0.05}, {0.9f, 0.9f, 0.1f});
+    late->alpha = 0.5f;  // uncached, after the cached ones
+    const std::vector<Layer*> layers = {floor.get(), block.get(), mover.get(),
+                                        ghost.get(), faint.get(), late.get()};
+    const Camera cam = Camera::lookAt({0.6, -0.8, 0.7}, {0, 0, 0}, {0, 0, 1}, 45, 320, 240);
+    // Through the ghost from the far side to the near side, then behind the block.
+    const std::vector<Eigen::Vector3d> path = {{0.15, 0.2, 0.0},    {0.15, -0.25, 0.0},
+                                               {0.15, -0.5, 0.05},  {0.2, -0.7, 0.1},
+                                               {-0.2, 0.25, -0.12}, {0.0, 0.0, -0.1}};
+    auto frames = [&](bool cache) {
+      floor->cacheable = block->cacheable = ghost->cacheable = faint->cacheable = cache;
+      std::vector<cv::Mat> out;
+      for (const Eigen::Vector3d& p : path) {
+        mover->X_WL = Eigen::Isometry3d(Eigen::Translation3d(p));
+        out.push_back(renderer.render(cam, layers).color.clone());
+      }
+      return out;
+    };
+    const std::vector<cv::Mat> scratch = frames(false), cached = frames(true);
+    int moved = 0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      EXPECT_EQ(cv::norm(scratch[i], cached[i], cv::NORM_INF), 0) << "frame " << i;
+      if (i > 0 && cv::norm(cached[i], cached[i - 1], cv::NORM_INF) > 0) ++moved;
+    }
+    EXPECT_EQ(moved, static_cast<int>(path.size()) - 1);  // every frame shows the box elsewhere
+  }
+}
+
 }  // namespace
 }  // namespace render
 
