@@ -67,7 +67,13 @@ void Layer::upload() {
   }
   if (!built_) {
     Eigen::AlignedBox3d box;
+    line_width_px_ = 0;
+    bool lines = false, triangles = false;
     for (const Batch& batch : build()) {
+      if (batch.primitive == Primitive::kLines) {
+        line_width_px_ = std::max(line_width_px_, batch.line_width_px);
+      }
+      if (!batch.indices.empty()) (batch.primitive == Primitive::kLines ? lines : triangles) = true;
       for (const Vertex& v : batch.vertices) {
         box.extend(Eigen::Vector3d(v.position[0], v.position[1], v.position[2]));
       }
@@ -116,6 +122,8 @@ void Layer::upload() {
     }
     centre_L_ =
         box.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(box.center());
+    box_L_ = box;
+    lines_only_ = lines && !triangles;
     serial_ = currentContextSerial();
     built_ = true;
   }

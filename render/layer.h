@@ -109,6 +109,13 @@ class Layer {
   // Centre of the layer's bounding box in the world frame (valid after upload(); the renderer
   // sorts opaque layers front to back by it, which saves shading hidden fragments).
   Eigen::Vector3d centre_W() const { return X_WL * centre_L_; }
+  // The bounding box of the vertices in the layer frame, and the widest screen-space line (px),
+  // valid after upload(): with them the renderer bounds where the layer can draw on screen.
+  const Eigen::AlignedBox3d& box_L() const { return box_L_; }
+  float lineWidthPx() const { return line_width_px_; }
+  // Only lines (a wireframe): the renderer draws these after the opaque surfaces, so that a line
+  // lying on a surface wins the depth tie whatever the layers' order.
+  bool linesOnly() const { return lines_only_; }
   // Drops the GPU buffers; the next draw rebuilds them from the current CPU data.
   void refresh();
   // Unique per layer and per refresh(): changes whenever the CPU geometry may have changed.
@@ -125,6 +132,9 @@ class Layer {
   unsigned generation_ = 0;
   bool built_ = false;
   Eigen::Vector3d centre_L_ = Eigen::Vector3d::Zero();
+  Eigen::AlignedBox3d box_L_;
+  float line_width_px_ = 0;
+  bool lines_only_ = false;
 };
 
 }  // namespace render

@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -180,7 +181,8 @@ GLuint renderbuffer(GLsizei samples, GLenum format, int w, int h) {
 
 // The enabled layers by how they are drawn. Opaque layers front to back (by their box centres'
 // camera depth; ties keep the given order): hidden fragments then fail the early depth test
-// instead of being shaded and overwritten. Translucent and on-top layers keep the caller's order.
+// instead of being shaded and overwritten. Wireframes (Layer::linesOnly) after the surfaces.
+// Translucent and on-top layers keep the caller's order.
 struct SortedLayers {
   std::vector<Layer*> opaque, translucent, on_top;
 };
@@ -372,10 +374,55 @@ SortedLayers sortLayers(const Camera& camera, const std::vector<Layer*>& layers)
   for (Layer* layer : sorted.opaque) {
     by_depth.emplace_back((camera.X_CW() * layer->centre_W()).z(), layer);
   }
-  std::stable_sort(by_depth.begin(), by_depth.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(by_depth.begin(), by_depth.end(), [](const auto& a, const auto& b) {
+    if (a.second->linesOnly() != b.second->linesOnly()) return b.second->linesOnly();
+    return a.first < b.first;
+  });
   for (std::size_t i = 0; i < sorted.opaque.size(); ++i) sorted.opaque[i] = by_depth[i].second;
   return sorted;
+}
+
+// A rectangle of pixels [x0, x1) x [y0, y1) in image (and GL window) coordinates; empty when
+// x0 >= x1.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+  void extend(const PixelBox& b) {
+    if (b.empty()) return;
+    if (empty()) {
+      *this = b;
+      return;
+    }
+    x0 = std::min(x0, b.x0), y0 = std::min(y0, b.y0);
+    x1 = std::max(x1, b.x1), y1 = std::max(y1, b.y1);
+  }
+  bool meets(const PixelBox& b) const {
+    return !empty() && !b.empty() && x0 < b.x1 && b.x0 < x1 && y0 < b.y1 && b.y0 < y1;
+  }
+};
+
+// Pixels a layer can draw into: its box's projected corners, widened by its widest line and two
+// pixels (pixel centres are at integers, multisamples within a pixel); the whole image when a
+// corner is not in front of the camera (the projection of a clipped box is not bounded by its
+// corners).
+PixelBox screenBounds(const Camera& camera, const Layer& layer) {
+  const Eigen::AlignedBox3d& box = layer.box_L();
+  if (box.isEmpty()) return {};
+  const PixelBox whole{0, 0, camera.width(), camera.height()};
+  Eigen::AlignedBox2d pixels;
+  for (int corner = 0; corner < 8; ++corner) {
+    const std::optional<Eigen::Vector2d> uv = camera.project(
+        layer.X_WL * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+    if (!uv) return whole;
+    pixels.extend(*uv);
+  }
+  const double pad = 2.0 + layer.lineWidthPx();
+  PixelBox b;
+  b.x0 = static_cast<int>(std::clamp(std::floor(pixels.min().x() - pad), 0.0, double(whole.x1)));
+  b.y0 = static_cast<int>(std::clamp(std::floor(pixels.min().y() - pad), 0.0, double(whole.y1)));
+  b.x1 = static_cast<int>(std::clamp(std::ceil(pixels.max().x() + pad), 0.0, double(whole.x1)));
+  b.y1 = static_cast<int>(std::clamp(std::ceil(pixels.max().y() + pad), 0.0, double(whole.y1)));
+  return b;
 }
 
 // Depth pre-pass, then colour where the layer is front-most: one clean translucent surface.
@@ -508,13 +555,28 @@ cv::Mat Renderer::Impl::colorPass(const SortedLayers& sorted, const Camera& came
   } else {
     // Where a later opaque layer drew (stencil 1) the cached translucent colour is stale: draw
     // those layers again there only. Elsewhere the cached colour is what drawing them gives.
+    // Only layers whose screen bounds meet those of the later opaque ones can cover a marked
+    // pixel, and only inside those bounds (a scissor).
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-    for (Layer* layer : rest) layer->draw(camera, target);
-    glStencilFunc(GL_EQUAL, 1, 0xff);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    drawTranslucent(cached_translucent, camera, target);
+    PixelBox marked;
+    for (Layer* layer : rest) {
+      layer->draw(camera, target);
+      marked.extend(screenBounds(camera, *layer));
+    }
+    std::vector<Layer*> redrawn;
+    for (Layer* layer : cached_translucent) {
+      if (marked.meets(screenBounds(camera, *layer))) redrawn.push_back(layer);
+    }
+    if (!redrawn.empty()) {
+      glStencilFunc(GL_EQUAL, 1, 0xff);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(marked.x0, marked.y0, marked.x1 - marked.x0, marked.y1 - marked.y0);
+      drawTranslucent(redrawn, camera, target);
+      glDisable(GL_SCISSOR_TEST);
+    }
     glDisable(GL_STENCIL_TEST);
     // Later passes test against the translucent layers' depth too (their pre-pass writes it),
     // which the cache does not hold: write it everywhere when a later pass could see it.

@@ -61,6 +61,7 @@ struct FrameScene::Layers {
   // The original rope and the target: the same for every step of an augmentation, so kept (and
   // cached by the renderer) until the target changes.
   std::unique_ptr<render::TubeLayer> original_ghost, target_ghost;
+  std::unique_ptr<render::BoxWireframeLayer> workspace;  // the scene's: cached with the background
   Eigen::Matrix4d target_ghost_X = Eigen::Matrix4d::Zero();
   std::vector<std::unique_ptr<render::Layer>> dynamic;  // rebuilt by show()
   std::unique_ptr<render::HeatmapPlaneLayer> sdf;
@@ -96,6 +97,10 @@ FrameScene::FrameScene(const pipeline::RunData& data)
       layers_->robot.push_back(std::move(layer));
     }
   }
+  layers_->workspace = std::make_unique<render::BoxWireframeLayer>(
+      "workspace", scene.workspace.min, scene.workspace.max, Eigen::Vector3f(0.35f, 0.35f, 0.4f),
+      1.5f);
+  layers_->workspace->cacheable = true;
   if (data.resources->geometry) {
     layers_->exact_settings = augment::exactSettings(scene);
     layers_->exact = augment::exactReference(*data.resources->geometry, data.resources->sdf,
@@ -172,11 +177,7 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
     layers_->target_ghost_X = aug->target.worldMatrix(c);
   }
   if (layers_->target_ghost) layers_->target_ghost->enabled = target_ghost;
-  if (options.workspace) {
-    dynamic.push_back(std::make_unique<render::BoxWireframeLayer>(
-        "workspace", scene.workspace.min, scene.workspace.max, Eigen::Vector3f(0.35f, 0.35f, 0.4f),
-        1.5f));
-  }
+  layers_->workspace->enabled = options.workspace;
 
   // Marks: newly penetrating tube segments (red, over everything) of a candidate the check judges
   // (the final result, or a step from IK on; during the descent the occupancy arrows show
@@ -425,8 +426,10 @@ std::vector<render::Layer*> FrameScene::layers() const {
   std::vector<render::Layer*> out;
   for (const auto& l : layers_->environment) out.push_back(l.get());
   for (const auto& l : layers_->robot) out.push_back(l.get());
-  for (render::Layer* ghost : {layers_->original_ghost.get(), layers_->target_ghost.get()}) {
-    if (ghost) out.push_back(ghost);
+  for (render::Layer* layer : {static_cast<render::Layer*>(layers_->workspace.get()),
+                               static_cast<render::Layer*>(layers_->original_ghost.get()),
+                               static_cast<render::Layer*>(layers_->target_ghost.get())}) {
+    if (layer) out.push_back(layer);
   }
   for (const auto& l : layers_->dynamic) out.push_back(l.get());
   if (layers_->sdf) out.push_back(layers_->sdf.get());
