@@ -7,6 +7,7 @@
 
 #include "augscope_version.h"
 #include "cli/commands.h"
+#include "cli/warm_heap.h"
 #include "core/input_error.h"
 
 namespace {
@@ -57,6 +58,7 @@ constexpr CommandEntry kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cli::warmHeap();
   CLI::App cli{"augscope: see and debug optimization-based augmentation of rope manipulation data"};
   cli.set_version_flag("--version", AUGSCOPE_VERSION);
   cli.require_subcommand(1);

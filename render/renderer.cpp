@@ -497,7 +497,7 @@ void Renderer::Impl::drawBackground(const std::vector<Layer*>& cached,
       key.numbers.push_back(layer->alpha);
       key.numbers.push_back(layer->depth_prepass);
     }
-    key.layers.push_back(nullptr);  // where the opaque ones end
+    key.layers.push_back(nullptr);  // where the group ends
   }
   if (!bg_key || !(*bg_key == key)) {
     glClear(all);
