@@ -110,6 +110,14 @@ BenchScene& scene() {
   return s;
 }
 
+// The scene's rope tube, which the moving-rope benchmarks reshape.
+render::TubeLayer* ropeTube(BenchScene& s) {
+  for (auto& l : s.layers) {
+    if (l->name() == "rope") return dynamic_cast<render::TubeLayer*>(l.get());
+  }
+  return nullptr;
+}
+
 using bench::medianMs;
 using bench::timeMs;
 using render::Frame;
@@ -216,10 +224,7 @@ BENCHMARK(BM_RenderFrameWithDepthAndMask)
 // The rope changes every video frame: rebuild its tube (CPU geometry + upload) and render.
 void BM_RenderFrameRebuildingRope(benchmark::State& state) {
   BenchScene& s = scene();
-  render::TubeLayer* tube = nullptr;
-  for (auto& l : s.layers) {
-    if (l->name() == "rope") tube = dynamic_cast<render::TubeLayer*>(l.get());
-  }
+  render::TubeLayer* tube = ropeTube(s);
   std::vector<double> ms;
   int frame = 0;
   for (auto _ : state) {
@@ -298,10 +303,7 @@ BENCHMARK(BM_RenderCostPerLayer)->Iterations(1);
 // OpenCV's writer used), with the render floor of the same run for the ratio.
 void BM_VideoEncodeFrame(benchmark::State& state) {
   BenchScene& s = scene();
-  render::TubeLayer* tube = nullptr;
-  for (auto& l : s.layers) {
-    if (l->name() == "rope") tube = dynamic_cast<render::TubeLayer*>(l.get());
-  }
+  render::TubeLayer* tube = ropeTube(s);
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 30; ++i) {
     tube->setPolylines({rope(25, 0.72 - 0.004 * i, 0.002 * i), rope(25, 0.62, 0.06)});

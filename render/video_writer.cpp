@@ -3,7 +3,6 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
-#include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -41,8 +40,8 @@ struct VideoWriter::Impl {
   AVFrame* frame = nullptr;  // YUV 4:2:0, reused
   AVPacket* packet = nullptr;
   SwsContext* convert = nullptr;
-  cv::Mat bgr;  // a BGRA frame without its alpha, reused
-  bool header_written = false, open = false;
+  cv::Mat bgr;        // a BGRA frame without its alpha, reused
+  bool open = false;  // the file is created and its header written
 
   ~Impl() {
     sws_freeContext(convert);
@@ -142,13 +141,12 @@ VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size, VideoEncoding
 
   ret = avio_open(&m.format->pb, temp_.c_str(), AVIO_FLAG_WRITE);
   if (ret < 0) fail("cannot create the video file", ret);
-  m.open = true;
   AVDictionary* options = nullptr;
   av_dict_set(&options, "movflags", "+faststart", 0);  // the index first: plays while loading
   ret = avformat_write_header(m.format, &options);
   av_dict_free(&options);
   if (ret < 0) fail("cannot write the video header", ret);
-  m.header_written = true;
+  m.open = true;
 }
 
 VideoWriter::~VideoWriter() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 #include "augment/mesh.h"
@@ -168,13 +169,15 @@ void FrameScene::show(const FrameContent& content, const ViewOptions& options) {
   layers_->original_ghost->enabled = aug && options.original_ghost;
   const bool target_ghost =
       aug && options.target_ghost && aug->method == augment::Method::kOptimize;
-  if (target_ghost &&
-      (!layers_->target_ghost || layers_->target_ghost_X != aug->target.worldMatrix(c))) {
-    layers_->target_ghost = std::make_unique<render::TubeLayer>(
-        "target", ropes(original, aug->target, c), radius, state_colors);
-    layers_->target_ghost->alpha = 0.14f;
-    layers_->target_ghost->cacheable = true;
-    layers_->target_ghost_X = aug->target.worldMatrix(c);
+  if (target_ghost) {
+    const Eigen::Matrix4d X_target = aug->target.worldMatrix(c);
+    if (!layers_->target_ghost || layers_->target_ghost_X != X_target) {
+      layers_->target_ghost = std::make_unique<render::TubeLayer>(
+          "target", ropes(original, aug->target, c), radius, state_colors);
+      layers_->target_ghost->alpha = 0.14f;
+      layers_->target_ghost->cacheable = true;
+      layers_->target_ghost_X = X_target;
+    }
   }
   if (layers_->target_ghost) layers_->target_ghost->enabled = target_ghost;
   layers_->workspace->enabled = options.workspace;
@@ -426,9 +429,8 @@ std::vector<render::Layer*> FrameScene::layers() const {
   std::vector<render::Layer*> out;
   for (const auto& l : layers_->environment) out.push_back(l.get());
   for (const auto& l : layers_->robot) out.push_back(l.get());
-  for (render::Layer* layer : {static_cast<render::Layer*>(layers_->workspace.get()),
-                               static_cast<render::Layer*>(layers_->original_ghost.get()),
-                               static_cast<render::Layer*>(layers_->target_ghost.get())}) {
+  for (render::Layer* layer : std::initializer_list<render::Layer*>{
+           layers_->workspace.get(), layers_->original_ghost.get(), layers_->target_ghost.get()}) {
     if (layer) out.push_back(layer);
   }
   for (const auto& l : layers_->dynamic) out.push_back(l.get());
