@@ -53,9 +53,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # FFmpeg's libraries for MP4 writing (render/video_writer.h): x264's preset is set through them.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng16)
 # PCL without VTK/Qt: PCD files, kd-trees, and the filters and clustering of fit-rope.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation)
+# PCL's I/O library (it brings VTK and OpenNI) is linked only by the PCD module
+# (augment/pcd_module.h); everything else links the rest.
+set(PCL_LIBRARIES_EXCEPT_IO ${PCL_LIBRARIES})
+list(REMOVE_ITEM PCL_LIBRARIES_EXCEPT_IO ${PCL_IO_LIBRARIES})
+list(FILTER PCL_LIBRARIES_EXCEPT_IO EXCLUDE REGEX "OpenNI|libusb")  # the I/O library's devices
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/augscope_version.h @ONLY)

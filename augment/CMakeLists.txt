@@ -21,7 +21,7 @@ target_include_directories(augment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(augment
   PUBLIC augscope_core Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE augscope_warnings fcl assimp::assimp orocos-kdl urdfdom::urdfdom_model ZLIB::ZLIB
-  ${PCL_LIBRARIES})
+  ${PCL_LIBRARIES_EXCEPT_IO})
 # Public: every library and test that sees the objective list must see the same one.
 if(AUGSCOPE_TEST_OBJECTIVE)
   target_compile_definitions(augment PUBLIC AUGSCOPE_TEST_OBJECTIVE)
@@ -36,3 +36,8 @@ if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
     DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 endif()
+
+# Modules (core/module_loader.h): PCL's I/O loads only in a process that reads a PCD file.
+augscope_module(augscope_pcd modules/pcd_module.cpp ${PCL_IO_LIBRARIES})
+target_include_directories(augscope_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+add_dependencies(augment augscope_pcd)

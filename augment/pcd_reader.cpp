@@ -3,7 +3,6 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
 #include <algorithm>
@@ -14,7 +13,9 @@
 #include <sstream>
 #include <vector>
 
+#include "augment/pcd_module.h"
 #include "core/input_error.h"
+#include "core/module_loader.h"
 
 namespace augment {
 namespace {
@@ -171,17 +172,14 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   preflightHeader(path, file_size);
   // PCL prints its own diagnostics to stderr; ours are the one-line errors below.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
+  int data_type = 0;
   unsigned int data_idx = 0;
   // PCL throws std::out_of_range on some malformed headers (found by tests/fuzz).
   int header_status = -1;
   try {
-    header_status =
-        reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_idx);
+    header_status = core::moduleFunction<ReadPcdHeader>(kPcdModule, kReadPcdHeader)(
+        path.string(), header, data_type, data_idx);
   } catch (const std::exception& e) {
     throw core::InputError(path, std::string("not a valid PCD file (") + e.what() + ")");
   }
@@ -213,7 +211,7 @@ Points readPcdPoints(const std::filesystem::path& path, int expected_points) {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   int read_status = -1;
   try {
-    read_status = reader.read(path.string(), cloud);
+    read_status = core::moduleFunction<ReadPcdXyz>(kPcdModule, kReadPcdXyz)(path.string(), cloud);
   } catch (const std::exception& e) {
     throw core::InputError(path, std::string("PCD body could not be read (") + e.what() + ")");
   }

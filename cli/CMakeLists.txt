@@ -4,7 +4,7 @@
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(augscope_cli STATIC ${CLI_SOURCES})
-target_link_libraries(augscope_cli PUBLIC augscope_viz augscope_pipeline CLI11::CLI11 opencv_highgui
+target_link_libraries(augscope_cli PUBLIC augscope_viz augscope_pipeline CLI11::CLI11
   ${CMAKE_DL_LIBS} PRIVATE augscope_warnings)
 add_executable(augscope main.cpp)
 target_link_libraries(augscope PRIVATE augscope_cli augscope_warnings)

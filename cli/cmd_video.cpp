@@ -3,8 +3,8 @@
 // augmentation (or of every augmentation of the run, in sequence) as an MP4, one or more frames per
 // trace step in the step layout (figures.h), holding on the final result. In-between frames of a
 // step move the rope along the geodesic from the previous step's transform (se3.h interpolate),
-// with the step's arrows. H.264 where FFmpeg has it, else MPEG-4 Part 2 (render/image_io.h). The
-// file appears only when complete.
+// with the step's arrows. H.264 where FFmpeg has it, else MPEG-4 Part 2 (render/video_writer.h).
+// The file appears only when complete.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>

@@ -19,7 +19,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <memory>
-#include <opencv2/highgui.hpp>
+#include <opencv2/highgui.hpp>  // the mouse events
 #include <opencv2/imgproc.hpp>
 
 #include "cli/commands.h"
@@ -28,6 +28,7 @@
 #include "render/image_io.h"
 #include "render/overlay.h"
 #include "render/renderer.h"
+#include "render/window.h"
 #include "viz/figures.h"
 #include "viz/offscreen_session.h"
 #include "viz/viewer_state.h"
@@ -92,6 +93,7 @@ std::string noDisplayReason() {
 // The mouse: left drag orbits, right or shift drag pans, the wheel zooms.
 struct Mouse {
   viz::ViewerState* state = nullptr;
+  const render::Window* window = nullptr;
   int x = 0, y = 0;
   bool dragging = false;
   bool moved = false;  // the camera changed since the last frame
@@ -119,7 +121,7 @@ void onMouse(int event, int x, int y, int flags, void* user) {
       m.moved = m.state->camera_moved = true;
     }
   } else if (event == cv::EVENT_MOUSEWHEEL) {
-    camera.zoom(cv::getMouseWheelDelta(flags) / 120.0);
+    camera.zoom(m.window->wheelDelta(flags) / 120.0);
     m.moved = m.state->camera_moved = true;
   }
   m.x = x;
@@ -374,14 +376,6 @@ class ScreenRecording {
   Clock::time_point start_;
 };
 
-bool windowClosed(const std::string& window) {
-  try {
-    return cv::getWindowProperty(window, cv::WND_PROP_VISIBLE) == 0;
-  } catch (const cv::Exception&) {
-    return true;  // the window is gone
-  }
-}
-
 // F12: the figure as shown (re-rendered if a drag moved the camera after it was drawn) to a PNG
 // in `shots`, with the view's provenance; returns the status-line note.
 std::string saveScreenshot(const pipeline::RunData& data, viz::FrameScene& frame_scene,
@@ -439,11 +433,12 @@ int runView(const ViewCommand& c) {
   // The window and what draws into it.
   viz::OffscreenSession session(data.resources->scene, c.view);
   viz::FrameScene frame_scene(data);
-  const std::string window = "augscope view: " + data.run.example_name;
-  cv::namedWindow(window, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
-  Mouse mouse;
+  Mouse mouse;  // outlives the window, which may call back while it closes
   mouse.state = &s;
-  cv::setMouseCallback(window, onMouse, &mouse);
+  const std::unique_ptr<render::Window> window =
+      render::openWindow("augscope view: " + data.run.example_name);
+  mouse.window = window.get();
+  window->onMouse(onMouse, &mouse);
 
   // The event loop: draw when the state changed, sleep in waitKeyEx, apply the key, step playback.
   cv::Mat figure;
@@ -460,8 +455,7 @@ int runView(const ViewCommand& c) {
       figure =
           viz::renderFigure(data, frame_scene, session.renderer(), stateRequest(s, c.view.scale))
               .image;
-      cv::imshow(window,
-                 composeWindow(figure, statusItems(s, recording.active(), recording.seconds())));
+      window->show(composeWindow(figure, statusItems(s, recording.active(), recording.seconds())));
       frame_log.shown();
     }
     if (recording.active()) recording.writeDue(figure);
@@ -473,10 +467,10 @@ int runView(const ViewCommand& c) {
       timeout = static_cast<int>(std::clamp<long long>(remaining, 1, timeout));
     }
     if (recording.active()) timeout = std::min(timeout, static_cast<int>(1000 / c.video_fps));
-    const int key = cv::waitKeyEx(timeout);
+    const int key = window->waitKey(timeout);
     frame_log.painted(keys_handled, recording.frames());
     if (key != -1) ++keys_handled;
-    if (windowClosed(window)) break;
+    if (window->closed()) break;
     const bool was_playing = s.playing;
     const viz::ViewerAction action = viz::handleKey(s, key);
     if (action == viz::ViewerAction::kQuit) break;
@@ -502,14 +496,12 @@ int runView(const ViewCommand& c) {
       const int second = static_cast<int>(recording.seconds());
       if (second != shown_second) {
         shown_second = second;
-        cv::imshow(window, composeWindow(figure, statusItems(s, true, second)));
+        window->show(composeWindow(figure, statusItems(s, true, second)));
         frame_log.shown();
       }
     }
   }
   if (recording.active()) recording.stop();
-  cv::destroyAllWindows();
-  cv::waitKeyEx(1);
   return 0;
 }
 

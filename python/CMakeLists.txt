@@ -37,8 +37,11 @@ add_dependencies(_augscope augscope_python_files)
 # pytest through ctest: the module must be built (it depends on the augscope CLI for comparisons,
 # and on tools/synthetic_clouds for the fit-rope tests' clouds).
 add_dependencies(_augscope augscope synthetic_clouds)
+# A test still running after 180 s dumps every thread's stack (pytest's faulthandler), so that a
+# hang shows where it is before ctest's timeout kills it.
 add_test(NAME PythonPackage
          COMMAND ${Python3_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/tests -q -p no:cacheprovider
+                 -o faulthandler_timeout=180
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonPackage PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${AUGSCOPE_PYTHON_DIR};AUGSCOPE_BINARY=$<TARGET_FILE:augscope>;AUGSCOPE_SYNTHETIC_CLOUDS=$<TARGET_FILE:synthetic_clouds>;AUGSCOPE_CACHE=${CMAKE_BINARY_DIR}/test-cache;AUGSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

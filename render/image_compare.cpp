@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.h"
+#include "core/module_loader.h"
+#include "render/codec_module.h"
 #include "render/image_header.h"
 #include "render/image_io.h"
+#include "render/png_codec.h"
 
 namespace render {
 namespace {
@@ -382,7 +384,9 @@ cv::Mat readImageForCompare(const fs::path& path) {
   if (*format == ImageFormat::Png) checkPngStructure(path, bytes);
   cv::Mat image;
   try {
-    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    image = *format == ImageFormat::Png
+                ? decodePng(bytes)
+                : core::moduleFunction<DecodeImage>(kCodecModule, kDecodeImage)(bytes);
   } catch (const cv::Exception&) {
     image.release();
   }

@@ -9,11 +9,13 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "core/input_error.h"
+#include "core/module_loader.h"
+#include "render/codec_module.h"
+#include "render/png_codec.h"
 
 namespace render {
 namespace fs = std::filesystem;
@@ -39,12 +41,16 @@ void appendBe32(std::vector<unsigned char>& out, std::uint32_t v) {
     out.push_back(static_cast<unsigned char>(v >> shift));
 }
 
+// PNG through libpng; other formats through OpenCV's codecs in the codec module.
 std::vector<unsigned char> encode(const fs::path& path, const std::string& ext, const cv::Mat& m) {
   std::vector<unsigned char> bytes;
   bool ok = false;
   try {
-    ok = cv::imencode(ext, m, bytes);
+    if (ext == ".png") return encodePng(m);
+    ok = core::moduleFunction<EncodeImage>(kCodecModule, kEncodeImage)(ext, m, bytes);
   } catch (const cv::Exception& e) {
+    throw core::InputError(path, std::string("cannot encode image: ") + e.what());
+  } catch (const std::invalid_argument& e) {
     throw core::InputError(path, std::string("cannot encode image: ") + e.what());
   }
   if (!ok) throw core::InputError(path, "cannot encode image as " + ext);

@@ -2,7 +2,8 @@
 // Part 2 ('mp4v'). Frames go to a temporary file that close() renames into place; destroying a
 // writer that was not closed deletes the temporary file (no partial videos). Frame sizes must be
 // even (4:2:0 chroma). The same frames give the same bytes on any machine (a fixed encoder thread
-// count: x264 is deterministic for a given one).
+// count: x264 is deterministic for a given one). The encoder is in the MP4 module
+// (render/mp4_encoder.h), which a process loads on its first video.
 #pragma once
 
 #include <filesystem>

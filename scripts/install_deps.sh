@@ -7,9 +7,9 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libeigen3-dev          # Eigen: SE(3) math, linear algebra
   libfcl-dev             # FCL: exact point-to-mesh distance (SDF narrow band)
-  libpcl-dev             # PCL: PCD point-cloud I/O, kd-trees
+  libpcl-dev             # PCL: kd-trees, filters; PCD reading (in a module)
   libosmesa6-dev         # OSMesa: offscreen OpenGL 3.3 core on llvmpipe
-  libopencv-dev          # OpenCV: PNG/TIFF writing, overlays, HighGUI window, tests' video reading
+  libopencv-dev          # OpenCV: overlays; TIFF/JPEG and the window (in modules); tests' decoding
   libassimp-dev          # assimp: OBJ/STL/PLY/DAE mesh loading
   liburdfdom-dev         # urdfdom: URDF parsing
   libtinyxml-dev         # TinyXML: the test oracle's own URDF reader (tests/common/urdf_kinematics)
@@ -17,6 +17,7 @@ packages=(
   libhdf5-dev            # HDF5: the training-dataset export (augscope export)
   nlohmann-json3-dev     # nlohmann-json: scene, recording and output JSON
   zlib1g-dev             # zlib: the compact trace (trace.bin)
+  libpng-dev             # libpng: the PNG figures (render/png_codec.h)
   libcli11-dev           # CLI11: command line
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark

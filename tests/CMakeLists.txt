@@ -55,8 +55,10 @@ foreach(folder augment render cli golden)
   endif()
   foreach(binary ${binaries})
     target_include_directories(${binary} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    # opencv_videoio: tests decode the videos the writer made with another library than its own
+    # opencv_videoio and opencv_imgcodecs: tests decode the videos and images the writers made with
+    # another library than their own
     target_link_libraries(${binary} PRIVATE augment render augscope_test_support opencv_videoio
+                          opencv_imgcodecs
                           GTest::gtest_main GTest::gmock augscope_warnings)
     augscope_test_pch(${binary})
     if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
@@ -70,7 +72,7 @@ foreach(folder augment render cli golden)
     if(folder STREQUAL "augment")
       # the cloud filter's search and outlier statistic are checked against PCL's own
       target_include_directories(${binary} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-      target_link_libraries(${binary} PRIVATE ${PCL_LIBRARIES})
+      target_link_libraries(${binary} PRIVATE ${PCL_LIBRARIES_EXCEPT_IO})
     endif()
     # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
     target_compile_definitions(${binary} PRIVATE

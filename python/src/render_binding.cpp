@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
 
@@ -17,6 +16,7 @@
 #include "core/input_error.h"
 #include "render/image_compare.h"
 #include "render/image_io.h"
+#include "render/png_codec.h"
 #include "render/renderer.h"
 #include "viz/figure_settings.h"
 #include "viz/figures.h"
@@ -202,11 +202,7 @@ void bindRender(py::module_& m) {
         {
           const Rendered r = renderWithoutGil(args);
           py::gil_scoped_release release;
-          std::vector<unsigned char> encoded;
-          if (!cv::imencode(".png", r.image, encoded)) {
-            throw std::runtime_error("cannot encode the figure as PNG");
-          }
-          png = render::addPngText(encoded, r.provenance);
+          png = render::addPngText(render::encodePng(r.image), r.provenance);
         }
         return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
       },
