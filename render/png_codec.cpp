@@ -24,13 +24,9 @@ struct PngErrors {
 
 void onPngWarning(png_structp, png_const_charp) {}  // a warning leaves a readable image
 
-struct WriteTarget {
-  std::vector<unsigned char>* bytes;
-};
-
 void appendBytes(png_structp png, png_bytep data, png_size_t size) {
-  auto* target = static_cast<WriteTarget*>(png_get_io_ptr(png));
-  target->bytes->insert(target->bytes->end(), data, data + size);
+  auto* bytes = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+  bytes->insert(bytes->end(), data, data + size);
 }
 
 struct ReadSource {
@@ -119,7 +115,6 @@ std::vector<unsigned char> encodePng(const cv::Mat& image) {
   for (int r = 0; r < image.rows; ++r) rows[r] = const_cast<png_bytep>(image.ptr(r));
   std::vector<unsigned char> bytes;
   bytes.reserve(image.total() * image.elemSize() / 4);
-  WriteTarget target{&bytes};
   PngErrors errors;
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors, onPngError, onPngWarning);
@@ -128,7 +123,7 @@ std::vector<unsigned char> encodePng(const cv::Mat& image) {
     png_destroy_write_struct(&png, nullptr);
     throw std::runtime_error("libpng: out of memory");
   }
-  png_set_write_fn(png, &target, appendBytes, nullptr);
+  png_set_write_fn(png, &bytes, appendBytes, nullptr);
   const bool ok = writeRows(png, info, image, color_type, bit_depth, rows.data());
   png_destroy_write_struct(&png, &info);
   if (!ok) throw std::runtime_error("libpng cannot encode the image: " + errors.message);

@@ -11,13 +11,8 @@
 namespace render {
 namespace fs = std::filesystem;
 
-// The encoder lives in the MP4 module, which loads FFmpeg's libraries (core/module_loader.h).
-struct VideoWriter::Impl {
-  std::unique_ptr<Mp4Encoder> encoder;
-};
-
 VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size, VideoEncoding encoding)
-    : path_(std::move(path)), size_(size), impl_(std::make_unique<Impl>()) {
+    : path_(std::move(path)), size_(size) {
   if (size.width <= 0 || size.height <= 0 || size.width % 2 || size.height % 2) {
     throw std::invalid_argument(path_.filename().string() + ": video frame size " +
                                 std::to_string(size.width) + "x" + std::to_string(size.height) +
@@ -25,27 +20,28 @@ VideoWriter::VideoWriter(fs::path path, double fps, cv::Size size, VideoEncoding
   }
   if (!(fps > 0)) throw std::invalid_argument(path_.filename().string() + ": fps must be positive");
   temp_ = temporaryPathFor(path_);
+  // The encoder lives in the MP4 module, which loads FFmpeg's libraries (core/module_loader.h).
   auto* open = core::moduleFunction<OpenMp4Encoder>(kMp4Module, kOpenMp4Encoder);
   try {
-    impl_->encoder.reset(open(temp_, path_, fps, size, encoding));
+    encoder_.reset(open(temp_, path_, fps, size, encoding));
   } catch (...) {
     std::error_code ec;
     fs::remove(temp_, ec);
     throw;
   }
-  codec_ = impl_->encoder->codec();
+  codec_ = encoder_->codec();
 }
 
 VideoWriter::~VideoWriter() {
-  if (impl_ && impl_->encoder) {
-    impl_->encoder.reset();
+  if (encoder_) {
+    encoder_.reset();
     std::error_code ec;
     fs::remove(temp_, ec);
   }
 }
 
 void VideoWriter::write(const cv::Mat& frame) {
-  if (!impl_->encoder) throw std::logic_error(path_.filename().string() + ": write after close");
+  if (!encoder_) throw std::logic_error(path_.filename().string() + ": write after close");
   if (frame.size() != size_ || frame.depth() != CV_8U ||
       (frame.channels() != 3 && frame.channels() != 4)) {
     throw std::invalid_argument(path_.filename().string() + ": frame " +
@@ -54,13 +50,13 @@ void VideoWriter::write(const cv::Mat& frame) {
                                 " channels, expected 8-bit BGR(A) " + std::to_string(size_.width) +
                                 "x" + std::to_string(size_.height));
   }
-  impl_->encoder->write(frame);
+  encoder_->write(frame);
   ++frames_;
 }
 
 void VideoWriter::close() {
-  if (!impl_->encoder) return;
-  std::unique_ptr<Mp4Encoder> encoder = std::move(impl_->encoder);
+  if (!encoder_) return;
+  std::unique_ptr<Mp4Encoder> encoder = std::move(encoder_);
   std::error_code ec;
   try {
     encoder->finish();

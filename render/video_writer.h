@@ -20,6 +20,8 @@ struct VideoEncoding {
   int crf = 23;
 };
 
+class Mp4Encoder;  // mp4_encoder.h, in the MP4 module
+
 class VideoWriter {
  public:
   VideoWriter(std::filesystem::path path, double fps, cv::Size size, VideoEncoding encoding = {});
@@ -35,12 +37,11 @@ class VideoWriter {
   int frames() const { return frames_; }
 
  private:
-  struct Impl;
   std::filesystem::path path_, temp_;
   cv::Size size_;
   std::string codec_;
   int frames_ = 0;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Mp4Encoder> encoder_;  // null once closed
 };
 
 }  // namespace render
