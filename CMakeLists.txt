@@ -27,17 +27,16 @@ target_compile_options(augscope_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 if(AUGSCOPE_WERROR)
   target_compile_options(augscope_warnings INTERFACE -Werror)
 endif()
-if(AUGSCOPE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+if(AUGSCOPE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "AUGSCOPE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
-if(AUGSCOPE_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "AUGSCOPE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
-  endif()
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # UBSan leaves Eigen's and libstdc++'s headers alone
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/cmake/sanitizer_ignorelist.txt)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
@@ -72,6 +71,13 @@ add_subdirectory(render)
 add_subdirectory(pipeline)
 add_subdirectory(viz)
 add_subdirectory(cli)
+# libFuzzer's coverage hooks go into the libraries, whose code the fuzz targets explore, and the
+# fuzz targets themselves (tests/fuzz/), not into the tests, where they would only slow them down.
+if(AUGSCOPE_FUZZ)
+  foreach(library augment render augscope_pipeline augscope_viz augscope_cli)
+    target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
 # The libraries share their heavy headers (Eigen, PCL, OpenCV, nlohmann-json), which a unity build
 # parses once per batch instead of once per file (docs/benchmarks.md). Files with their own compile
 # options (the -O3 hot path) stay out of the batches, so no result changes. Tests stay per file:

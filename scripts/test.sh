@@ -11,8 +11,9 @@ bash scripts/build.sh build
 ctest --test-dir build --output-on-failure --no-tests=error -j2 --timeout 600
 echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # Then one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; skip it with
-# AUGSCOPE_SANITIZE_TESTS=0). It carries libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so the
-# libraries compile once for both the sanitized test suite and the fuzz targets. clang at -O1 with
+# AUGSCOPE_SANITIZE_TESTS=0). Its libraries carry libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so
+# they compile once for both the sanitized test suite and the fuzz targets; UBSan leaves Eigen's
+# and libstdc++'s inline code alone (cmake/sanitizer_ignorelist.txt), so that it stays inlined. clang at -O1 with
 # line tables only (ASan's reports keep file:line) compiles much faster than GCC's -O2 -g ASan
 # build (docs/benchmarks.md), and the libraries compile as a unity build (half the CPU time). The
 # build leaves out what this stage does not run (the Python module, bench/, tools/, the
@@ -26,7 +27,10 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # docs/adding_an_objective.md), which the objective-list tests must then find everywhere.
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  generator=()
+  [ -f build-asan/CMakeCache.txt ] || generator=(-G Ninja)  # as scripts/build.sh
+  cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF \
     -DAUGSCOPE_UNITY_LIBRARIES=ON -DAUGSCOPE_TEST_OBJECTIVE=ON >/dev/null

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per parser of outside input (AUGSCOPE_FUZZ=ON; clang only). The whole
-# build then carries -fsanitize=address,undefined,fuzzer-no-link (top-level CMakeLists.txt); the
-# targets add libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
+# build then carries -fsanitize=address,undefined and the libraries libFuzzer's coverage hooks
+# (top-level CMakeLists.txt); the targets add the hooks to their own code and libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
 # tests/fuzz/corpus/scene (scripts/test.sh's fuzz stage runs them all). Crashes found become
 # regression inputs in tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
 set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations trace compare dataset cloud)
@@ -10,6 +10,7 @@ foreach(name ${FUZZ_TARGETS})
   if(name STREQUAL "dataset")  # edits its input through the HDF5 library, reads it back
     target_link_libraries(${name}_fuzz PRIVATE augscope_pipeline PkgConfig::HDF5)
   endif()
+  target_compile_options(${name}_fuzz PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name}_fuzz PRIVATE AUGSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Every committed regression input (and the seed corpus) must run clean: libFuzzer given files
