@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git ca-certificates
+  ninja-build            # the build tool scripts/build.sh configures
   libeigen3-dev          # Eigen: SE(3) math, linear algebra
   libfcl-dev             # FCL: exact point-to-mesh distance (SDF narrow band)
   libpcl-dev             # PCL: kd-trees, filters; PCD reading (in a module)
