@@ -1,5 +1,5 @@
-// `augscope benefit`: the --quick run CI makes gives the same numbers for the same seed whatever
-// the thread count, writes every file it names, and bad input is refused.
+// `augscope benefit`: the same numbers for the same seed whatever the thread count, the --quick
+// run fills every cell of its table and writes every file it names, and bad input is refused.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -15,38 +15,54 @@ namespace fs = std::filesystem;
 using testing_common::runAugscope;
 
 std::vector<std::string> quickArgs(const fs::path& out, const std::string& threads) {
-  std::vector<std::string> args{"benefit",
-                                "--scene",
-                                (testing_common::sourceDir() / "scenes/engine_bay.json").string(),
-                                "--quick",
-                                "-j",
-                                threads,
-                                "--cache",
-                                testing_common::testCacheDir(),
-                                "--out",
-                                out.string()};
-  if (testing_common::kSanitizedBuild)  // the same code paths, smaller
-    args.insert(args.end(), {"--originals", "4,8", "--pool", "8", "--test", "20", "--seeds", "2",
-                             "--augmentations", "1", "--steps", "100"});
+  return {"benefit",
+          "--scene",
+          (testing_common::sourceDir() / "scenes/engine_bay.json").string(),
+          "--quick",
+          "-j",
+          threads,
+          "--cache",
+          testing_common::testCacheDir(),
+          "--out",
+          out.string()};
+}
+
+// The same code paths as --quick at a fraction of its cost.
+std::vector<std::string> smallArgs(const fs::path& out, const std::string& threads) {
+  std::vector<std::string> args = quickArgs(out, threads);
+  args.insert(args.end(), {"--originals", "4,8", "--pool", "8", "--test", "20", "--seeds", "2",
+                           "--augmentations", "1", "--steps", "100"});
   return args;
 }
 
-TEST(BenefitCommand, QuickRunIsTheSameForAnyThreadCount) {
-  const fs::path dir = testing_common::freshDir("benefit_quick");
-  const auto one = runAugscope(quickArgs(dir / "j1", "1"));
+nlohmann::json resultsWithoutTimes(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(testing_common::slurp(dir / "benefit.json"));
+  j.erase("seconds");
+  for (auto& m : j["augmentation"]) m.erase("worker_seconds");
+  return j;
+}
+
+TEST(BenefitCommand, AnyThreadCountGivesTheSameNumbers) {
+  const fs::path dir = testing_common::freshDir("benefit_threads");
+  const auto one = runAugscope(smallArgs(dir / "j1", "1"));
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  const auto two = runAugscope(quickArgs(dir / "j2", "2"));
+  const auto two = runAugscope(smallArgs(dir / "j2", "2"));
   ASSERT_EQ(two.exit_code, 0) << two.err;
   for (const char* file : {"benefit.csv", "table.md"})
     EXPECT_EQ(testing_common::slurp(dir / "j1" / file), testing_common::slurp(dir / "j2" / file))
         << file;
-  nlohmann::json a = nlohmann::json::parse(testing_common::slurp(dir / "j1/benefit.json"));
-  nlohmann::json b = nlohmann::json::parse(testing_common::slurp(dir / "j2/benefit.json"));
-  a.erase("seconds");
-  b.erase("seconds");
-  for (auto* j : {&a, &b})
-    for (auto& m : (*j)["augmentation"]) m.erase("worker_seconds");
+  const nlohmann::json a = resultsWithoutTimes(dir / "j1"), b = resultsWithoutTimes(dir / "j2");
   EXPECT_EQ(a, b);
+  EXPECT_EQ(a["results"].size(), size_t(2 * 4));  // not two empty tables
+}
+
+TEST(BenefitCommand, QuickRunFillsEveryCellOfTheTable) {
+  const fs::path dir = testing_common::freshDir("benefit_quick");
+  // The sanitizer build runs the small variant: the same code paths.
+  const auto run =
+      runAugscope(testing_common::kSanitizedBuild ? smallArgs(dir, "2") : quickArgs(dir, "2"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json a = resultsWithoutTimes(dir);
 
   // What the table promises: every method at every N, intervals around their means, the Gaussian
   // baseline's kept labels checked, the test set of the size asked for (one draw may fail).
@@ -69,10 +85,9 @@ TEST(BenefitCommand, QuickRunIsTheSameForAnyThreadCount) {
     if (m["method"] != "none") {
       EXPECT_GT(m["labels_checked"].get<int>(), 0) << m;
     }
-  EXPECT_TRUE(fs::exists(dir / "j1/learning_curve.png"));
-  EXPECT_NE(testing_common::slurp(dir / "j1/reproduce.sh").find("augscope benefit --scene"),
+  EXPECT_TRUE(fs::exists(dir / "learning_curve.png"));
+  EXPECT_NE(testing_common::slurp(dir / "reproduce.sh").find("augscope benefit --scene"),
             std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(BenefitCommand, BadInputIsOneLineExitTwoAndNoOutput) {
