@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,13 +105,32 @@ inline std::vector<std::string> filesIn(const std::filesystem::path& dir) {
   return names;
 }
 
-// A fresh empty folder under the temp dir, removed by the caller.
+// Removes `dir` when the test process exits, so that passing runs leave nothing in the temp dir;
+// AUGSCOPE_KEEP_TEST_DIRS=1 keeps everything for a look after a failure.
+inline void removeAtExit(const std::filesystem::path& dir) {
+  static std::mutex mutex;
+  static std::vector<std::filesystem::path> dirs;
+  const std::lock_guard lock(mutex);
+  if (dirs.empty()) {
+    std::atexit([] {
+      const char* keep = std::getenv("AUGSCOPE_KEEP_TEST_DIRS");
+      if (keep && std::string(keep) == "1") return;
+      const std::lock_guard held(mutex);
+      std::error_code ignored;
+      for (const auto& d : dirs) std::filesystem::remove_all(d, ignored);
+    });
+  }
+  dirs.push_back(dir);
+}
+
+// A fresh empty folder under the temp dir, removed when the process exits (removeAtExit).
 inline std::filesystem::path freshDir(const std::string& name) {
   const auto d =
       std::filesystem::temp_directory_path() /
       ("augscope_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
+  removeAtExit(d);
   return d;
 }
 

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -22,7 +23,8 @@
 
 namespace fuzz {
 
-// The per-process folder: <tmp>/augscope_fuzz_<pid>/{assets,scenes} -> source tree.
+// The per-process folder: <tmp>/augscope_fuzz_<pid>/{assets,scenes} -> source tree, removed
+// when the process exits.
 inline const std::filesystem::path& workDir() {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path d =
@@ -33,6 +35,15 @@ inline const std::filesystem::path& workDir() {
                                               d / "assets", ec);
     return d;
   }();
+  // Registered after `dir` is made, so it runs before `dir` is destroyed. remove_all removes the
+  // link, not the tree it points to.
+  static const bool removed_at_exit = [] {
+    return std::atexit([] {
+             std::error_code ignored;
+             std::filesystem::remove_all(dir, ignored);
+           }) == 0;
+  }();
+  (void)removed_at_exit;
   return dir;
 }
 
