@@ -13,11 +13,11 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # Then one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; skip it with
 # AUGSCOPE_SANITIZE_TESTS=0). Its libraries carry libFuzzer's coverage hooks too (AUGSCOPE_FUZZ), so
 # they compile once for both the sanitized test suite and the fuzz targets; UBSan leaves Eigen's
-# and libstdc++'s inline code alone (cmake/sanitizer_ignorelist.txt), so that it stays inlined. clang at -O1 with
-# line tables only (ASan's reports keep file:line) compiles much faster than GCC's -O2 -g ASan
-# build (docs/benchmarks.md), and the libraries compile as a unity build (half the CPU time). The
-# build leaves out what this stage does not run (the Python module, bench/, tools/, the
-# *_gl_test.cpp binaries).
+# and libstdc++'s inline code alone (cmake/sanitizer_ignorelist.txt), so that it stays inlined.
+# clang at -O1 with line tables only (ASan's reports keep file:line) compiles much faster than
+# GCC's -O2 -g ASan build (docs/benchmarks.md), and the libraries compile as a unity build (half
+# the CPU time). The build leaves out what this stage does not run (the Python module, bench/,
+# tools/, the *_gl_test.cpp binaries).
 # Tests that draw through OSMesa (ctest label RENDERS_GL: the *_gl_test.cpp files, see
 # tests/CMakeLists.txt) are left out of this stage, and not built: Debian's libOSMesa.so.8 carries
 # its own allocation paths (statically linked LLVM) that ASan's interceptors mismatch, reporting

@@ -1,8 +1,9 @@
 # libFuzzer targets, one per parser of outside input (AUGSCOPE_FUZZ=ON; clang only). The whole
 # build then carries -fsanitize=address,undefined and the libraries libFuzzer's coverage hooks
-# (top-level CMakeLists.txt); the targets add the hooks to their own code and libFuzzer's main. Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30
-# tests/fuzz/corpus/scene (scripts/test.sh's fuzz stage runs them all). Crashes found become
-# regression inputs in tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
+# (top-level CMakeLists.txt); the targets add the hooks to their own code and libFuzzer's main.
+# Run one: build-asan/tests/fuzz/scene_fuzz -max_total_time=30 tests/fuzz/corpus/scene
+# (scripts/test.sh's fuzz stage runs them all). Crashes found become regression inputs in
+# tests/fuzz/regressions/<target>/, replayed by ctest (FuzzRegression.*).
 set(FUZZ_TARGETS scene recording pcd mesh urdf augmentations trace compare dataset cloud)
 foreach(name ${FUZZ_TARGETS})
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
