@@ -20,10 +20,6 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 
-fs::path example(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
-
 // The document without its "timing" (the only part that may differ between identical runs).
 nlohmann::json withoutTiming(const fs::path& file) {
   nlohmann::json j = nlohmann::json::parse(slurp(file));
@@ -33,8 +29,8 @@ nlohmann::json withoutTiming(const fs::path& file) {
 
 TEST(AugmentCommand, WritesAugmentationsRecordingsAndTrace) {
   const fs::path dir = testing_common::freshDir("augment") / "out";
-  const auto r = runAugscope({"augment", example("draped_engine").string(), "-n", "6", "--seed",
-                              "1", "--out", dir.string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("draped_engine").string(),
+                              "-n", "6", "--seed", "1", "--out", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("augmentations/s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("accepted"), std::string::npos) << r.out;
@@ -69,15 +65,15 @@ TEST(AugmentCommand, WritesAugmentationsRecordingsAndTrace) {
 TEST(AugmentCommand, IdenticalSeedsGiveIdenticalFiles) {
   const fs::path root = testing_common::freshDir("augment_seed");
   for (const char* out : {"a", "b"}) {
-    const auto r = runAugscope({"augment", example("hanging_free").string(), "-n", "4", "--seed",
-                                "9", "--out", (root / out).string()});
+    const auto r = runAugscope({"augment", testing_common::examplePath("hanging_free").string(),
+                                "-n", "4", "--seed", "9", "--out", (root / out).string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(withoutTiming(root / "a/augmentations.json"),
             withoutTiming(root / "b/augmentations.json"));
   EXPECT_EQ(slurp(root / "a/trace.csv"), slurp(root / "b/trace.csv"));
-  const auto r = runAugscope({"augment", example("hanging_free").string(), "-n", "4", "--seed",
-                              "10", "--out", (root / "c").string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("hanging_free").string(), "-n",
+                              "4", "--seed", "10", "--out", (root / "c").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(withoutTiming(root / "a/augmentations.json")["augmentations"][0]["target"],
             withoutTiming(root / "c/augmentations.json")["augmentations"][0]["target"]);
@@ -86,8 +82,8 @@ TEST(AugmentCommand, IdenticalSeedsGiveIdenticalFiles) {
 
 TEST(AugmentCommand, GaussianBaselineIsCheckedAndReported) {
   const fs::path dir = testing_common::freshDir("augment_gauss") / "out";
-  const auto r = runAugscope({"augment", example("on_platform").string(), "-n", "3", "--method",
-                              "gaussian", "--out", dir.string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("on_platform").string(), "-n",
+                              "3", "--method", "gaussian", "--out", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const augment::AugmentationRun run = augment::loadAugmentations(dir / "augmentations.json");
   ASSERT_EQ(run.augmentations.size(), 3u);

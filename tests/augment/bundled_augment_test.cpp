@@ -25,14 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using Bay = testing_common::BundledBay;
-const Bay& bay() {
-  return testing_common::bundledBay();
-}
-
-Example recording(const std::string& name) {
-  return loadExample(testing_common::sourceDir() / "assets/examples" / (name + ".json"),
-                     bay().scene.rope.points);
-}
+using testing_common::bundledBay;
+using testing_common::bundledRecording;
 
 std::vector<AugmentationResult> augment(const AugmentationProblem& p, int n, std::uint64_t seed) {
   AugmentSettings s;
@@ -55,8 +49,8 @@ double meshDistance(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
 class BundledAugmentTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BundledAugmentTest, AcceptedAugmentationsKeepOccupancyGraspsAndShape) {
-  const Bay& b = bay();
-  const Example original = recording(GetParam());
+  const Bay& b = bundledBay();
+  const Example original = bundledRecording(GetParam());
   const AugmentationProblem p(b.scene, b.sdf, &*b.robot, original);
   const double theta = b.scene.rope.radius + b.scene.occupancy.contact_margin;
   const double tol = b.scene.occupancy.penetration_tolerance;
@@ -125,8 +119,8 @@ INSTANTIATE_TEST_SUITE_P(EveryRecording, BundledAugmentTest,
                                            "under_engine_pull"));
 
 TEST(BundledAugment, DrapedOverTheEngineStaysOnTheEngine) {
-  const Bay& b = bay();
-  const Example original = recording("draped_engine");
+  const Bay& b = bundledBay();
+  const Example original = bundledRecording("draped_engine");
   const AugmentationProblem p(b.scene, b.sdf, &*b.robot, original);
   const auto engine = std::find_if(b.scene.environment.begin(), b.scene.environment.end(),
                                    [](const EnvironmentMesh& m) { return m.name == "engine"; });
@@ -150,8 +144,8 @@ TEST(BundledAugment, DrapedOverTheEngineStaysOnTheEngine) {
 }
 
 TEST(BundledAugment, FreeSpaceAugmentationsAreDiverse) {
-  const Bay& b = bay();
-  const AugmentationProblem p(b.scene, b.sdf, &*b.robot, recording("hanging_free"));
+  const Bay& b = bundledBay();
+  const AugmentationProblem p(b.scene, b.sdf, &*b.robot, bundledRecording("hanging_free"));
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
   int accepted = 0;
   for (const AugmentationResult& r : augment(p, 30, 4)) {

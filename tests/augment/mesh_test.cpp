@@ -12,6 +12,7 @@
 #include <numeric>
 #include <string>
 
+#include "common/run_command.h"
 #include "core/input_error.h"
 
 namespace {
@@ -19,10 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using augment::TriangleMesh;
 
-fs::path sourceDir() {
-  if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
-  return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+using testing_common::sourceDir;
 
 const char* const kBayParts[] = {"platform", "front",      "engine", "tank",
                                  "pulley",   "alternator", "hood"};

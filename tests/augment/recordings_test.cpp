@@ -27,10 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sourceDir() {
-  if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
-  return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+using testing_common::sourceDir;
 
 std::vector<fs::path> jsonFiles(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -45,9 +42,7 @@ std::vector<fs::path> jsonFiles(const fs::path& dir) {
 
 // The scene, its SDF, robot and exact geometry, loaded once for all tests.
 using Bay = testing_common::BundledBay;
-const Bay& bay() {
-  return testing_common::bundledBay();
-}
+using testing_common::bundledBay;
 
 fs::path examplesDir() {
   return sourceDir() / "assets" / "examples";
@@ -68,7 +63,7 @@ std::vector<double> robotJoints(const Example& example, const State& state,
 class Recording : public ::testing::TestWithParam<fs::path> {};
 
 TEST_P(Recording, IsPhysicallyConsistent) {
-  const Bay& b = bay();
+  const Bay& b = bundledBay();
   const Example example = loadExample(GetParam(), b.scene.rope.points);
   const std::array<int, 2> held = heldIndices(b.scene);
   const double rest = b.scene.rope.length / (b.scene.rope.points - 1);
@@ -128,7 +123,7 @@ TEST_P(Recording, IsPhysicallyConsistent) {
 // Re-running the recording's script reproduces it: the committed files are up to date with the
 // scripts, the simulator and the SDF.
 TEST_P(Recording, IsReproducedByItsScript) {
-  const Bay& b = bay();
+  const Bay& b = bundledBay();
   const Example recorded = loadExample(GetParam(), b.scene.rope.points);
   ASSERT_TRUE(recorded.label.contains("script"));
   const fs::path script_file =
@@ -189,7 +184,7 @@ TEST(Recordings, CoverTheRequiredCategories) {
 // The categories are what they claim, measured: draped and snagged ropes touch the environment,
 // hanging ones do not, under_engine ropes have points under the engine body.
 TEST(Recordings, CategoriesMatchTheirContacts) {
-  const Bay& b = bay();
+  const Bay& b = bundledBay();
   const double radius = b.scene.rope.radius;
   const double margin = b.scene.occupancy.contact_margin;
   for (const fs::path& file : recordings()) {
@@ -327,7 +322,7 @@ TEST_F(ScriptFile, BadInputIsNamed) {
 }
 
 TEST(RecordingScript, UnreachableWaypointRejectsTheScriptByName) {
-  const Bay& b = bay();
+  const Bay& b = bundledBay();
   RecordingScript script;
   script.file = "far_away.json";
   script.name = "far_away";

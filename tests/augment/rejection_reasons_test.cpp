@@ -17,14 +17,8 @@ namespace augment {
 namespace {
 
 using Bay = testing_common::BundledBay;
-const Bay& bay() {
-  return testing_common::bundledBay();
-}
-
-Example recording(const std::string& name) {
-  return loadExample(testing_common::sourceDir() / "assets/examples" / (name + ".json"),
-                     bay().scene.rope.points);
-}
+using testing_common::bundledBay;
+using testing_common::bundledRecording;
 
 RigidTransform translation(double x, double y, double z) {
   Vector6d xi = Vector6d::Zero();
@@ -60,8 +54,8 @@ std::string reasons(const AugmentationResult& r) {
 class RejectionReasons : public ::testing::Test {
  protected:
   AugmentationProblem problem(const std::string& name, const Scene* scene = nullptr) const {
-    const Bay& b = bay();
-    AugmentationProblem p(scene ? *scene : b.scene, b.sdf, &*b.robot, recording(name));
+    const Bay& b = bundledBay();
+    AugmentationProblem p(scene ? *scene : b.scene, b.sdf, &*b.robot, bundledRecording(name));
     p.enableExactChecks(*b.geometry, b.collision.get());
     return p;
   }
@@ -101,10 +95,10 @@ TEST_F(RejectionReasons, BeyondTheArmsReachIsIk) {
 TEST_F(RejectionReasons, AnArmThroughAnObstacleIsRobot) {
   // The bundled scene plus a post through the draped recording's left forearm in state 0; one IK
   // start, so the clearance task cannot route around it.
-  const Bay& b = bay();
+  const Bay& b = bundledBay();
   Scene scene = b.scene;
   scene.robot.ik_attempts = 1;
-  AugmentationProblem plain(scene, b.sdf, &*b.robot, recording("draped_engine"));
+  AugmentationProblem plain(scene, b.sdf, &*b.robot, bundledRecording("draped_engine"));
   Example moved = plain.original;
   const RobotSolution solution = solveRobot(plain, moved);
   ASSERT_FALSE(solution.errors.empty());
@@ -138,7 +132,7 @@ TEST_F(RejectionReasons, AnArmThroughAnObstacleIsRobot) {
 }
 
 TEST_F(RejectionReasons, AMotionTheSimulatorDoesNotReproduceIsResim) {
-  Scene scene = bay().scene;
+  Scene scene = bundledBay().scene;
   scene.acceptance.max_resim_error = 0.002;  // below what a tilted hanging rope reproduces
   AugmentationProblem p = problem("hanging_free", &scene);
   p.enableResimulation();

@@ -16,6 +16,7 @@
 #include "augment/mesh_shapes.h"
 #include "common/analytic_sdf.h"
 #include "common/bundled_bay.h"
+#include "common/bundled_robot.h"
 #include "core/input_error.h"
 
 namespace augment {
@@ -23,17 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RobotSpec bundledSpec() {
-  RobotSpec spec;
-  spec.urdf = fs::path(AUGSCOPE_SOURCE_DIR_PATH) / "assets/robot/bimanual.urdf";
-  spec.X_WB.translation() = Eigen::Vector3d(0.0, -0.15, -0.6);
-  spec.grippers[0].link = "left_tool";
-  spec.grippers[1].link = "right_tool";
-  return spec;
-}
-
 TEST(RobotCollision, FarObstacleGivesNoneAndABoxAroundAToolNamesItsLinks) {
-  const RobotModel robot = RobotModel::load(bundledSpec());
+  const RobotModel robot = RobotModel::load(testing_common::bundledRobotSpec());
   const std::vector<double> home = robot.homeJoints();
   {
     TriangleMesh far;
@@ -60,7 +52,7 @@ TEST(RobotCollision, FarObstacleGivesNoneAndABoxAroundAToolNamesItsLinks) {
 }
 
 TEST(RobotCollision, ClearanceIkBendsTheArmAroundAnObstacleThePlainSolutionHits) {
-  const RobotModel robot = RobotModel::load(bundledSpec());
+  const RobotModel robot = RobotModel::load(testing_common::bundledRobotSpec());
   const std::vector<double> home = robot.homeJoints();
   std::array<Eigen::Vector3d, 2> targets = robot.toolPositions(home);
   targets[0] += Eigen::Vector3d(-0.05, 0.15, 0.05);
@@ -119,7 +111,7 @@ TEST(RobotCollision, ALinkMeshWithAHoleIsBadInput) {
   std::ofstream out(dir / "forearm.obj");
   for (const std::string& line : lines) out << line << "\n";
   out.close();
-  RobotSpec spec = bundledSpec();
+  RobotSpec spec = testing_common::bundledRobotSpec();
   spec.urdf = dir / "bimanual.urdf";
   const RobotModel robot = RobotModel::load(spec);
   TriangleMesh far;

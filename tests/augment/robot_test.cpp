@@ -12,28 +12,16 @@
 #include <random>
 #include <thread>
 
+#include "common/bundled_robot.h"
 #include "core/input_error.h"
 
 namespace augment {
 namespace {
 
-std::filesystem::path sourceDir() {
-  if (const char* dir = std::getenv("AUGSCOPE_SOURCE_DIR")) return dir;
-  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-}
-
-RobotSpec bundledSpec() {
-  RobotSpec spec;
-  spec.urdf = sourceDir() / "assets/robot/bimanual.urdf";
-  spec.X_WB = Eigen::Isometry3d::Identity();
-  spec.X_WB.translation() = Eigen::Vector3d(0, -0.15, -0.6);  // the base pose the robot is made for
-  spec.grippers[0].link = "left_tool";
-  spec.grippers[1].link = "right_tool";
-  return spec;
-}
+using testing_common::sourceDir;
 
 const RobotModel& bundled() {
-  static const RobotModel robot = RobotModel::load(bundledSpec());
+  static const RobotModel robot = RobotModel::load(testing_common::bundledRobotSpec());
   return robot;
 }
 
@@ -377,7 +365,7 @@ std::string tinyUrdf(const std::string& left_joint) {
 }
 
 TEST(RobotTest, TinyUrdfLoads) {
-  RobotSpec spec = bundledSpec();
+  RobotSpec spec = testing_common::bundledRobotSpec();
   spec.urdf = writeTemp("tiny_ok.urdf",
                         tinyUrdf("<joint name='lj' type='revolute'><parent link='base'/>"
                                  "<child link='l1'/><axis xyz='0 0 1'/>"
@@ -388,7 +376,7 @@ TEST(RobotTest, TinyUrdfLoads) {
 }
 
 TEST(RobotTest, BadUrdfInputsNameTheFile) {
-  RobotSpec spec = bundledSpec();
+  RobotSpec spec = testing_common::bundledRobotSpec();
   spec.urdf = std::filesystem::path(testing::TempDir()) / "does_not_exist.urdf";
   expectInputError(spec, "cannot open");
 
@@ -398,15 +386,15 @@ TEST(RobotTest, BadUrdfInputsNameTheFile) {
   spec.urdf = writeTemp("not_a_robot.urdf", "<?xml version='1.0'?><plant/>");
   expectInputError(spec, "parse failed");
 
-  spec = bundledSpec();
+  spec = testing_common::bundledRobotSpec();
   spec.grippers[1].link = "right_hand";
   expectInputError(spec, "'right_hand' not found");
 
-  spec = bundledSpec();
+  spec = testing_common::bundledRobotSpec();
   spec.grippers[0].link = "base_link";  // the root: no chain
   expectInputError(spec, "no chain");
 
-  spec = bundledSpec();
+  spec = testing_common::bundledRobotSpec();
   spec.urdf = writeTemp("continuous.urdf",
                         tinyUrdf("<joint name='lj' type='continuous'><parent link='base'/>"
                                  "<child link='l1'/><axis xyz='0 0 1'/></joint>"));

@@ -11,16 +11,14 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "common/run_command.h"
 #include "core/input_error.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sourceDir() {
-  if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
-  return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+using testing_common::sourceDir;
 
 void writeText(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;

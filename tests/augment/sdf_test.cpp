@@ -17,6 +17,7 @@
 #include <optional>
 #include <random>
 
+#include "common/run_command.h"
 #include "core/input_error.h"
 
 namespace {
@@ -29,10 +30,7 @@ using Eigen::Vector3d;
 
 const double kHalfDiagonal = std::sqrt(3.0) / 2;
 
-fs::path sourceDir() {
-  if (const char* env = std::getenv("AUGSCOPE_SOURCE_DIR")) return env;
-  return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+using testing_common::sourceDir;
 
 TriangleMesh box(const Vector3d& lo, const Vector3d& hi) {
   TriangleMesh m;
@@ -681,8 +679,6 @@ TEST(SdfCacheDir, EnvironmentPrecedence) {
   restore("HOME", home);
 }
 
-}  // namespace
-
 // The engine bay's field, fingerprinted. A change to the construction that changes these numbers
 // must bump kSdfAlgorithmVersion in augment/sdf.cpp (so caches built by older code are not reused:
 // a stale cache once gave different evaluation numbers from a fresh build) and then update them.
@@ -697,3 +693,5 @@ TEST_F(EngineBaySdf, FingerprintMatchesTheAlgorithmVersion) {
   EXPECT_NEAR(sum, kSum, 1e-9 * std::abs(kSum) + 1e-6);
   EXPECT_NEAR(weighted, kWeighted, 1e-9 * std::abs(kWeighted) + 1e-6);
 }
+
+}  // namespace

@@ -28,10 +28,6 @@ using testing_common::sourceDir;
 
 using Clock = std::chrono::steady_clock;
 
-inline fs::path example(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
-
 // Starts augscope with output to files; returns its pid.
 inline pid_t spawnAugscope(const std::vector<std::string>& args, const fs::path& log) {
   posix_spawn_file_actions_t actions;
@@ -165,7 +161,7 @@ inline BatchInput makeBatchInput(const fs::path& root) {
   BatchInput in{root / "recordings"};
   fs::create_directories(in.folder);
   for (const char* name : {"draped_engine", "hanging_free", "on_platform"}) {
-    fs::copy_file(example(name), in.folder / (std::string(name) + ".json"));
+    fs::copy_file(testing_common::examplePath(name), in.folder / (std::string(name) + ".json"));
   }
   return in;
 }

@@ -25,7 +25,7 @@ using testing_common::runAugscope;
 TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
   const fs::path root = testing_common::freshDir("kill");
   const std::vector<std::string> augment_args = {
-      "augment", example("draped_engine").string(), "-n", "5", "--seed", "2"};
+      "augment", testing_common::examplePath("draped_engine").string(), "-n", "5", "--seed", "2"};
   auto withOut = [](std::vector<std::string> args, const fs::path& out) {
     args.insert(args.end(), {"--out", out.string()});
     return args;
@@ -107,8 +107,8 @@ int temporariesUnder(const fs::path& dir) {
 TEST(FullDisk, GivesOneErrorLineAndNoCorruptFile) {
   const fs::path root = testing_common::freshDir("full_disk");
   const fs::path run = root / "run";
-  ASSERT_EQ(runAugscope({"augment", example("draped_engine").string(), "-n", "3", "--seed", "1",
-                         "--out", run.string()})
+  ASSERT_EQ(runAugscope({"augment", testing_common::examplePath("draped_engine").string(), "-n",
+                         "3", "--seed", "1", "--out", run.string()})
                 .exit_code,
             0);
   const BatchInput batch = makeBatchInput(root);
@@ -120,8 +120,9 @@ TEST(FullDisk, GivesOneErrorLineAndNoCorruptFile) {
       AUGSCOPE_SKIP_UNLESS_CI("cannot mount a tmpfs here (needs root / CAP_SYS_ADMIN): " << reason);
     }
     // augment: the traces of 3 augmentations do not fit in 64 KiB.
-    expectOneLineDiskError(runAugscope({"augment", example("draped_engine").string(), "-n", "3",
-                                        "--seed", "1", "--out", (disk.dir / "run").string()}));
+    expectOneLineDiskError(
+        runAugscope({"augment", testing_common::examplePath("draped_engine").string(), "-n", "3",
+                     "--seed", "1", "--out", (disk.dir / "run").string()}));
     checkFinalFiles(disk.dir);
     EXPECT_FALSE(fs::exists(disk.dir / "run/augmentations.json"));
     // Fill the rest of the disk, then render, video and batch into it.

@@ -17,10 +17,6 @@ using testing_common::runAugscope;
 using testing_common::slurp;
 using testing_common::sourceDir;
 
-fs::path example(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
-
 TEST(DegenerateCli, OpenMeshWarnsAndTheRunGoesOn) {
   const fs::path dir = testing_common::freshDir("open_mesh");
   augment::TriangleMesh platform = augment::loadMesh(sourceDir() / "assets/meshes/platform.obj");
@@ -29,9 +25,9 @@ TEST(DegenerateCli, OpenMeshWarnsAndTheRunGoesOn) {
   const fs::path scene = testing_common::writeSceneCopy(dir, [&](nlohmann::json& s) {
     s["environment"][0]["mesh"] = (dir / "open_platform.obj").string();
   });
-  const auto r =
-      runAugscope({"augment", example("on_platform").string(), "--scene", scene.string(), "-n", "2",
-                   "--cache", (dir / "cache").string(), "--out", (dir / "out").string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("on_platform").string(),
+                              "--scene", scene.string(), "-n", "2", "--cache",
+                              (dir / "cache").string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("augscope: warning: engine_bay.json: mesh 'platform' (open_platform.obj) "
                        "is not watertight (3 boundary, 0 non-manifold, 0 misoriented edges); its "
@@ -48,8 +44,9 @@ TEST(DegenerateCli, ZeroTransformRangeGivesIdentityTransforms) {
     for (const char* key : {"translation_min", "translation_max", "rotation_min", "rotation_max"})
       s["transform_bounds"][key] = {0, 0, 0};
   });
-  const auto r = runAugscope({"augment", example("draped_engine").string(), "--scene",
-                              scene.string(), "-n", "3", "--out", (dir / "out").string()});
+  const auto r =
+      runAugscope({"augment", testing_common::examplePath("draped_engine").string(), "--scene",
+                   scene.string(), "-n", "3", "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto run = augment::loadAugmentations(dir / "out/augmentations.json");
   ASSERT_EQ(run.augmentations.size(), 3u);
@@ -63,7 +60,7 @@ TEST(DegenerateCli, ZeroTransformRangeGivesIdentityTransforms) {
 
 TEST(DegenerateCli, SingleStateRecordingIsOneErrorLine) {
   const fs::path dir = testing_common::freshDir("single_state_cli");
-  nlohmann::json j = nlohmann::json::parse(slurp(example("draped_engine")));
+  nlohmann::json j = nlohmann::json::parse(slurp(testing_common::examplePath("draped_engine")));
   j["states"] = nlohmann::json::array({j["states"][0]});
   j["actions"] = nlohmann::json::array();
   j["scene"] = (sourceDir() / "scenes/engine_bay.json").string();

@@ -25,10 +25,6 @@ namespace fs = std::filesystem;
 using testing_common::runAugscope;
 using testing_common::sourceDir;
 
-fs::path example(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
-
 void augmentInto(const fs::path& recording, const fs::path& out,
                  const std::vector<std::string>& extra = {}) {
   std::vector<std::string> args = {"augment",
@@ -72,9 +68,9 @@ class ExportCommand : public testing::Test {
   static void SetUpTestSuite() {
     dir_ = new fs::path(testing_common::freshDir("export"));
     // The Gaussian baseline in contact: rejections, quickly (also under the sanitizers).
-    augmentInto(example("draped_engine"), *dir_ / "runs" / "draped",
+    augmentInto(testing_common::examplePath("draped_engine"), *dir_ / "runs" / "draped",
                 {"--method", "gaussian", "--no-resim"});
-    augmentInto(example("hanging_free"), *dir_ / "runs" / "hanging");
+    augmentInto(testing_common::examplePath("hanging_free"), *dir_ / "runs" / "hanging");
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -232,7 +228,7 @@ TEST_F(ExportCommand, OddCharactersInPathsAreStoredExactly) {
   const fs::path odd = *dir_ / "odd ä 'q' \"x\"";
   fs::create_directories(odd);
   const fs::path recording = odd / "rope ü #1.json";
-  fs::copy_file(example("hanging_free"), recording);
+  fs::copy_file(testing_common::examplePath("hanging_free"), recording);
   const fs::path scene = sourceDir() / "scenes/engine_bay.json";
   augmentInto(recording, odd / "run", {"--scene", scene.string()});
   const fs::path file = odd / "data ß.hdf5";
@@ -248,7 +244,8 @@ TEST_F(ExportCommand, BadInputExits2WithOneLineAndNoFile) {
   // A run of another scene (a copy of the bay in another folder) mixed in.
   const fs::path other = *dir_ / "other";
   const fs::path scene = testing_common::writeSceneCopy(other, [](nlohmann::json&) {});
-  augmentInto(example("hanging_free"), other / "run", {"--scene", scene.string()});
+  augmentInto(testing_common::examplePath("hanging_free"), other / "run",
+              {"--scene", scene.string()});
   const fs::path out = *dir_ / "mixed.hdf5";
   testing_common::expectRefused({"export", (*dir_ / "runs/hanging").string(),
                                  (other / "run").string(), "--out", out.string()},

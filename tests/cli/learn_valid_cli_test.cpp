@@ -26,9 +26,6 @@ fs::path bundledModel() {
 fs::path engineBay() {
   return sourceDir() / "scenes" / "engine_bay.json";
 }
-fs::path example(const std::string& name) {
-  return sourceDir() / "assets/examples" / (name + ".json");
-}
 
 TEST(LearnValidCommand, SameSeedSameBytesForAnyThreadCount) {
   const fs::path dir = testing_common::freshDir("learn_valid");
@@ -85,9 +82,9 @@ TEST(LearnValidCommand, BadOptionsExit2WithOneLineAndWriteNothing) {
 
 TEST(ValidModelOption, AugmentRecordsTheModelItUsed) {
   const fs::path dir = testing_common::freshDir("valid_model_option");
-  const auto r =
-      runAugscope({"augment", example("hanging_free").string(), "-n", "3", "--no-trace",
-                   "--valid-model", bundledModel().string(), "--out", (dir / "out").string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("hanging_free").string(), "-n",
+                              "3", "--no-trace", "--valid-model", bundledModel().string(), "--out",
+                              (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const augment::AugmentationRun run = augment::loadAugmentations(dir / "out/augmentations.json");
   EXPECT_EQ(run.settings.valid.model, bundledModel());
@@ -125,8 +122,8 @@ TEST(ValidModelOption, BadModelFilesExit2WithOneLineNamingTheFile) {
   std::ofstream(dir / "broken.json") << "[1, 2";
   for (const std::string name : {"absent.json", "four.json", "broken.json"}) {
     const auto r =
-        runAugscope({"augment", example("hanging_free").string(), "-n", "1", "--valid-model",
-                     (dir / name).string(), "--out", (dir / "out").string()});
+        runAugscope({"augment", testing_common::examplePath("hanging_free").string(), "-n", "1",
+                     "--valid-model", (dir / name).string(), "--out", (dir / "out").string()});
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
@@ -135,8 +132,8 @@ TEST(ValidModelOption, BadModelFilesExit2WithOneLineNamingTheFile) {
   // A scene that names a missing model fails when it is loaded, naming the model file.
   const fs::path scene = testing_common::writeSceneCopy(
       dir / "scene", [](nlohmann::json& s) { s["valid"]["model"] = "no_such_model.json"; });
-  const auto r = runAugscope({"augment", example("hanging_free").string(), "-n", "1", "--scene",
-                              scene.string(), "--out", (dir / "out").string()});
+  const auto r = runAugscope({"augment", testing_common::examplePath("hanging_free").string(), "-n",
+                              "1", "--scene", scene.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("no_such_model.json: validity model file not found"), std::string::npos)
       << r.err;

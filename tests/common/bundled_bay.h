@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "augment/environment_geometry.h"
+#include "augment/example.h"
 #include "augment/robot.h"
 #include "augment/robot_collision.h"
 #include "augment/scene.h"
@@ -32,6 +33,11 @@ inline const BundledBay& bundledBay() {
     return b;
   }();
   return *bay;
+}
+
+// The bundled recording assets/examples/NAME.json, read with the bundled scene's rope.
+inline augment::Example bundledRecording(const std::string& name) {
+  return augment::loadExample(examplePath(name), bundledBay().scene.rope.points);
 }
 
 }  // namespace testing_common

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "augment/scene.h"
+#include "common/bundled_robot.h"
 #include "common/exact_geometry.h"
 #include "common/primitive_robot.h"
 #include "common/run_command.h"
@@ -28,13 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
-std::vector<double> randomJoints(const augment::RobotModel& robot, std::mt19937& rng) {
-  std::vector<double> q;
-  for (const augment::JointInfo& j : robot.joints()) {
-    q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
-  }
-  return q;
-}
+using testing_common::randomJoints;
 
 augment::TriangleMesh oneTriangle(const Vector3d& a, const Vector3d& b, const Vector3d& c) {
   augment::TriangleMesh m;

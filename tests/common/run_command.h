@@ -42,6 +42,11 @@ inline std::filesystem::path sourceDir() {
   return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
 }
 
+// assets/examples/NAME.json, a bundled recording.
+inline std::filesystem::path examplePath(const std::string& name) {
+  return sourceDir() / "assets/examples" / (name + ".json");
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;

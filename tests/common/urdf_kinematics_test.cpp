@@ -13,6 +13,7 @@
 
 #include "augment/robot.h"
 #include "augment/scene.h"
+#include "common/bundled_robot.h"
 #include "common/primitive_robot.h"
 #include "common/run_command.h"
 
@@ -30,13 +31,7 @@ fs::path tempDir(const std::string& name) {
          ("augscope_urdf_kinematics_" + std::to_string(::getpid()) + "_" + name);
 }
 
-std::vector<double> randomJoints(const augment::RobotModel& robot, std::mt19937& rng) {
-  std::vector<double> q;
-  for (const augment::JointInfo& j : robot.joints()) {
-    q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
-  }
-  return q;
-}
+using testing_common::randomJoints;
 
 // Compares every visual and both tools at `draws` random joint vectors; returns the poses compared.
 int compareWithRobotModel(const augment::RobotModel& robot, const augment::RobotSpec& spec,
