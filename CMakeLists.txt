@@ -15,6 +15,8 @@ option(AUGSCOPE_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(AUGSCOPE_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang; implies ASan+UBSan)" OFF)
 option(AUGSCOPE_UNITY_LIBRARIES
        "Compile each library's sources in batches (CMake unity build): about half the CPU time" OFF)
+option(AUGSCOPE_UNITY_TESTS
+       "Compile each test binary's sources in batches (CMake unity build)" OFF)
 option(AUGSCOPE_TEST_PCH
        "Precompile the third-party headers every test file includes (gtest, Eigen, json)" ON)
 option(AUGSCOPE_TEST_OBJECTIVE
@@ -80,8 +82,8 @@ if(AUGSCOPE_FUZZ)
 endif()
 # The libraries share their heavy headers (Eigen, PCL, OpenCV, nlohmann-json), which a unity build
 # parses once per batch instead of once per file (docs/benchmarks.md). Files with their own compile
-# options (the -O3 hot path) stay out of the batches, so no result changes. Tests stay per file:
-# their file-local helpers share names.
+# options (the -O3 hot path) stay out of the batches, so no result changes. Test binaries can be
+# batched too (AUGSCOPE_UNITY_TESTS, tests/CMakeLists.txt).
 if(AUGSCOPE_UNITY_LIBRARIES)
   set_target_properties(augment render augscope_pipeline augscope_viz augscope_cli
                         PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -27,16 +27,14 @@ echo "test.sh: normal build and tests took $(( $(date +%s) - start )) s"
 # docs/adding_an_objective.md), which the objective-list tests must then find everywhere.
 if [ "${AUGSCOPE_SANITIZE_TESTS:-1}" = "1" ]; then
   start=$(date +%s)
-  generator=()
-  [ -f build-asan/CMakeCache.txt ] || generator=(-G Ninja)  # as scripts/build.sh
-  cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_COMPILER=clang++ \
+  # build.sh's settings, with these -D values after (and so over) its own; every target
+  AUGSCOPE_BUILD_TARGETS= bash scripts/build.sh build-asan -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DAUGSCOPE_FUZZ=ON -DAUGSCOPE_BENCH=OFF -DAUGSCOPE_PYTHON=OFF -DAUGSCOPE_WERROR=OFF \
-    -DAUGSCOPE_UNITY_LIBRARIES=ON -DAUGSCOPE_TEST_OBJECTIVE=ON >/dev/null
-  cmake --build build-asan -j"$(nproc)"
+    -DAUGSCOPE_TEST_OBJECTIVE=ON
   echo "test.sh: sanitizer build took $(( $(date +%s) - start )) s"
-  # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot free.
+  # LeakSanitizer is on; tests/fuzz/lsan_suppressions.txt lists the third-party leaks we cannot
+  # free.
   # FuzzRegression.* replays every committed fuzz finding and seed through its fuzz target.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan_suppressions.txt:print_suppressions=0 \

@@ -15,21 +15,26 @@ target_link_libraries(augscope_test_support PUBLIC augment
                       PRIVATE PkgConfig::TINYXML augscope_warnings)
 # Each test file parses gtest, Eigen and nlohmann-json again; a precompiled header per test binary
 # parses them once (docs/benchmarks.md). Project headers stay out, so an edit to one rebuilds only
-# the files that include it.
-function(augscope_test_pch target)
+# the files that include it. With AUGSCOPE_UNITY_TESTS the files compile in batches of 8, which
+# share the libraries' headers too: file-local helpers of different files must have different names
+# (shared ones live in common/).
+function(augscope_test_compile_settings target)
+  if(AUGSCOPE_UNITY_TESTS)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   if(AUGSCOPE_TEST_PCH)
     target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core>
                               <Eigen/Geometry> <nlohmann/json.hpp> <filesystem> <string> <vector>)
   endif()
 endfunction()
-augscope_test_pch(augscope_test_support)
+augscope_test_compile_settings(augscope_test_support)
 
 # Tests of the support code itself: no rendering, no command line.
 file(GLOB common_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(common_tests ${common_test_sources})
 target_link_libraries(common_tests PRIVATE augscope_test_support GTest::gtest_main GTest::gmock
                       augscope_warnings)
-augscope_test_pch(common_tests)
+augscope_test_compile_settings(common_tests)
 target_compile_definitions(common_tests PRIVATE
   AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
@@ -60,7 +65,7 @@ foreach(folder augment render cli golden)
     target_link_libraries(${binary} PRIVATE augment render augscope_test_support opencv_videoio
                           opencv_imgcodecs
                           GTest::gtest_main GTest::gmock augscope_warnings)
-    augscope_test_pch(${binary})
+    augscope_test_compile_settings(${binary})
     if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
       target_compile_definitions(${binary} PRIVATE AUGSCOPE_SANITIZED_TESTS)  # common/test_scale.h
     endif()
