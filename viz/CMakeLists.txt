@@ -3,4 +3,4 @@
 file(GLOB VIZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(augscope_viz STATIC ${VIZ_SOURCES})
 target_link_libraries(augscope_viz PUBLIC augscope_pipeline render
-                      PRIVATE assimp::assimp augscope_warnings)
+                      PRIVATE augscope_warnings)

@@ -1,134 +1,67 @@
 #include "viz/gltf_export.h"
 
-#include <assimp/GltfMaterial.h>
-#include <assimp/scene.h>
-#include <assimp/Exporter.hpp>
-
 #include <array>
 #include <cstring>
 #include <map>
-#include <memory>
 #include <string>
 
-#include "core/input_error.h"
+#include "augment/json_reader.h"
+#include "viz/glb_builder.h"
 
 namespace viz {
 namespace {
 
 namespace fs = std::filesystem;
 
-aiMatrix4x4 toAssimp(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix4d m = X.matrix();
-  return aiMatrix4x4(float(m(0, 0)), float(m(0, 1)), float(m(0, 2)), float(m(0, 3)), float(m(1, 0)),
-                     float(m(1, 1)), float(m(1, 2)), float(m(1, 3)), float(m(2, 0)), float(m(2, 1)),
-                     float(m(2, 2)), float(m(2, 3)), 0, 0, 0, 1);
-}
-
-aiNode* newNode(const std::string& name) {
-  auto* node = new aiNode(name);
-  return node;
-}
-
-void addChildren(aiNode* parent, const std::vector<aiNode*>& children) {
-  if (children.empty()) return;
-  parent->mNumChildren = unsigned(children.size());
-  parent->mChildren = new aiNode*[children.size()];
-  for (size_t i = 0; i < children.size(); ++i) {
-    parent->mChildren[i] = children[i];
-    children[i]->mParent = parent;
-  }
-}
-
-void setMeshes(aiNode* node, const std::vector<unsigned>& meshes) {
-  if (meshes.empty()) return;
-  node->mNumMeshes = unsigned(meshes.size());
-  node->mMeshes = new unsigned[meshes.size()];
-  std::copy(meshes.begin(), meshes.end(), node->mMeshes);
-}
-
-// The meshes, materials and top-level nodes of the scene being built (owned until released to the
-// aiScene, so an exception on the way frees them); materials are shared by colour.
+// The glTF being built: materials shared by colour, and the counts export-gltf reports.
 struct SceneParts {
-  std::vector<aiMesh*> meshes;
-  std::vector<aiMaterial*> materials;
-  std::vector<aiNode*> nodes;  // each deletes its children
-  std::map<std::array<float, 4>, unsigned> material_of;
-  int triangles = 0;
+  GlbBuilder glb;
+  std::map<std::array<float, 4>, int> material_of;
+  int primitives = 0, triangles = 0;
 
-  SceneParts() = default;
-  SceneParts(const SceneParts&) = delete;
-  SceneParts& operator=(const SceneParts&) = delete;
-  ~SceneParts() {
-    for (aiMesh* m : meshes) delete m;
-    for (aiMaterial* m : materials) delete m;
-    for (aiNode* n : nodes) delete n;
-  }
-  void release() {
-    meshes.clear();
-    materials.clear();
-    nodes.clear();
-  }
-
-  unsigned material(const std::array<float, 4>& rgba) {
+  int material(const std::array<float, 4>& rgba) {
     const auto it = material_of.find(rgba);
     if (it != material_of.end()) return it->second;
-    auto* m = new aiMaterial();
-    const aiString name("material_" + std::to_string(materials.size()));
-    m->AddProperty(&name, AI_MATKEY_NAME);
-    const aiColor4D color(rgba[0], rgba[1], rgba[2], rgba[3]);
-    m->AddProperty(&color, 1, AI_MATKEY_BASE_COLOR);
-    m->AddProperty(&color, 1, AI_MATKEY_COLOR_DIFFUSE);
-    const float metallic = 0.0f, roughness = 0.8f, opacity = rgba[3];
-    m->AddProperty(&metallic, 1, AI_MATKEY_METALLIC_FACTOR);
-    m->AddProperty(&roughness, 1, AI_MATKEY_ROUGHNESS_FACTOR);
-    m->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
-    const aiString mode(rgba[3] < 1.0f ? "BLEND" : "OPAQUE");
-    m->AddProperty(&mode, AI_MATKEY_GLTF_ALPHAMODE);
-    materials.push_back(m);
-    return material_of[rgba] = unsigned(materials.size() - 1);
+    const int index = glb.addMaterial("material_" + std::to_string(material_of.size()), rgba, 0.0f,
+                                      0.8f, rgba[3] < 1.0f);
+    return material_of[rgba] = index;
   }
 
-  // A mesh of the given primitives (3 or 2 indices each) over the vertices they use.
-  unsigned add(const std::string& name, const std::vector<render::Vertex>& vertices,
-               const std::vector<std::uint32_t>& primitives, int corners, bool normals, bool colors,
-               unsigned material_index) {
-    std::map<std::uint32_t, unsigned> local;
-    std::vector<std::uint32_t> used;
-    for (const std::uint32_t v : primitives)
-      if (local.emplace(v, unsigned(used.size())).second) used.push_back(v);
-    auto* mesh = new aiMesh();
-    mesh->mName = aiString(name);
-    mesh->mPrimitiveTypes = corners == 3 ? aiPrimitiveType_TRIANGLE : aiPrimitiveType_LINE;
-    mesh->mNumVertices = unsigned(used.size());
-    mesh->mVertices = new aiVector3D[used.size()];
-    if (normals) mesh->mNormals = new aiVector3D[used.size()];
-    if (colors) mesh->mColors[0] = new aiColor4D[used.size()];
-    for (size_t i = 0; i < used.size(); ++i) {
-      const render::Vertex& v = vertices[used[i]];
-      mesh->mVertices[i] = aiVector3D(v.position[0], v.position[1], v.position[2]);
-      if (normals) mesh->mNormals[i] = aiVector3D(v.normal[0], v.normal[1], v.normal[2]);
-      if (colors) mesh->mColors[0][i] = aiColor4D(v.color[0], v.color[1], v.color[2], v.color[3]);
+  // A primitive of the given corners (3 or 2 indices each) over the vertices it uses. Vertices
+  // with the same bits in every attribute written are joined (a tube's seam repeats them).
+  GlbPrimitive primitive(const std::vector<render::Vertex>& vertices,
+                         const std::vector<std::uint32_t>& corners_of, int corners, bool normals,
+                         bool colors, int material_index) {
+    using Bits = std::array<std::uint32_t, 10>;
+    std::map<Bits, std::uint32_t> local;
+    GlbPrimitive p;
+    p.lines = corners == 2;
+    p.material = material_index;
+    for (const std::uint32_t v : corners_of) {
+      const render::Vertex& x = vertices[v];
+      Bits key{};
+      std::memcpy(key.data(), x.position, 3 * sizeof(float));
+      if (normals) std::memcpy(key.data() + 3, x.normal, 3 * sizeof(float));
+      if (colors) std::memcpy(key.data() + 6, x.color, 4 * sizeof(float));
+      const auto [it, added] = local.emplace(key, std::uint32_t(p.positions.size()));
+      if (added) {
+        p.positions.emplace_back(x.position[0], x.position[1], x.position[2]);
+        if (normals) p.normals.emplace_back(x.normal[0], x.normal[1], x.normal[2]);
+        if (colors) p.colors.emplace_back(x.color[0], x.color[1], x.color[2], x.color[3]);
+      }
+      p.indices.push_back(it->second);
     }
-    mesh->mNumFaces = unsigned(primitives.size() / size_t(corners));
-    mesh->mFaces = new aiFace[mesh->mNumFaces];
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      aiFace& face = mesh->mFaces[f];
-      face.mNumIndices = unsigned(corners);
-      face.mIndices = new unsigned[size_t(corners)];
-      for (int c = 0; c < corners; ++c) face.mIndices[c] = local.at(primitives[f * corners + c]);
-    }
-    mesh->mMaterialIndex = material_index;
-    if (corners == 3) triangles += int(mesh->mNumFaces);
-    meshes.push_back(mesh);
-    return unsigned(meshes.size() - 1);
+    ++primitives;
+    if (corners == 3) triangles += int(corners_of.size() / 3);
+    return p;
   }
 };
 
 // The meshes of one layer's batches: triangles grouped by colour (one material each, alpha the
 // layer's), vertex colours kept only for triangles whose corners differ; lines likewise.
-std::vector<unsigned> layerMeshes(SceneParts& parts, const std::string& name,
-                                  const std::vector<render::Batch>& batches, float alpha) {
-  std::vector<unsigned> out;
+std::vector<GlbPrimitive> layerPrimitives(SceneParts& parts,
+                                          const std::vector<render::Batch>& batches, float alpha) {
+  std::vector<GlbPrimitive> out;
   for (const render::Batch& b : batches) {
     if (!b.texture_rgba.empty()) continue;  // the SDF slice: a texture, not exported
     const int corners = b.primitive == render::Primitive::kTriangles ? 3 : 2;
@@ -146,10 +79,10 @@ std::vector<unsigned> layerMeshes(SceneParts& parts, const std::string& name,
     const bool normals = corners == 3 && b.lit;
     for (const auto& [rgba, primitives] : by_colour)
       out.push_back(
-          parts.add(name, b.vertices, primitives, corners, normals, false, parts.material(rgba)));
+          parts.primitive(b.vertices, primitives, corners, normals, false, parts.material(rgba)));
     if (!varying.empty())
-      out.push_back(parts.add(name, b.vertices, varying, corners, normals, true,
-                              parts.material({1, 1, 1, alpha})));
+      out.push_back(parts.primitive(b.vertices, varying, corners, normals, true,
+                                    parts.material({1, 1, 1, alpha})));
   }
   return out;
 }
@@ -172,30 +105,34 @@ std::uint64_t layerHash(const render::Layer& layer, const std::vector<render::Ba
 
 // One layer node over a span of steps [first, end).
 struct SpanNode {
-  aiNode* node = nullptr;
+  int node = 0;
   std::uint64_t hash = 0;
   int first = 0, end = 0;
 };
 
-aiNodeAnim* visibility(const std::string& node, int first, int end, int steps, double tick_step) {
+// Scale 1 during [first, end) and 0 outside, as LINEAR keys (times in seconds) that switch within
+// a millisecond: the track that shows a span's node only during its steps.
+GlbBuilder::ScaleTrack visibility(int node, int first, int end, int steps,
+                                  double seconds_per_step) {
+  constexpr double kSwitch = 1e-3;
   std::vector<std::pair<double, float>> keys;
-  const double a = first * tick_step, b = end * tick_step, total = steps * tick_step;
+  const double a = first * seconds_per_step, b = end * seconds_per_step,
+               total = steps * seconds_per_step;
   if (first > 0)
-    keys.insert(keys.end(), {{0.0, 0.0f}, {a - 1, 0.0f}, {a, 1.0f}});
+    keys.insert(keys.end(), {{0.0, 0.0f}, {a - kSwitch, 0.0f}, {a, 1.0f}});
   else
     keys.push_back({0.0, 1.0f});
   if (end < steps)
-    keys.insert(keys.end(), {{b - 1, 1.0f}, {b, 0.0f}, {total, 0.0f}});
+    keys.insert(keys.end(), {{b - kSwitch, 1.0f}, {b, 0.0f}, {total, 0.0f}});
   else
     keys.push_back({total, 1.0f});
-  auto* channel = new aiNodeAnim();
-  channel->mNodeName = aiString(node);
-  channel->mNumScalingKeys = unsigned(keys.size());
-  channel->mScalingKeys = new aiVectorKey[keys.size()];
-  for (size_t i = 0; i < keys.size(); ++i)
-    channel->mScalingKeys[i] =
-        aiVectorKey(keys[i].first, aiVector3D(keys[i].second, keys[i].second, keys[i].second));
-  return channel;
+  GlbBuilder::ScaleTrack track;
+  track.node = node;
+  for (const auto& [time, scale] : keys) {
+    track.times.push_back(float(time));
+    track.scales.push_back(scale);
+  }
+  return track;
 }
 
 }  // namespace
@@ -204,12 +141,15 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
                        const std::vector<int>& steps, const ViewOptions& view,
                        double seconds_per_step, const fs::path& out) {
   const augment::Scene& scene = data.resources->scene;
-  auto ai = std::make_unique<aiScene>();
   SceneParts parts;
   GltfSummary summary;
+  // z-up to y-up: (x, y, z) -> (x, z, -y).
+  Eigen::Matrix4f y_up;
+  y_up << 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1;
+  const int root = parts.glb.addNode("augscope", -1, std::nullopt, y_up);
 
   // The environment, from the scene's meshes.
-  std::vector<aiNode*> environment_nodes;
+  const int environment = parts.glb.addNode("environment", root);
   for (const augment::EnvironmentMesh& m : scene.environment) {
     std::vector<render::Vertex> vertices(m.mesh.vertices.size());
     for (size_t i = 0; i < vertices.size(); ++i)
@@ -217,14 +157,11 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
     std::vector<std::uint32_t> triangles;
     for (const Eigen::Vector3i& t : m.mesh.triangles)
       for (int k = 0; k < 3; ++k) triangles.push_back(std::uint32_t(t[k]));
-    aiNode* node = newNode("environment/" + m.name);
-    setMeshes(node, {parts.add(m.name, vertices, triangles, 3, false, false,
-                               parts.material({m.color.x(), m.color.y(), m.color.z(), 1.0f}))});
-    environment_nodes.push_back(node);
+    const int material = parts.material({m.color.x(), m.color.y(), m.color.z(), 1.0f});
+    const int mesh = parts.glb.addMesh(
+        m.name, {parts.primitive(vertices, triangles, 3, false, false, material)});
+    parts.glb.addNode("environment/" + m.name, environment, mesh);
   }
-  aiNode* environment = newNode("environment");
-  addChildren(environment, environment_nodes);
-  parts.nodes.push_back(environment);
 
   // The layers of every step, one node per unchanged span.
   FrameScene frame(data);
@@ -251,12 +188,11 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
       if (it != open.end()) spans.push_back(it->second);
       const std::string name =
           steps.size() > 1 ? key + "@" + std::to_string(steps[size_t(s)]) : key;
-      aiNode* posed = newNode(name + "/pose");
-      posed->mTransformation = toAssimp(layer->X_WL);
-      setMeshes(posed, layerMeshes(parts, layer->name(), batches, layer->alpha));
-      aiNode* shown = newNode(name);  // identity: the animation sets its scale only
-      addChildren(shown, {posed});
-      parts.nodes.push_back(shown);
+      const int shown = parts.glb.addNode(name, root);  // no matrix: the animation sets its scale
+      const std::vector<GlbPrimitive> primitives = layerPrimitives(parts, batches, layer->alpha);
+      std::optional<int> mesh;
+      if (!primitives.empty()) mesh = parts.glb.addMesh(layer->name(), primitives);
+      parts.glb.addNode(name + "/pose", shown, mesh, layer->X_WL.matrix().cast<float>());
       open[key] = {shown, hash, s, s + 1};
     }
     // Layers absent at this step close their span.
@@ -271,54 +207,19 @@ GltfSummary exportGltf(const pipeline::RunData& data, const augment::Augmentatio
   }
   for (const auto& [name, span] : open) spans.push_back(span);
 
-  summary.nodes = int(spans.size() + environment_nodes.size());
-  summary.meshes = int(parts.meshes.size());
-  summary.materials = int(parts.materials.size());
-  summary.triangles = parts.triangles;
-
-  // Hand everything to the aiScene (its destructor frees it all).
-  auto* root = new aiNode("augscope");
-  ai->mRootNode = root;
-  // z-up to y-up: (x, y, z) -> (x, z, -y).
-  root->mTransformation = aiMatrix4x4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);
-  std::vector<aiNode*> children{environment};
-  for (const SpanNode& span : spans) children.push_back(span.node);
-  addChildren(root, children);
-  ai->mNumMeshes = unsigned(parts.meshes.size());
-  ai->mMeshes = new aiMesh*[parts.meshes.size()];
-  std::copy(parts.meshes.begin(), parts.meshes.end(), ai->mMeshes);
-  ai->mNumMaterials = unsigned(parts.materials.size());
-  ai->mMaterials = new aiMaterial*[parts.materials.size()];
-  std::copy(parts.materials.begin(), parts.materials.end(), ai->mMaterials);
-  parts.release();
-  const double tick_step = 1000.0 * seconds_per_step;  // ticks are milliseconds
-  std::vector<const SpanNode*> animated;
+  std::vector<GlbBuilder::ScaleTrack> tracks;
   for (const SpanNode& span : spans)
-    if (span.first > 0 || span.end < int(steps.size())) animated.push_back(&span);
-  if (!animated.empty()) {
-    auto* anim = new aiAnimation();
-    ai->mNumAnimations = 1;
-    ai->mAnimations = new aiAnimation* [1] { anim };
-    anim->mName = aiString("steps");
-    anim->mTicksPerSecond = 1000.0;
-    anim->mDuration = tick_step * double(steps.size());
-    anim->mChannels = new aiNodeAnim*[animated.size()]();
-    for (const SpanNode* span : animated)
-      anim->mChannels[anim->mNumChannels++] = visibility(span->node->mName.C_Str(), span->first,
-                                                         span->end, int(steps.size()), tick_step);
-  }
-  summary.animated_nodes = int(animated.size());
+    if (span.first > 0 || span.end < int(steps.size()))
+      tracks.push_back(
+          visibility(span.node, span.first, span.end, int(steps.size()), seconds_per_step));
+  if (!tracks.empty()) parts.glb.addScaleAnimation("steps", tracks);
 
-  // Write through a temporary name in the same folder, then rename.
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
-  const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".tmp");
-  Assimp::Exporter exporter;
-  if (exporter.Export(ai.get(), "glb2", tmp.string()) != AI_SUCCESS) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw core::InputError(out, std::string("cannot write glTF: ") + exporter.GetErrorString());
-  }
-  fs::rename(tmp, out);
+  summary.nodes = int(spans.size() + scene.environment.size());
+  summary.meshes = parts.primitives;
+  summary.materials = int(parts.material_of.size());
+  summary.triangles = parts.triangles;
+  summary.animated_nodes = int(tracks.size());
+  augment::writeFileAtomically(out, parts.glb.bytes());
   return summary;
 }
 
