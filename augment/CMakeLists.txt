@@ -21,7 +21,7 @@ target_include_directories(augment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(augment
   PUBLIC augscope_core Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE augscope_warnings fcl assimp::assimp orocos-kdl urdfdom::urdfdom_model ZLIB::ZLIB
-  ${PCL_LIBRARIES_EXCEPT_IO})
+  ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_COMMON_LIBRARIES} FLANN::FLANN)
 # Public: every library and test that sees the objective list must see the same one.
 if(AUGSCOPE_TEST_OBJECTIVE)
   target_compile_definitions(augment PUBLIC AUGSCOPE_TEST_OBJECTIVE)
@@ -37,7 +37,12 @@ if(NOT AUGSCOPE_SANITIZE AND NOT AUGSCOPE_FUZZ)
     PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 endif()
 
-# Modules (core/module_loader.h): PCL's I/O loads only in a process that reads a PCD file.
+# Modules (core/module_loader.h): PCL's I/O loads only in a process that reads a PCD file, its
+# filters and segmentation only in one that filters a rope cloud.
 augscope_module(augscope_pcd modules/pcd_module.cpp ${PCL_IO_LIBRARIES})
-target_include_directories(augscope_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-add_dependencies(augment augscope_pcd)
+augscope_module(augscope_cloud modules/cloud_module.cpp ${PCL_SEGMENTATION_LIBRARIES}
+                ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+foreach(module augscope_pcd augscope_cloud)
+  target_include_directories(${module} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  add_dependencies(augment ${module})
+endforeach()

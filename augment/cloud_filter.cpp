@@ -1,16 +1,16 @@
 #include "augment/cloud_filter.h"
 
 #include <pcl/console/print.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "augment/batched_kd_tree.h"
+#include "augment/cloud_module.h"
 #include "augment/statistical_outliers.h"
 #include "augment/text_format.h"
+#include "core/module_loader.h"
 
 namespace augment {
 namespace {
@@ -48,12 +48,12 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
                                  static_cast<float>(p.z())));
   }
 
+  static VoxelGridFilter* const voxel_grid =
+      core::moduleFunction<VoxelGridFilter>(kCloudModule, kVoxelGridFilter);
+  static EuclideanClusters* const euclidean_clusters =
+      core::moduleFunction<EuclideanClusters>(kCloudModule, kEuclideanClusters);
   Cloud::Ptr voxels(new Cloud);
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  grid.setInputCloud(raw);
-  const float leaf = static_cast<float>(options.voxel);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.filter(*voxels);
+  voxel_grid(raw, static_cast<float>(options.voxel), *voxels);
   out.after_voxel = static_cast<int>(voxels->size());
 
   Cloud::Ptr kept(new Cloud);
@@ -77,13 +77,8 @@ FilteredCloud filterRopeCloud(const Points& cloud, const CloudFilterOptions& opt
   const BatchedKdTree::Ptr tree(new BatchedKdTree);
   tree->setInputCloud(inliers);
   std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
-  extraction.setClusterTolerance(options.cluster_tolerance);
-  extraction.setMinClusterSize(options.min_cluster_points);
-  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
-  extraction.setSearchMethod(tree);
-  extraction.setInputCloud(inliers);
-  extraction.extract(clusters);
+  euclidean_clusters(inliers, tree, options.cluster_tolerance, options.min_cluster_points,
+                     clusters);
   for (const pcl::PointIndices& cluster : clusters) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
     for (const int i : cluster.indices) {

@@ -1,7 +1,8 @@
-// Modules: the heavy optional dependencies (FFmpeg for MP4, PCL's I/O for PCD files, OpenCV's
-// HighGUI for the window and its image codecs for TIFF and JPEG) sit in small shared libraries
-// that a process loads on first use. Linked directly, they are about 220 of the binary's 300
-// shared libraries, which every process would map and relocate at start (docs/benchmarks.md).
+// Modules: the heavy optional dependencies (FFmpeg for MP4, PCL's I/O for PCD files, its filters
+// and segmentation for rope clouds, OpenCV's HighGUI for the window and its image codecs for TIFF
+// and JPEG) sit in small shared libraries that a process loads on first use. Linked directly, they
+// are about 220 of the binary's 300 shared libraries, which every process would map and relocate
+// at start (docs/benchmarks.md).
 //
 // A module is lib<name>.so in AUGSCOPE_MODULE_DIR: the environment variable if set, else the
 // build's modules/ folder. It exports its entry points with C linkage; their C++ signatures are

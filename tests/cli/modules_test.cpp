@@ -43,6 +43,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kModuleLibra
     {"augscope_mp4", {"libavcodec.so", "libavformat.so", "libswscale.so"}},
     {"augscope_codecs", {"libopencv_imgcodecs.so", "libgdal.so"}},
     {"augscope_pcd", {"libpcl_io.so", "libvtkCommonCore", "libOpenNI"}},
+    {"augscope_cloud", {"libpcl_segmentation.so", "libpcl_features.so", "libpcl_filters.so"}},
     {"augscope_window", {"libopencv_highgui.so", "libQt5Widgets.so"}},
 };
 
@@ -61,7 +62,7 @@ TEST(Modules, TheBinaryStartsWithoutTheirLibrariesAndEachModuleBringsItsOwn) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 10);
+  EXPECT_EQ(checked, 13);
   EXPECT_EQ(linesContaining(binary, "libQt5"), 0);
   EXPECT_EQ(linesContaining(binary, "libvtk"), 0);
 }
