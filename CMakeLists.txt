@@ -41,6 +41,13 @@ if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
   endif()
 endif()
 
+# Debian's GCC links with --as-needed by default and its clang does not. Without it, the sanitizer
+# build's test binaries loaded 275 shared libraries instead of 57 at every start
+# (docs/benchmarks.md).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_link_options(LINKER:--as-needed)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
