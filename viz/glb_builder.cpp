@@ -124,24 +124,25 @@ std::string GlbBuilder::bytes() const {
   nlohmann::json json = json_;
   for (const char* key : {"materials", "meshes", "accessors", "bufferViews"})
     if (json[key].empty()) json.erase(key);  // glTF forbids empty arrays
-  std::string bin = bin_;
-  bin.append((4 - bin.size() % 4) % 4, '\0');
-  if (!bin.empty()) json["buffers"] = {{{"byteLength", bin.size()}}};
+  const size_t bin_size = bin_.size() + (4 - bin_.size() % 4) % 4;
+  if (bin_size > 0) json["buffers"] = {{{"byteLength", bin_size}}};
   std::string text = json.dump();
   text.append((4 - text.size() % 4) % 4, ' ');
 
+  // The binary chunk is appended straight from bin_: it is most of the file.
   std::string out;
-  out.reserve(12 + 8 + text.size() + 8 + bin.size());
+  out.reserve(12 + 8 + text.size() + 8 + bin_size);
   out += "glTF";
   appendU32(out, 2);
-  appendU32(out, std::uint32_t(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+  appendU32(out, std::uint32_t(12 + 8 + text.size() + (bin_size == 0 ? 0 : 8 + bin_size)));
   appendU32(out, std::uint32_t(text.size()));
   out += "JSON";
   out += text;
-  if (!bin.empty()) {
-    appendU32(out, std::uint32_t(bin.size()));
+  if (bin_size > 0) {
+    appendU32(out, std::uint32_t(bin_size));
     out.append("BIN\0", 4);
-    out += bin;
+    out += bin_;
+    out.append(bin_size - bin_.size(), '\0');
   }
   return out;
 }
