@@ -32,7 +32,7 @@ const Bay& bay() {
 }
 
 Example bundled(const std::string& name) {
-  return loadExample(testing_common::sourceDir() / "assets/examples" / (name + ".json"));
+  return loadExample(testing_common::examplePath(name));
 }
 
 ResimulationError resim(const Example& e) {

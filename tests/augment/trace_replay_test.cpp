@@ -44,7 +44,7 @@ struct Written {
 Written augmentAndWrite(const std::string& name, Method method, SolverKind solver, int count,
                         bool contributions = true) {
   const testing_common::BundledBay& bay = testing_common::bundledBay();
-  const fs::path file = testing_common::sourceDir() / "assets/examples" / (name + ".json");
+  const fs::path file = testing_common::examplePath(name);
   Written w;
   w.problem = std::make_unique<AugmentationProblem>(bay.scene, bay.sdf, &*bay.robot,
                                                     loadExample(file, bay.scene.rope.points));

@@ -43,8 +43,7 @@ class ValidLabelsTest : public ::testing::Test {
     std::vector<Example> examples;
     // hanging_free#0 and snagged_pulley#0: neither is among the bundled model's 6 training states.
     for (const char* name : {"hanging_free", "snagged_pulley"})
-      examples.push_back(loadExample(
-          sourceDir() / "assets/examples" / (std::string(name) + ".json"), scene_->rope.points));
+      examples.push_back(loadExample(testing_common::examplePath(name), scene_->rope.points));
     states_ = new std::vector<ValidTestState>(
         validTestStates(*free_, ropeSimSettings(*scene_), heldIndices(*scene_), examples, 2));
   }

@@ -47,10 +47,9 @@ class EvaluateCommand : public ::testing::Test {
     root_ = testing_common::freshDir("evaluate");
     for (const char* method : {"optimize", "gaussian"}) {
       for (const char* name : {"draped_engine"}) {
-        const auto r = runAugscope(
-            {"augment", (sourceDir() / "assets/examples" / (std::string(name) + ".json")).string(),
-             "-n", "6", "--seed", "2", "--method", method, "--no-trace", "--cache", testCacheDir(),
-             "--out", (root_ / method / name).string()});
+        const auto r = runAugscope({"augment", testing_common::examplePath(name).string(), "-n",
+                                    "6", "--seed", "2", "--method", method, "--no-trace", "--cache",
+                                    testCacheDir(), "--out", (root_ / method / name).string()});
         ASSERT_EQ(r.exit_code, 0) << r.err;
       }
     }

@@ -16,7 +16,7 @@ namespace fit_rope_cli {
 namespace fs = std::filesystem;
 
 inline fs::path bundled(const std::string& name) {
-  return testing_common::sourceDir() / "assets/examples" / (name + ".json");
+  return testing_common::examplePath(name);
 }
 
 // The raw recording of a true one, written beside its clouds.

@@ -31,10 +31,9 @@ class InspectCommand : public ::testing::Test {
     // A batch folder of two runs, by the paper's solver: it leaves rejections to inspect (the
     // contact solver accepts all of these).
     for (const char* name : {"draped_engine", "hanging_free"}) {
-      const auto r = runAugscope(
-          {"augment", (sourceDir() / "assets/examples" / (std::string(name) + ".json")).string(),
-           "-n", "5", "--seed", "3", "--solver", "paper", "--cache", testCacheDir(), "--out",
-           (root_ / "batch" / name).string()});
+      const auto r = runAugscope({"augment", testing_common::examplePath(name).string(), "-n", "5",
+                                  "--seed", "3", "--solver", "paper", "--cache", testCacheDir(),
+                                  "--out", (root_ / "batch" / name).string()});
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }
   }

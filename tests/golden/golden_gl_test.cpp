@@ -65,16 +65,11 @@ fs::path runFolder(const std::string& name) {
   const json& r = cases()["runs"][name];
   const fs::path dir = testing_common::freshDir("golden_run_" + name);
   std::vector<std::string> args = {
-      "augment",
-      (sourceDir() / "assets/examples" / (r["example"].get<std::string>() + ".json")).string(),
-      "-n",
-      std::to_string(r["n"].get<int>()),
-      "--seed",
-      std::to_string(r["seed"].get<int>()),
-      "--cache",
-      testCacheDir(),
-      "--out",
-      dir.string()};
+      "augment", testing_common::examplePath(r["example"].get<std::string>()).string(),
+      "-n",      std::to_string(r["n"].get<int>()),
+      "--seed",  std::to_string(r["seed"].get<int>()),
+      "--cache", testCacheDir(),
+      "--out",   dir.string()};
   if (r.contains("solver")) args.insert(args.end(), {"--solver", r["solver"]});
   const auto result = runAugscope(args);
   EXPECT_EQ(result.exit_code, 0) << result.err;
