@@ -18,7 +18,10 @@ option(AUGSCOPE_UNITY_LIBRARIES
 option(AUGSCOPE_UNITY_TESTS
        "Compile each test binary's sources in batches (CMake unity build)" OFF)
 option(AUGSCOPE_TEST_PCH
-       "Precompile the third-party headers every test file includes (gtest, Eigen, json)" ON)
+       "Precompile the third-party headers every test file includes (gtest, Eigen, json), when the \
+test files compile one by one (AUGSCOPE_UNITY_TESTS off)" ON)
+set(AUGSCOPE_TEST_OPTIMIZATION "" CACHE STRING
+    "Optimization flag for the test files themselves (e.g. -O1); empty: the build type's")
 option(AUGSCOPE_TEST_OBJECTIVE
        "Register the weight-0 probe objective (augment/objective_list.h), for the sanitizer stage" OFF)
 

@@ -15,16 +15,17 @@ if [ "${CI:-}" = "true" ]; then
   ci_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG")
 fi
 # The libraries and the test binaries compile as unity builds (batches of 8 files; the -O3 hot path
-# stays out) and each test binary precompiles its third-party headers: less CPU time from clean
-# (docs/benchmarks.md). Pass -DAUGSCOPE_UNITY_LIBRARIES=OFF -DAUGSCOPE_UNITY_TESTS=OFF for one-file
-# incremental rebuilds.
+# stays out), and the test files at -O1 (the libraries they test keep the build type's -O2): less
+# CPU time from clean, the same test times (docs/benchmarks.md). Pass -DAUGSCOPE_UNITY_LIBRARIES=OFF
+# -DAUGSCOPE_UNITY_TESTS=OFF for one-file incremental rebuilds.
 # A new build folder uses Ninja, which compiles a library's files while the libraries it links are
 # still building (make waits for them): the two cores stay busy (docs/benchmarks.md). A folder
 # configured before keeps its generator.
 generator=()
 [ -f "$dir/CMakeCache.txt" ] || generator=(-G Ninja)
 cmake -S . -B "$dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUGSCOPE_WERROR=$werror \
-  -DAUGSCOPE_UNITY_LIBRARIES=ON -DAUGSCOPE_UNITY_TESTS=ON "${ci_flags[@]}" "$@" >/dev/null
+  -DAUGSCOPE_UNITY_LIBRARIES=ON -DAUGSCOPE_UNITY_TESTS=ON -DAUGSCOPE_TEST_OPTIMIZATION=-O1 \
+  "${ci_flags[@]}" "$@" >/dev/null
 targets=()
 for t in ${AUGSCOPE_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
 cmake --build "$dir" -j"$(nproc)" "${targets[@]}"

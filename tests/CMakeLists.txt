@@ -17,17 +17,27 @@ target_link_libraries(augscope_test_support PUBLIC augment
 # parses them once (docs/benchmarks.md). Project headers stay out, so an edit to one rebuilds only
 # the files that include it. With AUGSCOPE_UNITY_TESTS the files compile in batches of 8, which
 # share the libraries' headers too: file-local helpers of different files must have different names
-# (shared ones live in common/).
+# (shared ones live in common/). A batch parses those headers once anyway, so it gets no
+# precompiled header: making one cost more than it saved.
 function(augscope_test_compile_settings target)
   if(AUGSCOPE_UNITY_TESTS)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  endif()
-  if(AUGSCOPE_TEST_PCH)
+  elseif(AUGSCOPE_TEST_PCH)
     target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core>
                               <Eigen/Geometry> <nlohmann/json.hpp> <filesystem> <string> <vector>)
   endif()
 endfunction()
 augscope_test_compile_settings(augscope_test_support)
+
+# The test files compile at AUGSCOPE_TEST_OPTIMIZATION (scripts/build.sh, scripts/test.sh): their
+# own code is thin (the libraries do the work), and most of their compile time is the optimizer on
+# gtest's expansions (docs/benchmarks.md). The support library above keeps the build type's flags:
+# its oracles loop over every triangle.
+function(augscope_test_optimization target)
+  if(AUGSCOPE_TEST_OPTIMIZATION)
+    target_compile_options(${target} PRIVATE ${AUGSCOPE_TEST_OPTIMIZATION})
+  endif()
+endfunction()
 
 # Tests of the support code itself: no rendering, no command line.
 file(GLOB common_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
@@ -35,6 +45,7 @@ add_executable(common_tests ${common_test_sources})
 target_link_libraries(common_tests PRIVATE augscope_test_support GTest::gtest_main GTest::gmock
                       augscope_warnings)
 augscope_test_compile_settings(common_tests)
+augscope_test_optimization(common_tests)
 target_compile_definitions(common_tests PRIVATE
   AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
@@ -66,6 +77,7 @@ foreach(folder augment render cli golden)
                           opencv_imgcodecs
                           GTest::gtest_main GTest::gmock augscope_warnings)
     augscope_test_compile_settings(${binary})
+    augscope_test_optimization(${binary})
     if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
       target_compile_definitions(${binary} PRIVATE AUGSCOPE_SANITIZED_TESTS)  # common/test_scale.h
     endif()
