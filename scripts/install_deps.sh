@@ -31,7 +31,7 @@ packages=(
   clang libclang-rt-14-dev  # libFuzzer targets (clang with -fsanitize=fuzzer)
   clang-format           # the formatting check (scripts/check_format.sh) that test.sh runs first
   libjs-three            # three.js r111: the web viewer that `export-web` writes copies it
-  chromium               # headless browser: the web viewer's tests (tests/cli/export_web*_test.cpp)
+  chromium-headless-shell  # headless Chromium: the web viewer's tests (tests/cli/export_web*_test.cpp)
 )
 
 missing=()

@@ -30,14 +30,18 @@ using testing_common::testCacheDir;
 
 inline constexpr int kWidth = 1280, kHeight = 720;
 
+// Debian's chromium-headless-shell: Chromium's engine without the browser around it (the "old"
+// headless mode), which loads a page in a third of the wall time of `chromium --headless`.
 inline fs::path chromiumBinary() {
   if (const char* env = std::getenv("AUGSCOPE_CHROMIUM")) return env;
-  return "/usr/bin/chromium";
+  return "/usr/bin/chromium-headless-shell";
 }
 
 // Runs headless chromium on a page with the given extra arguments (--screenshot=..., --dump-dom),
 // in a profile of its own (tests may run in parallel). Root needs --no-sandbox; software WebGL
-// (SwiftShader) must be asked for since Chromium 137.
+// (SwiftShader) must be asked for since Chromium 137. WebGL still draws through SwiftShader with
+// GPU compositing off; only the page's layers are composited in software, which saves another
+// second per page.
 inline CommandResult chromium(const std::string& url, std::vector<std::string> args) {
   const fs::path profile = testing_common::freshDir("chromium_profile");
   std::vector<std::string> all = {
@@ -45,6 +49,7 @@ inline CommandResult chromium(const std::string& url, std::vector<std::string> a
       "--no-sandbox",
       "--enable-unsafe-swiftshader",
       "--use-angle=swiftshader",
+      "--disable-gpu-compositing",
       "--no-first-run",
       "--disable-extensions",
       "--hide-scrollbars",
@@ -84,8 +89,9 @@ class ExportWeb : public ::testing::Test {
 
   void SetUp() override {
     if (!fs::exists(chromiumBinary())) {
-      AUGSCOPE_SKIP_UNLESS_CI(chromiumBinary().string() +
-                              " not found (scripts/install_deps.sh installs Debian's chromium)");
+      AUGSCOPE_SKIP_UNLESS_CI(
+          chromiumBinary().string() +
+          " not found (scripts/install_deps.sh installs Debian's chromium-headless-shell)");
     }
   }
   static std::string page(const std::string& hash) {

@@ -1,4 +1,4 @@
-// `augscope export-web` end to end, in a real browser (Debian's chromium, headless, software
+// `augscope export-web` end to end, in a real browser (Debian's chromium-headless-shell, software
 // WebGL): the exported folder loads from file:// without errors and draws the scene; the arrow
 // toggles show and hide their group; the steps' contact marks arrive after the first frame and draw
 // when shown; the URL hash restores the same view; a name with markup in
