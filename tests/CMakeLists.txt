@@ -1,14 +1,13 @@
-# Two gtest binaries per source folder (see below); each test case is a ctest test
-# (gtest_discover_tests).
+# Two gtest binaries per source folder (see below). ctest runs a binary once per group of at most
+# AUGSCOPE_TEST_GROUP_SIZE tests of one suite (augscope_add_test_groups below), not once per test.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # comes with liburdfdom-dev
 
 # Support code shared by the tests (common/*.cpp; its own tests are common/*_test.cpp): the exact
 # geometric oracle, primitive meshes, robot surface samples, URDF kinematics. Headers of common/
 # are included as "common/....h".
 file(GLOB test_support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-list(FILTER test_support_sources EXCLUDE REGEX "_test\\.cpp$")
+list(FILTER test_support_sources EXCLUDE REGEX "(_test|gtest_main)\\.cpp$")
 add_library(augscope_test_support STATIC ${test_support_sources})
 target_include_directories(augscope_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(augscope_test_support PUBLIC augment
@@ -29,6 +28,36 @@ function(augscope_test_compile_settings target)
 endfunction()
 augscope_test_compile_settings(augscope_test_support)
 
+# Every test binary's main: tells a skip from a pass by its exit code (common/gtest_main.cpp).
+set(augscope_skipped_exit_code 77)
+add_library(augscope_gtest_main STATIC common/gtest_main.cpp)
+target_include_directories(augscope_gtest_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(augscope_gtest_main PUBLIC GTest::gtest PRIVATE augscope_warnings)
+target_compile_definitions(augscope_gtest_main PUBLIC
+  AUGSCOPE_SKIPPED_EXIT_CODE=${augscope_skipped_exit_code})
+
+# A test process costs its start before any test runs (0.2-0.7 s: the dynamic loader, and under the
+# sanitizers their start-up), and a fixture's SetUpTestSuite work is done once per process: so
+# ctest runs groups of at most this many tests of one suite per process (docs/benchmarks.md). To
+# run one test: the binary with --gtest_filter=Suite.Test.
+set(AUGSCOPE_TEST_GROUP_SIZE 8 CACHE STRING "gtest tests of one suite that ctest runs per process")
+function(augscope_add_test_groups binary)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABELS" "")
+  set(ctest_file ${CMAKE_CURRENT_BINARY_DIR}/${binary}_groups.cmake)
+  add_custom_command(TARGET ${binary} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:${binary}> -D CTEST_FILE=${ctest_file}
+            -D WORKING_DIR=${CMAKE_CURRENT_BINARY_DIR} -D GROUP_SIZE=${AUGSCOPE_TEST_GROUP_SIZE}
+            -D SKIP_RETURN_CODE=${augscope_skipped_exit_code} -D LABELS=${arg_LABELS}
+            -P ${PROJECT_SOURCE_DIR}/cmake/gtest_groups.cmake
+    BYPRODUCTS ${ctest_file}
+    VERBATIM)
+  # ctest reads this; before the binary is built it declares one test that fails
+  set(include_file ${CMAKE_CURRENT_BINARY_DIR}/${binary}_include.cmake)
+  file(WRITE ${include_file} "if(EXISTS [[${ctest_file}]])\n  include([[${ctest_file}]])\n"
+       "else()\n  add_test([[${binary}_NOT_BUILT]] [[${binary}_NOT_BUILT]])\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
+endfunction()
+
 # The test files compile at AUGSCOPE_TEST_OPTIMIZATION (scripts/build.sh, scripts/test.sh): their
 # own code is thin (the libraries do the work), and most of their compile time is the optimizer on
 # gtest's expansions (docs/benchmarks.md). The support library above keeps the build type's flags:
@@ -42,13 +71,13 @@ endfunction()
 # Tests of the support code itself: no rendering, no command line.
 file(GLOB common_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cpp)
 add_executable(common_tests ${common_test_sources})
-target_link_libraries(common_tests PRIVATE augscope_test_support GTest::gtest_main GTest::gmock
+target_link_libraries(common_tests PRIVATE augscope_test_support augscope_gtest_main GTest::gmock
                       augscope_warnings)
 augscope_test_compile_settings(common_tests)
 augscope_test_optimization(common_tests)
 target_compile_definitions(common_tests PRIVATE
   AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
+augscope_add_test_groups(common_tests)
 
 # Per folder two binaries: <folder>_tests, and <folder>_gl_tests from the *_gl_test.cpp files, the
 # tests that draw through OSMesa (in process, or by running a command that renders). Their ctest
@@ -75,7 +104,7 @@ foreach(folder augment render cli golden)
     # another library than their own
     target_link_libraries(${binary} PRIVATE augment render augscope_test_support opencv_videoio
                           opencv_imgcodecs
-                          GTest::gtest_main GTest::gmock augscope_warnings)
+                          augscope_gtest_main GTest::gmock augscope_warnings)
     augscope_test_compile_settings(${binary})
     augscope_test_optimization(${binary})
     if(AUGSCOPE_SANITIZE OR AUGSCOPE_FUZZ)
@@ -91,14 +120,14 @@ foreach(folder augment render cli golden)
       target_include_directories(${binary} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
       target_link_libraries(${binary} PRIVATE ${PCL_LIBRARIES_EXCEPT_IO})
     endif()
-    # Paths are compiled in: gtest_discover_tests would split a list-valued ENVIRONMENT property.
+    # Paths are compiled in, so that a binary run by hand finds them too.
     target_compile_definitions(${binary} PRIVATE
       AUGSCOPE_BINARY_PATH="$<TARGET_FILE:augscope>" AUGSCOPE_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
       AUGSCOPE_TEST_CACHE_PATH="${CMAKE_BINARY_DIR}/test-cache")
     if(binary MATCHES "_gl_tests$")
-      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS RENDERS_GL)
+      augscope_add_test_groups(${binary} LABELS RENDERS_GL)
     else()
-      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 60)
+      augscope_add_test_groups(${binary})
     endif()
   endforeach()
 endforeach()
