@@ -32,6 +32,8 @@ struct WatertightReport {
 // Loads any format assimp reads (OBJ/STL/PLY/DAE...), all sub-meshes merged, identical vertices
 // joined, triangles of exactly zero area and repeated triangles (same corners) dropped. Throws
 // core::InputError naming the file for unreadable or empty meshes and non-finite vertices.
+// Not cheap even for a small file: assimp 5.2 zeroes a 32 MB stream buffer per OBJ read
+// (docs/benchmarks.md), so read a file once.
 TriangleMesh loadMesh(const std::filesystem::path& path);
 
 // Writes a Wavefront OBJ (used by the asset generator); goes through a temporary file and rename.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <optional>
 
 #include "augment/exact_check.h"
@@ -153,11 +155,15 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
   m.env = &env;
   m.grid = grid;
   m.geometry = robot.collisionGeometry();
+  // The two arms share their link meshes: each file is read once (loadMesh is not cheap).
+  std::map<std::filesystem::path, TriangleMesh> read;
   for (const VisualGeometry& g : m.geometry) {
     TriangleMesh mesh_G;
     switch (g.kind) {
       case VisualGeometry::Kind::kMesh: {
-        mesh_G = loadMesh(g.mesh);
+        auto file = read.find(g.mesh);
+        if (file == read.end()) file = read.emplace(g.mesh, loadMesh(g.mesh)).first;
+        mesh_G = file->second;
         for (Eigen::Vector3d& v : mesh_G.vertices) v = v.cwiseProduct(g.size);
         const WatertightReport report = checkWatertight(mesh_G);
         if (!report.watertight()) {
