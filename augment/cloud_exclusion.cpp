@@ -28,6 +28,7 @@ CloudExclusion::CloudExclusion(const SignedDistanceField* sdf, double environmen
   if (robot_ == nullptr) return;
   const std::vector<VisualGeometry> shapes = robot_->collisionGeometry();
   const std::vector<double> home = robot_->homeJoints();
+  MeshReads reads;
   const std::vector<Eigen::Isometry3d> poses = robot_->collisionPoses(home);
   const std::array<Eigen::Vector3d, 2> tools = robot_->toolPositions(home);
   for (size_t i = 0; i < shapes.size(); ++i) {
@@ -48,7 +49,7 @@ CloudExclusion::CloudExclusion(const SignedDistanceField* sdf, double environmen
         g.hi = Eigen::Vector3d::Constant(s.x());
         break;
       case VisualGeometry::Kind::kMesh: {
-        g.mesh = loadMesh(shapes[i].mesh);
+        g.mesh = reads.read(shapes[i].mesh);
         for (Eigen::Vector3d& v : g.mesh.vertices) v = v.cwiseProduct(s);
         g.lo = g.hi = g.mesh.vertices.empty() ? Eigen::Vector3d::Zero() : g.mesh.vertices[0];
         for (const Eigen::Vector3d& v : g.mesh.vertices) {

@@ -149,6 +149,12 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   return mesh;
 }
 
+const TriangleMesh& MeshReads::read(const std::filesystem::path& path) {
+  auto file = meshes_.find(path);
+  if (file == meshes_.end()) file = meshes_.emplace(path, loadMesh(path)).first;
+  return file->second;
+}
+
 void saveObj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   const std::filesystem::path tmp =
       path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,17 @@ struct WatertightReport {
 // joined, triangles of exactly zero area and repeated triangles (same corners) dropped. Throws
 // core::InputError naming the file for unreadable or empty meshes and non-finite vertices.
 // Not cheap even for a small file: assimp 5.2 zeroes a 32 MB stream buffer per OBJ read
-// (docs/benchmarks.md), so read a file once.
+// (docs/benchmarks.md), so read a file once (MeshReads).
 TriangleMesh loadMesh(const std::filesystem::path& path);
+
+// loadMesh once per file: the robot's two arms share their link meshes.
+class MeshReads {
+ public:
+  const TriangleMesh& read(const std::filesystem::path& path);
+
+ private:
+  std::map<std::filesystem::path, TriangleMesh> meshes_;
+};
 
 // Writes a Wavefront OBJ (used by the asset generator); goes through a temporary file and rename.
 void saveObj(const TriangleMesh& mesh, const std::filesystem::path& path);

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <map>
 #include <optional>
 
 #include "augment/exact_check.h"
@@ -155,15 +153,12 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
   m.env = &env;
   m.grid = grid;
   m.geometry = robot.collisionGeometry();
-  // The two arms share their link meshes: each file is read once (loadMesh is not cheap).
-  std::map<std::filesystem::path, TriangleMesh> read;
+  MeshReads reads;
   for (const VisualGeometry& g : m.geometry) {
     TriangleMesh mesh_G;
     switch (g.kind) {
       case VisualGeometry::Kind::kMesh: {
-        auto file = read.find(g.mesh);
-        if (file == read.end()) file = read.emplace(g.mesh, loadMesh(g.mesh)).first;
-        mesh_G = file->second;
+        mesh_G = reads.read(g.mesh);
         for (Eigen::Vector3d& v : mesh_G.vertices) v = v.cwiseProduct(g.size);
         const WatertightReport report = checkWatertight(mesh_G);
         if (!report.watertight()) {

@@ -84,8 +84,9 @@ FrameScene::FrameScene(const pipeline::RunData& data)
   }
   if (data.resources->robot) {
     const augment::RobotModel& robot = *data.resources->robot;
+    augment::MeshReads reads;
     for (const auto& [visual, X_WG] : robot.visuals(robot.homeJoints())) {
-      const augment::TriangleMesh mesh = robotVisualMesh(visual);
+      const augment::TriangleMesh mesh = robotVisualMesh(visual, reads);
       const Points& vertices = mesh.vertices;
       const std::vector<Eigen::Vector3i>& triangles = mesh.triangles;
       auto layer = std::make_unique<render::MeshLayer>("robot/" + visual.link, vertices, triangles,

@@ -2,10 +2,11 @@
 
 namespace viz {
 
-augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual) {
+augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual,
+                                      augment::MeshReads& reads) {
   augment::TriangleMesh mesh;
   if (visual.kind != augment::VisualGeometry::Kind::kMesh) return mesh;
-  mesh = augment::loadMesh(visual.mesh);
+  mesh = reads.read(visual.mesh);
   for (Eigen::Vector3d& p : mesh.vertices) p = p.cwiseProduct(visual.size);
   return mesh;
 }

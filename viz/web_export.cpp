@@ -338,9 +338,10 @@ WebData webData(const std::vector<const pipeline::RunData*>& runs) {
   json robot = nullptr;
   if (ctx.resources->robot) {
     json visuals = json::array();
+    augment::MeshReads reads;
     for (const auto& [visual, X_WG] :
          ctx.resources->robot->visuals(ctx.resources->robot->homeJoints())) {
-      const augment::TriangleMesh mesh = robotVisualMesh(visual);  // as FrameScene draws it
+      const augment::TriangleMesh mesh = robotVisualMesh(visual, reads);  // as FrameScene draws it
       json v = meshJson(bin, mesh.vertices, mesh.triangles);
       v["link"] = visual.link;
       visuals.push_back(v);

@@ -271,6 +271,22 @@ TEST_F(TempDir, SaveAndLoadRoundTrip) {
   EXPECT_EQ(files, 1) << "no temporary file left behind";
 }
 
+// A file is read once: a later read returns the first mesh even after the file changed; other
+// files are read on their own.
+TEST_F(TempDir, MeshReadsReadsEachFileOnce) {
+  const fs::path a = dir_ / "a.obj", b = dir_ / "b.obj";
+  augment::saveObj(box({0, 0, 0}, {1, 1, 1}), a);
+  augment::saveObj(box({0, 0, 0}, {2, 2, 2}), b);
+  augment::MeshReads reads;
+  const TriangleMesh first = reads.read(a);
+  EXPECT_EQ(first.vertices, augment::loadMesh(a).vertices);
+  augment::saveObj(box({5, 5, 5}, {6, 6, 6}), a);
+  EXPECT_EQ(reads.read(a).vertices, first.vertices);
+  EXPECT_EQ(reads.read(b).vertices, augment::loadMesh(b).vertices);
+  EXPECT_NE(reads.read(b).vertices, first.vertices);
+  EXPECT_THROW(reads.read(dir_ / "missing.obj"), core::InputError);
+}
+
 TEST_F(TempDir, SaveIntoMissingFolderThrows) {
   EXPECT_THROW(augment::saveObj(box({0, 0, 0}, {1, 1, 1}), dir_ / "missing" / "box.obj"),
                core::InputError);
