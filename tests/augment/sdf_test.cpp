@@ -14,10 +14,10 @@
 #include <fstream>
 #include <functional>
 #include <numeric>
-#include <optional>
 #include <random>
 
 #include "common/run_command.h"
+#include "common/scoped_env.h"
 #include "core/input_error.h"
 
 namespace {
@@ -655,28 +655,13 @@ TEST_F(SdfCache, SceneSdfUsesTheEnvironmentMeshes) {
 }
 
 TEST(SdfCacheDir, EnvironmentPrecedence) {
-  const auto save = [](const char* name) -> std::optional<std::string> {
-    const char* v = std::getenv(name);
-    return v ? std::optional<std::string>(v) : std::nullopt;
-  };
-  const auto restore = [](const char* name, const std::optional<std::string>& v) {
-    if (v)
-      ::setenv(name, v->c_str(), 1);
-    else
-      ::unsetenv(name);
-  };
-  const auto cache = save("AUGSCOPE_CACHE"), xdg = save("XDG_CACHE_HOME"), home = save("HOME");
-  ::setenv("AUGSCOPE_CACHE", "/tmp/a", 1);
-  ::setenv("XDG_CACHE_HOME", "/tmp/x", 1);
-  ::setenv("HOME", "/tmp/h", 1);
+  const testing_common::ScopedEnv cache("AUGSCOPE_CACHE", "/tmp/a"),
+      xdg("XDG_CACHE_HOME", "/tmp/x"), home("HOME", "/tmp/h");
   EXPECT_EQ(augment::defaultSdfCacheDir(), fs::path("/tmp/a"));
   ::unsetenv("AUGSCOPE_CACHE");
   EXPECT_EQ(augment::defaultSdfCacheDir(), fs::path("/tmp/x/augscope"));
   ::unsetenv("XDG_CACHE_HOME");
   EXPECT_EQ(augment::defaultSdfCacheDir(), fs::path("/tmp/h/.cache/augscope"));
-  restore("AUGSCOPE_CACHE", cache);
-  restore("XDG_CACHE_HOME", xdg);
-  restore("HOME", home);
 }
 
 // The engine bay's field, fingerprinted. A change to the construction that changes these numbers

@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <optional>
 #include <string>
 
 #include "common/run_command.h"
+#include "common/scoped_env.h"
 
 namespace {
 
@@ -17,35 +17,9 @@ TEST(ExitCodeProbe, DoesWhatItIsTold) {
   if (std::string(what) == "fail") FAIL() << "told to fail";
 }
 
-// Sets an environment variable for the lifetime of the object, then restores it.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    if (value != nullptr) {
-      ::setenv(name, value, 1);
-    } else {
-      ::unsetenv(name);
-    }
-  }
-  ~ScopedEnv() {
-    if (old_) {
-      ::setenv(name_, old_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
-
 int probeExitCode(const char* what, bool ci) {
-  const ScopedEnv probe("AUGSCOPE_EXIT_CODE_PROBE", what);
-  const ScopedEnv in_ci("CI", ci ? "true" : nullptr);
+  const testing_common::ScopedEnv probe("AUGSCOPE_EXIT_CODE_PROBE", what);
+  const testing_common::ScopedEnv in_ci("CI", ci ? "true" : nullptr);
   return testing_common::runProgram("/proc/self/exe", {"--gtest_filter=ExitCodeProbe.*"}).exit_code;
 }
 
