@@ -2,17 +2,13 @@
 // environment_geometry.h.
 #include "augment/environment_geometry.h"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include "augment/fcl_shape_queries.h"
 
 namespace augment {
 
@@ -22,8 +18,8 @@ namespace {
 // CollisionObject's constructor recomputes its geometry's local bounding box, which for the
 // environment's BVH is a pass over all its vertices per query (and a write into the shared BVH
 // from every thread). The queries themselves are the same: FCL's CollisionObject overloads forward
-// to these.
-using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+// to these. Sphere and capsule queries give FCL their bounding volume (fcl_shape_queries.h).
+using Bvh = TriangleBvh;
 
 std::shared_ptr<Bvh> makeBvh(const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<Eigen::Vector3i>& triangles) {
@@ -91,23 +87,6 @@ std::vector<std::vector<int>> shellsOf(const TriangleMesh& mesh) {
   return shells;
 }
 
-// The triangle of the BVH (always the second object) nearest the shape: FCL's shape–mesh
-// traversal may report it as either primitive id.
-int triangleOf(const fcl::DistanceResultd& result) {
-  return static_cast<int>(result.b2 >= 0 ? result.b2 : result.b1);
-}
-
-fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.translation() = 0.5 * (a + b);
-  const Eigen::Vector3d axis = b - a;
-  if (axis.norm() > 0) {
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
-                     .toRotationMatrix();
-  }
-  return X;
-}
-
 }  // namespace
 
 struct EnvironmentGeometry::MeshModel {
@@ -138,13 +117,8 @@ struct EnvironmentGeometry::Impl {
 
   // Exact distance from p to the triangles of `bvh` (FCL, a sphere of radius 0 at p).
   static GeometryHit pointDistance(const std::shared_ptr<Bvh>& bvh, const Eigen::Vector3d& p) {
-    auto point = std::make_shared<fcl::Sphered>(0.0);
-    fcl::Transform3d X = fcl::Transform3d::Identity();
-    X.translation() = p;
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    fcl::distance(point.get(), X, bvh.get(), fcl::Transform3d::Identity(), request, result);
-    return {std::max(0.0, result.min_distance), triangleOf(result)};
+    const BvhDistance d = distanceToBvh(*bvh, {p, p, 0.0});
+    return {std::max(0.0, d.distance), d.triangle};
   }
 
   GeometryHit segmentDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -154,26 +128,12 @@ struct EnvironmentGeometry::Impl {
       hit.distance -= radius;
       return hit;
     }
-    auto capsule = std::make_shared<fcl::Capsuled>(radius, (b - a).norm());
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    fcl::distance(capsule.get(), capsulePose(a, b), all.get(), fcl::Transform3d::Identity(),
-                  request, result);
-    return {result.min_distance, triangleOf(result)};
+    const BvhDistance d = distanceToBvh(*all, {a, b, radius});
+    return {d.distance, d.triangle};
   }
 
   bool capsuleCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
-    std::shared_ptr<fcl::CollisionGeometryd> shape;
-    fcl::Transform3d X = capsulePose(a, b);
-    if ((b - a).norm() < 1e-12) {
-      shape = std::make_shared<fcl::Sphered>(radius);
-    } else {
-      shape = std::make_shared<fcl::Capsuled>(radius, (b - a).norm());
-    }
-    fcl::CollisionRequestd request;
-    fcl::CollisionResultd result;
-    return fcl::collide(shape.get(), X, all.get(), fcl::Transform3d::Identity(), request, result) >
-           0;
+    return collidesWithBvh(*all, {a, b, radius});
   }
 };
 
@@ -276,22 +236,43 @@ bool EnvironmentGeometry::within(const Eigen::Vector3d& p, double threshold,
   return impl_->capsuleCollides(p, p, threshold);
 }
 
-GeometryHit EnvironmentGeometry::tubeDepth(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                           double radius) const {
+// Tube depth where the centreline stays outside every shell (exact), else depth −∞ with the
+// nearest part.
+GeometryHit EnvironmentGeometry::outsideTubeDepth(const Eigen::Vector3d& a,
+                                                  const Eigen::Vector3d& b, double radius) const {
   const Impl& m = *impl_;
   const GeometryHit centreline = m.segmentDistance(a, b, 0.0);
   const int part = centreline.part >= 0 ? m.triangle_part[centreline.part] : -1;
-  if (centreline.distance > 0 && !inside(0.5 * (a + b))) {
-    return {radius - centreline.distance, part};  // outside all along: exact
-  }
-  // The centreline touches or enters a shell: sample it.
-  const int n = std::max(2, static_cast<int>(std::ceil((b - a).norm() / kTubeSampleSpacing)) + 1);
+  if (centreline.distance > 0 && !inside(0.5 * (a + b)))
+    return {radius - centreline.distance, part};
+  return {-std::numeric_limits<double>::infinity(), part};
+}
+
+// The lowest signed distance of `samples` >= 2 points spread evenly from a to b.
+GeometryHit EnvironmentGeometry::lowestAlong(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                             int samples, int part) const {
   GeometryHit lowest{std::numeric_limits<double>::infinity(), part};
-  for (int i = 0; i < n; ++i) {
-    const GeometryHit hit = signedDistance(a + (b - a) * (double(i) / (n - 1)));
+  for (int i = 0; i < samples; ++i) {
+    const GeometryHit hit = signedDistance(a + (b - a) * (double(i) / (samples - 1)));
     if (hit.distance < lowest.distance) lowest = hit;
   }
+  return lowest;
+}
+
+// Tube depth from centreline samples every kTubeSampleSpacing (for a centreline in a shell).
+GeometryHit EnvironmentGeometry::sampledTubeDepth(const Eigen::Vector3d& a,
+                                                  const Eigen::Vector3d& b, double radius,
+                                                  int part) const {
+  const int n = std::max(2, static_cast<int>(std::ceil((b - a).norm() / kTubeSampleSpacing)) + 1);
+  const GeometryHit lowest = lowestAlong(a, b, n, part);
   return {radius - lowest.distance, lowest.part};
+}
+
+GeometryHit EnvironmentGeometry::tubeDepth(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           double radius) const {
+  const GeometryHit outside = outsideTubeDepth(a, b, radius);
+  if (std::isfinite(outside.distance)) return outside;
+  return sampledTubeDepth(a, b, radius, outside.part);  // the centreline touches or enters a shell
 }
 
 bool EnvironmentGeometry::tubeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -300,7 +281,16 @@ bool EnvironmentGeometry::tubeWithin(const Eigen::Vector3d& a, const Eigen::Vect
   if (shrunk > 1e-6 && !impl_->capsuleCollides(a, b, shrunk) && !inside(0.5 * (a + b))) {
     return true;  // the shrunk tube touches no surface and is not inside a shell
   }
-  return tubeDepth(a, b, radius).distance <= allowed;
+  const GeometryHit outside = outsideTubeDepth(a, b, radius);
+  if (std::isfinite(outside.distance)) return outside.distance <= allowed;
+  // Within means the centreline's signed distance stays >= shrunk. It is 1-Lipschitz, so samples
+  // every s bound it from below by their lowest − s/2, and then tubeDepth's finer samples, which
+  // cannot read lower than the centreline's true minimum, clear too.
+  const double length = (b - a).norm();
+  const int coarse = std::max(2, static_cast<int>(std::ceil(length / kTubeCertifySpacing)) + 1);
+  const double spacing = length / (coarse - 1);
+  if (lowestAlong(a, b, coarse, -1).distance - 0.5 * spacing >= shrunk) return true;
+  return sampledTubeDepth(a, b, radius, outside.part).distance <= allowed;
 }
 
 std::shared_ptr<const EnvironmentGeometry::MeshModel> EnvironmentGeometry::prepare(

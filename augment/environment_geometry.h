@@ -35,6 +35,8 @@
 namespace augment {
 
 inline constexpr double kTubeSampleSpacing = 5e-4;  // metres along a penetrating centreline
+// tubeWithin first tries samples this far apart, which can prove a tube within its allowed depth
+inline constexpr double kTubeCertifySpacing = 4e-3;
 
 struct GeometryHit {
   double distance = 0;  // signed distance or tube depth, as the query says (metres)
@@ -65,8 +67,10 @@ class EnvironmentGeometry {
   // Tube depth of the capsule of `radius` around a–b (positive = penetration).
   GeometryHit tubeDepth(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                         double radius) const;
-  // Whether the tube's depth is at most `allowed` (cheaper than tubeDepth when it is: one FCL
-  // collision test with the capsule shrunk by `allowed`, plus an inside test of the centreline).
+  // Whether tubeDepth(a, b, radius) <= allowed, cheaper when it is: one FCL collision test with
+  // the capsule shrunk by `allowed` and an inside test of the centreline; for a centreline in a
+  // shell, samples every kTubeCertifySpacing that prove it (the signed distance is 1-Lipschitz)
+  // before tubeDepth's own.
   bool tubeWithin(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double radius,
                   double allowed) const;
 
@@ -81,6 +85,13 @@ class EnvironmentGeometry {
                            double stop_beyond) const;
 
  private:
+  GeometryHit outsideTubeDepth(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                               double radius) const;
+  GeometryHit sampledTubeDepth(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                               double radius, int part) const;
+  GeometryHit lowestAlong(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, int samples,
+                          int part) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -119,6 +119,8 @@ foreach(folder augment render cli golden)
       # the cloud filter's search and outlier statistic are checked against PCL's own
       target_include_directories(${binary} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
       target_link_libraries(${binary} PRIVATE ${PCL_LIBRARIES_EXCEPT_IO})
+      # the closed-form FCL queries are checked against FCL's own
+      target_link_libraries(${binary} PRIVATE fcl)
     endif()
     # Paths are compiled in, so that a binary run by hand finds them too.
     target_compile_definitions(${binary} PRIVATE

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "augment/mesh_shapes.h"
 
@@ -87,6 +88,35 @@ TEST_F(EnvironmentGeometryTest, TubeDepthOfSegmentsOutsideAndCrossingAFace) {
   EXPECT_FALSE(g.tubeWithin({0.2, 0.5, 1.004}, {0.8, 0.5, 1.004}, r, 0.0055));
   EXPECT_FALSE(g.tubeWithin({0.3, 0.5, 0.95}, {0.6, 0.5, 0.95}, r, 0.003));
   EXPECT_TRUE(g.tubeWithin({0.2, 0.5, 1.03}, {0.8, 0.5, 1.03}, r, 0.0));
+}
+
+// tubeWithin's shortcuts (the shrunk capsule, the exact outside depth, the coarse Lipschitz
+// certificate) against the definition, tubeDepth <= allowed, on random rope-sized segments near
+// and into two overlapping shells.
+TEST_F(EnvironmentGeometryTest, TubeWithinIsTubeDepthAgainstTheAllowedDepth) {
+  TriangleMesh two;
+  addBoxMinMax(two, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0.2, 0.1));
+  addBox(two, Eigen::Vector3d(0.2, 0.1, 0.08), Eigen::Vector3d(0.08, 0.05, 0.03), rotationZ(0.5));
+  const EnvironmentGeometry g({&two}, {"two"});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(-0.02, 0.32), y(-0.02, 0.22), z(0.06, 0.14);
+  std::uniform_real_distribution<double> unit(-1, 1), allowed_depth(0.0, 0.03);
+  const double r = 0.01;
+  int within = 0, beyond = 0, centreline_in = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Eigen::Vector3d a(x(rng), y(rng), z(rng));
+    const Eigen::Vector3d b =
+        a + 0.033 * Eigen::Vector3d(unit(rng), unit(rng), 0.3 * unit(rng)).normalized();
+    const double allowed = allowed_depth(rng);
+    const double depth = g.tubeDepth(a, b, r).distance;
+    ASSERT_EQ(g.tubeWithin(a, b, r, allowed), depth <= allowed)
+        << a.transpose() << " – " << b.transpose() << " depth " << depth << " allowed " << allowed;
+    (depth <= allowed ? within : beyond) += 1;
+    centreline_in += depth > r;
+  }
+  EXPECT_GE(within, 300);
+  EXPECT_GE(beyond, 300);
+  EXPECT_GE(centreline_in, 200);  // where the certificate or the sampling decides
 }
 
 TEST_F(EnvironmentGeometryTest, MeshDistanceIsExactApartAndADepthWhenOverlapping) {
