@@ -9,6 +9,8 @@
 #include <cmath>
 #include <vector>
 
+#include "augment/sdf_batch.h"
+
 namespace augment {
 
 namespace {
@@ -45,7 +47,7 @@ struct Feasibility {
 
 class Corrector {
  public:
-  Corrector(const AugmentationProblem& p) : p_(p) {
+  Corrector(const AugmentationProblem& p) : p_(p), sampler_(*p.sdf) {
     const OccupancyObjective& occ = p.objectives.occupancy;
     const double radius = p.scene->rope.radius;
     const double guard = 0.5 * p.scene->acceptance.max_tube_penetration;
@@ -68,10 +70,11 @@ class Corrector {
     const ObjectiveSet& o = p_.objectives;
     const OccupancyObjective& occ = o.occupancy;
     Normal sys;
+    const SdfSamples& dense = sampleDense(q);
     for (size_t k = 0; k < p_.moved.dense.size(); ++k) {
       const int i = p_.moved.dense[k];
-      Eigen::Vector3d g;
-      const double s = p_.sdf->value(q.points[i], &g);
+      const Eigen::Vector3d g = dense.gradient(k);
+      const double s = dense.value[k];
       const bool now = s < occ.threshold;
       if (occupied_[k] && !now) sys.add(pointRow(g, q.points[i], q.centroid), s - occ.threshold);
       if (!occupied_[k] && now) sys.add(pointRow(-g, q.points[i], q.centroid), occ.threshold - s);
@@ -116,9 +119,10 @@ class Corrector {
     const ObjectiveSet& o = p_.objectives;
     const OccupancyObjective& occ = o.occupancy;
     Feasibility f;
+    const SdfSamples& dense = sampleDense(q);
     for (size_t k = 0; k < p_.moved.dense.size(); ++k) {
-      Eigen::Vector3d g;
-      const double s = p_.sdf->value(q.points[p_.moved.dense[k]], &g);
+      const Eigen::Vector3d g = dense.gradient(k);
+      const double s = dense.value[k];
       const bool now = s < occ.threshold;
       if (now != occupied_[k]) ++f.flips;
       if (s < lowest_[k] - kFeasibleSlack) ++f.penetrations;
@@ -145,7 +149,17 @@ class Corrector {
   }
 
  private:
+  // The SDF and its gradient at every densified point of q, four points at a time where the CPU
+  // allows (the same bits as SignedDistanceField::value, sdf_batch.h).
+  const SdfSamples& sampleDense(const TransformedPoints& q) const {
+    const std::vector<int>& dense = p_.moved.dense;
+    sampleSdf(sampler_, q.points.data(), dense.data(), dense.size(), &samples_);
+    return samples_;
+  }
+
   const AugmentationProblem& p_;
+  SdfSampler sampler_;
+  mutable SdfSamples samples_;  // sampleDense's buffer (a Corrector serves one solve, one thread)
   std::vector<double> up_;      // n · ẑ of each original densified point
   std::vector<char> occupied_;  // O(p) of each original densified point
   // The lowest SDF each densified point may take: the tube may not sink deeper than the
