@@ -21,9 +21,10 @@ namespace {
 // to these. Sphere and capsule queries give FCL their bounding volume (fcl_shape_queries.h).
 using Bvh = TriangleBvh;
 
-std::shared_ptr<Bvh> makeBvh(const std::vector<Eigen::Vector3d>& vertices,
-                             const std::vector<Eigen::Vector3i>& triangles) {
-  auto bvh = std::make_shared<Bvh>();
+template <typename Hierarchy = Bvh>
+std::shared_ptr<Hierarchy> makeBvh(const std::vector<Eigen::Vector3d>& vertices,
+                                   const std::vector<Eigen::Vector3i>& triangles) {
+  auto bvh = std::make_shared<Hierarchy>();
   std::vector<fcl::Triangle> tris;
   tris.reserve(triangles.size());
   for (const Eigen::Vector3i& t : triangles) tris.emplace_back(t[0], t[1], t[2]);
@@ -109,8 +110,9 @@ struct EnvironmentGeometry::Impl {
   };
   std::vector<std::string> part_names;
   std::vector<Shell> shells;
-  std::shared_ptr<Bvh> all;        // every triangle of every shell
-  std::vector<int> triangle_part;  // part of each triangle of `all`
+  std::shared_ptr<Bvh> all;                    // every triangle of every shell
+  std::shared_ptr<TriangleAabbBvh> all_boxes;  // the same, for collision tests
+  std::vector<int> triangle_part;              // part of each triangle of `all`
   std::vector<Eigen::Vector3d> all_vertices;
   std::vector<int> vertex_part;  // part of each vertex of `all`
   Aabb box;
@@ -133,7 +135,7 @@ struct EnvironmentGeometry::Impl {
   }
 
   bool capsuleCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
-    return collidesWithBvh(*all, {a, b, radius});
+    return collidesWithBvh(*all_boxes, {a, b, radius});
   }
 };
 
@@ -185,6 +187,7 @@ EnvironmentGeometry::EnvironmentGeometry(const std::vector<const TriangleMesh*>&
     }
   }
   m.all = makeBvh(m.all_vertices, all_triangles);
+  m.all_boxes = makeBvh<TriangleAabbBvh>(m.all_vertices, all_triangles);
 }
 
 EnvironmentGeometry::EnvironmentGeometry(EnvironmentGeometry&&) noexcept = default;

@@ -4,6 +4,7 @@
 
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/geometry/shape/utility.h>
 #include <fcl/narrowphase/collision_request.h>
 #include <fcl/narrowphase/collision_result.h>
 #include <fcl/narrowphase/detail/gjk_solver_libccd.h>
@@ -66,6 +67,28 @@ bool collidesWith(const TriangleBvh& bvh, const Shape& shape, const fcl::Transfo
   return result.numContacts() > 0;
 }
 
+template <typename Shape>
+bool collidesWith(const TriangleAabbBvh& bvh, const Shape& shape, const fcl::Transform3d& X) {
+  const fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  Solver solver;
+  solver.collision_tolerance = request.gjk_tolerance;  // as fcl::collide sets it
+  fcl::detail::MeshShapeCollisionTraversalNode<fcl::AABBd, Shape, Solver> node;
+  node.model1 = &bvh;
+  node.tf1 = fcl::Transform3d::Identity();
+  node.model2 = &shape;
+  node.tf2 = X;
+  node.nsolver = &solver;
+  fcl::computeBV(shape, X, node.model2_bv);  // closed form for AABBs
+  node.vertices = bvh.vertices;
+  node.tri_indices = bvh.tri_indices;
+  node.request = request;
+  node.result = &result;
+  node.cost_density = bvh.cost_density * shape.cost_density;
+  fcl::detail::collide(&node);
+  return result.numContacts() > 0;
+}
+
 bool degenerate(const CapsuleQuery& c) {
   return (c.b - c.a).norm() < kDegenerate;
 }
@@ -112,6 +135,12 @@ bool collidesWithBvh(const TriangleBvh& bvh, const CapsuleQuery& c) {
   const fcl::Transform3d X = capsulePose(c.a, c.b);
   if (degenerate(c)) return collidesWith(bvh, fcl::Sphered(c.radius), X, capsuleVolume(c));
   return collidesWith(bvh, fcl::Capsuled(c.radius, (c.b - c.a).norm()), X, capsuleVolume(c));
+}
+
+bool collidesWithBvh(const TriangleAabbBvh& bvh, const CapsuleQuery& c) {
+  const fcl::Transform3d X = capsulePose(c.a, c.b);
+  if (degenerate(c)) return collidesWith(bvh, fcl::Sphered(c.radius), X);
+  return collidesWith(bvh, fcl::Capsuled(c.radius, (c.b - c.a).norm()), X);
 }
 
 }  // namespace augment

@@ -7,6 +7,7 @@
 // - The BVH is in the world frame (identity pose).
 // - The shape is the capsule of `radius` around the segment a–b, a sphere when a = b: FCL's
 //   Capsule (along its local z, centred on its pose) or Sphere, posed as capsulePose(a, b).
+// - An AABB hierarchy's shape volume is FCL's own closed form.
 // - The traversal and narrow phase are those of fcl::distance / fcl::collide with default
 //   requests (libccd's GJK), so the answers are theirs: the same minimum distance and the same
 //   verdict. Fewer bounding-volume pairs are opened; the nearest triangle may differ only where
@@ -14,6 +15,7 @@
 #pragma once
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/AABB.h>
 #include <fcl/math/bv/OBBRSS.h>
 
 #include <Eigen/Core>
@@ -21,6 +23,9 @@
 namespace augment {
 
 using TriangleBvh = fcl::BVHModel<fcl::OBBRSSd>;
+// For collision tests only: FCL's distance traversals need RSS volumes, its collision traversals
+// do not, and an AABB overlap test is a few comparisons where an OBB one is a separating-axis test.
+using TriangleAabbBvh = fcl::BVHModel<fcl::AABBd>;
 
 // A capsule of `radius` around a–b; a sphere of `radius` at a when a = b (within 1e-12 m).
 struct CapsuleQuery {
@@ -42,5 +47,6 @@ BvhDistance distanceToBvh(const TriangleBvh& bvh, const CapsuleQuery& capsule);
 
 // Whether the capsule touches a triangle of the BVH.
 bool collidesWithBvh(const TriangleBvh& bvh, const CapsuleQuery& capsule);
+bool collidesWithBvh(const TriangleAabbBvh& bvh, const CapsuleQuery& capsule);
 
 }  // namespace augment

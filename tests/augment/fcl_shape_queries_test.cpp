@@ -1,8 +1,8 @@
-// The sphere and capsule queries with closed-form bounding volumes against FCL's own public
-// fcl::distance and fcl::collide (which fit the volumes themselves), on random capsules, segments,
-// spheres and points around rotated boxes and cylinders: the same distances to the bit apart, the
-// same verdicts (in contact, both a distance of at most 0). Also that each closed-form volume holds
-// its capsule.
+// The sphere and capsule queries with closed-form bounding volumes, and the collision test on an
+// AABB hierarchy, against FCL's own public fcl::distance and fcl::collide (which fit the volumes
+// themselves), on random capsules, segments, spheres and points around rotated boxes and
+// cylinders: the same distances to the bit apart, the same verdicts (in contact, both a distance of
+// at most 0). Also that each closed-form volume holds its capsule.
 #include "augment/fcl_shape_queries.h"
 
 #include <fcl/geometry/shape/capsule.h>
@@ -20,8 +20,9 @@
 namespace augment {
 namespace {
 
-TriangleBvh bvhOf(const TriangleMesh& mesh) {
-  TriangleBvh bvh;
+template <typename Hierarchy = TriangleBvh>
+Hierarchy bvhOf(const TriangleMesh& mesh) {
+  Hierarchy bvh;
   std::vector<fcl::Triangle> tris;
   for (const Eigen::Vector3i& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
   bvh.beginModel(static_cast<int>(tris.size()), static_cast<int>(mesh.vertices.size()));
@@ -65,6 +66,7 @@ std::vector<CapsuleQuery> queries(int n, std::uint64_t seed) {
 TEST(FclShapeQueries, DistancesAndVerdictsAreFclsOwn) {
   const TriangleMesh mesh = parts();
   const TriangleBvh bvh = bvhOf(mesh);
+  const TriangleAabbBvh boxes = bvhOf<TriangleAabbBvh>(mesh);
   int colliding = 0, near = 0, far = 0, spheres = 0;
   for (const CapsuleQuery& c : queries(3000, 7)) {
     const auto shape = fclShape(c);
@@ -87,6 +89,8 @@ TEST(FclShapeQueries, DistancesAndVerdictsAreFclsOwn) {
           << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
     }
     ASSERT_EQ(collidesWithBvh(bvh, c), collides)
+        << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
+    ASSERT_EQ(collidesWithBvh(boxes, c), collides)
         << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
     ASSERT_GE(got.triangle, 0);
     ASSERT_LT(got.triangle, static_cast<int>(mesh.triangles.size()));
