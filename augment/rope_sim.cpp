@@ -54,7 +54,7 @@ std::string RopeSimSummary::message() const {
 
 RopeSimulator::RopeSimulator(const SignedDistanceField& sdf, const RopeSimSettings& settings,
                              const std::array<int, 2>& held)
-    : sdf_(sdf), settings_(settings), held_(held) {
+    : sdf_(sdf), sampler_(sdf), settings_(settings), held_(held) {
   const int n = settings_.points;
   AUGSCOPE_CHECK(n >= 3, "rope needs at least 3 points, got %d", n);
   for (int k = 0; k < 2; ++k) {
@@ -72,6 +72,8 @@ RopeSimulator::RopeSimulator(const SignedDistanceField& sdf, const RopeSimSettin
   w_.assign(n, inv_mass_);
   w_[held_[0]] = 0;
   w_[held_[1]] = 0;
+  for (int i = 0; i < n; ++i)
+    if (w_[i] != 0) free_.push_back(i);
   lambda_bend_.assign(n, 0.0);
   contact_depth_.assign(n, 0.0);
   contact_normal_ = x_;
@@ -118,11 +120,13 @@ void RopeSimulator::solveBend(int i, double compliance_dt2) {
 
 void RopeSimulator::solveCollisions(bool record_contacts) {
   const double r = settings_.radius;
-  Eigen::Vector3d gradient;
-  for (int i = 0; i < settings_.points; ++i) {
-    if (w_[i] == 0) continue;
-    const double d = sdf_.value(x_[i], &gradient);
+  // Each point's push depends on its own position only: sample them all first, four at a time.
+  sampleSdf(sampler_, x_.data(), free_.data(), free_.size(), &samples_);
+  for (size_t k = 0; k < free_.size(); ++k) {
+    const int i = free_[k];
+    const double d = samples_.value[k];
     if (d >= r) continue;
+    const Eigen::Vector3d gradient = samples_.gradient(k);
     const double gn = gradient.norm();
     if (gn < 1e-9) continue;  // no direction to leave along (flat SDF)
     const Eigen::Vector3d n = gradient / gn;

@@ -25,6 +25,7 @@
 #include "augment/example.h"
 #include "augment/scene.h"
 #include "augment/sdf.h"
+#include "augment/sdf_batch.h"
 
 namespace augment {
 
@@ -111,12 +112,15 @@ class RopeSimulator {
   void solveCollisions(bool record_contacts);
 
   const SignedDistanceField& sdf_;
+  SdfSampler sampler_;  // sdf_'s constants, for the collision pass
   RopeSimSettings settings_;
   std::array<int, 2> held_;
   double rest_ = 0;
   double inv_mass_ = 0;
   Points x_, x_prev_, v_;
   std::vector<double> w_;              // inverse masses (0 for held points)
+  std::vector<int> free_;              // the points with w_ > 0, in order
+  SdfSamples samples_;                 // the collision pass's SDF samples of free_
   std::vector<double> lambda_bend_;    // XPBD multipliers of the bending constraints
   std::vector<double> contact_depth_;  // total push-out of each point in this step
   Points contact_normal_;
