@@ -39,9 +39,13 @@ fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
 // The capsule's tight bounding volumes: the OBB its box, the RSS its segment swept by its radius.
 fcl::OBBRSSd capsuleVolume(const CapsuleQuery& capsule);
 
+// FCL's min_distance: exact while the capsule is apart; on contact at most 0 for a capsule, and
+// undefined for a sphere of radius > 0 (FCL 0.7's sphere–triangle distance with nearest points,
+// which its leaf test asks for, leaves the distance unset when they touch; a point, radius 0,
+// touches a triangle only when exactly on it).
 struct BvhDistance {
-  double distance = 0;  // FCL's min_distance (0 on contact: FCL does not sign it)
-  int triangle = -1;    // the nearest triangle of the BVH
+  double distance = 0;
+  int triangle = -1;  // the nearest triangle of the BVH
 };
 BvhDistance distanceToBvh(const TriangleBvh& bvh, const CapsuleQuery& capsule);
 

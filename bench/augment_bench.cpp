@@ -156,7 +156,7 @@ BENCHMARK(BM_AugmentBundledChecked)
 // The parts of one checked augmentation, each timed alone on the same candidates: the contact
 // solver's result for the bundled recordings in turn (kCandidatesPerRecording seeds each, drawn
 // once). Items are augmentations, so each part's time per item adds up to about the whole:
-//   transform     part 1 (the contact solver)
+//   transform     part 1 (the contact solver), from the drawn target
 //   ik_plain      plain IK of every state (the floor's robot part)
 //   ik_checked    collision-free IK of every state: plain IK, the robot check, and clearance IK
 //                 from up to robot.ik_attempts starts where a link is too close
@@ -168,9 +168,10 @@ constexpr int kCandidatesPerRecording = 8;
 struct Candidate {
   const augment::AugmentationProblem* plain = nullptr;  // SDF-grid problem: plain IK
   const augment::AugmentationProblem* exact = nullptr;  // exact checks, collision-free IK
-  augment::RigidTransform X;
-  augment::Example augmented;           // rope transformed, joints not solved yet
-  std::vector<std::vector<double>> ik;  // plain IK joints per state (robot order)
+  augment::RigidTransform target;                       // the drawn target
+  augment::RigidTransform X;                            // part 1's result for it
+  augment::Example augmented;                           // rope transformed, joints not solved yet
+  std::vector<std::vector<double>> ik;                  // plain IK joints per state (robot order)
 };
 
 const std::vector<Candidate>& candidates() {
@@ -183,9 +184,8 @@ const std::vector<Candidate>& candidates() {
         Candidate c;
         c.plain = b->problems[e].get();
         c.exact = b->exact[e].get();
-        const augment::RigidTransform target =
-            augment::drawTarget(b->scene.transform_bounds, augment::splitmix64(i));
-        c.X = augment::solveTransformKeepingContacts(*c.exact, target, nullptr);
+        c.target = augment::drawTarget(b->scene.transform_bounds, augment::splitmix64(i));
+        c.X = augment::solveTransformKeepingContacts(*c.exact, c.target, nullptr);
         c.augmented = augment::transformExample(c.exact->original, c.X, c.exact->moved.centroid);
         augment::Example solved = c.augmented;
         augment::solveRobot(*c.plain, solved);
@@ -214,7 +214,8 @@ void BM_AugmentPart(benchmark::State& state) {
     const Candidate& c = list[i++ % list.size()];
     switch (state.range(0)) {
       case 0:
-        benchmark::DoNotOptimize(augment::solveTransformKeepingContacts(*c.exact, c.X, nullptr).t);
+        benchmark::DoNotOptimize(
+            augment::solveTransformKeepingContacts(*c.exact, c.target, nullptr).t);
         break;
       case 1:
       case 2: {

@@ -104,9 +104,13 @@ TEST_F(EnvironmentGeometryTest, TubeWithinIsTubeDepthAgainstTheAllowedDepth) {
   const double r = 0.01;
   int within = 0, beyond = 0, centreline_in = 0;
   for (int i = 0; i < 1500; ++i) {
-    const Eigen::Vector3d a(x(rng), y(rng), z(rng));
-    const Eigen::Vector3d b =
-        a + 0.033 * Eigen::Vector3d(unit(rng), unit(rng), 0.3 * unit(rng)).normalized();
+    // One draw per statement: the order of a constructor's arguments is the compiler's choice.
+    Eigen::Vector3d a, step;
+    a.x() = x(rng);
+    a.y() = y(rng);
+    a.z() = z(rng);
+    for (int k = 0; k < 3; ++k) step[k] = (k == 2 ? 0.3 : 1.0) * unit(rng);
+    const Eigen::Vector3d b = a + 0.033 * step.normalized();
     const double allowed = allowed_depth(rng);
     const double depth = g.tubeDepth(a, b, r).distance;
     ASSERT_EQ(g.tubeWithin(a, b, r, allowed), depth <= allowed)

@@ -1,8 +1,8 @@
 // The sphere and capsule queries with closed-form bounding volumes, and the collision test on an
 // AABB hierarchy, against FCL's own public fcl::distance and fcl::collide (which fit the volumes
 // themselves), on random capsules, segments, spheres and points around rotated boxes and
-// cylinders: the same distances to the bit apart, the same verdicts (in contact, both a distance of
-// at most 0). Also that each closed-form volume holds its capsule.
+// cylinders: the same distances to the bit apart, the same verdicts. Also that each closed-form
+// volume holds its capsule.
 #include "augment/fcl_shape_queries.h"
 
 #include <fcl/geometry/shape/capsule.h>
@@ -46,6 +46,12 @@ std::unique_ptr<fcl::CollisionGeometryd> fclShape(const CapsuleQuery& c) {
   return std::make_unique<fcl::Capsuled>(c.radius, length);
 }
 
+// Three draws in order (the order of a constructor's arguments is the compiler's choice).
+Eigen::Vector3d draw3(std::uniform_real_distribution<double>& d, std::mt19937_64& rng) {
+  const double x = d(rng), y = d(rng), z = d(rng);
+  return {x, y, z};
+}
+
 // Random queries centred within the parts' reach: a quarter of them spheres (a = b), a tenth of
 // those points (radius 0); radii up to 3 cm, segments up to 6 cm.
 std::vector<CapsuleQuery> queries(int n, std::uint64_t seed) {
@@ -54,8 +60,8 @@ std::vector<CapsuleQuery> queries(int n, std::uint64_t seed) {
   std::vector<CapsuleQuery> out;
   for (int i = 0; i < n; ++i) {
     CapsuleQuery c;
-    c.a = Eigen::Vector3d(place(rng), 0.75 * place(rng), 0.5 * place(rng));
-    const Eigen::Vector3d direction = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    c.a = draw3(place, rng).cwiseProduct(Eigen::Vector3d(1, 0.75, 0.5));
+    const Eigen::Vector3d direction = draw3(unit, rng).normalized();
     c.b = i % 4 == 0 ? c.a : Eigen::Vector3d(c.a + 0.06 * u01(rng) * direction);
     c.radius = i % 40 == 0 ? 0.0 : 0.03 * u01(rng);
     out.push_back(c);
@@ -80,13 +86,16 @@ TEST(FclShapeQueries, DistancesAndVerdictsAreFclsOwn) {
                                        collision_request, contact) > 0;
 
     const BvhDistance got = distanceToBvh(bvh, c);
-    // In contact FCL stops at the first touching triangle and reports its (unsigned, about 0)
-    // distance, which depends on the order it met them in; apart, the minimum is exact.
-    if (expected.min_distance <= 0) {
-      ASSERT_LE(got.distance, 0) << "a " << c.a.transpose() << " b " << c.b.transpose();
-    } else {
+    // Apart, the minimum is exact. In contact FCL stops at the first touching triangle: a capsule
+    // reports GJK's -1 there, and a sphere nothing at all (FCL 0.7's sphere–triangle distance with
+    // nearest points leaves the distance unset when they touch; either path then reads an
+    // uninitialized value, so there is nothing to compare).
+    if (!collides) {
       ASSERT_EQ(got.distance, expected.min_distance)
           << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
+    } else if (c.a != c.b) {
+      ASSERT_LE(got.distance, 0) << "a " << c.a.transpose() << " b " << c.b.transpose();
+      ASSERT_LE(expected.min_distance, 0) << "a " << c.a.transpose() << " b " << c.b.transpose();
     }
     ASSERT_EQ(collidesWithBvh(bvh, c), collides)
         << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
@@ -118,7 +127,7 @@ TEST(FclShapeQueries, EachVolumeHoldsItsCapsule) {
     // part in 10⁹ so that rounding cannot put a true surface point outside.
     for (int k = 0; k < 50; ++k) {
       const double s = 0.5 * (unit(rng) + 1);
-      const Eigen::Vector3d d = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+      const Eigen::Vector3d d = draw3(unit, rng).normalized();
       const Eigen::Vector3d p = c.a + s * (c.b - c.a) + c.radius * (1 - 1e-9) * d;
       ASSERT_TRUE(v.obb.contain(p)) << p.transpose();
       ASSERT_TRUE(v.rss.contain(p)) << p.transpose();
