@@ -5,8 +5,9 @@
 //
 // Conventions:
 // - Every environment mesh is split into closed shells (connected components by shared vertices).
-//   The environment is the union of the shells. One FCL BVH (OBBRSS) holds all triangles (for
-//   distances); each shell also keeps its own triangles for inside tests.
+//   The environment is the union of the shells. One FCL BVH (OBBRSS) holds all triangles for
+//   distances, a second (AABB) the same for the sphere and capsule collision tests; each shell
+//   also keeps its own triangles for inside tests.
 // - Signed distance (metres), negative inside: outside every shell it is the exact distance to the
 //   nearest triangle (FCL); inside, it is minus the largest, over the shells that contain the
 //   point, of the exact distance to that shell's surface. That is the union's depth wherever
