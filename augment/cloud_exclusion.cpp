@@ -49,8 +49,7 @@ CloudExclusion::CloudExclusion(const SignedDistanceField* sdf, double environmen
         g.hi = Eigen::Vector3d::Constant(s.x());
         break;
       case VisualGeometry::Kind::kMesh: {
-        g.mesh = reads.read(shapes[i].mesh);
-        for (Eigen::Vector3d& v : g.mesh.vertices) v = v.cwiseProduct(s);
+        g.mesh = reads.scaled(shapes[i].mesh, s);
         g.lo = g.hi = g.mesh.vertices.empty() ? Eigen::Vector3d::Zero() : g.mesh.vertices[0];
         for (const Eigen::Vector3d& v : g.mesh.vertices) {
           g.lo = g.lo.cwiseMin(v);

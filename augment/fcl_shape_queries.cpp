@@ -22,10 +22,10 @@ namespace {
 using Solver = fcl::detail::GJKSolver_libccd<double>;
 constexpr double kDegenerate = 1e-12;  // a segment shorter than this is a sphere
 
-// What FCL's initialize() sets on a mesh–shape node, with the volume given instead of fitted.
-template <typename Node, typename Shape>
-void placeOnBvh(Node& node, const TriangleBvh& bvh, const Shape& shape, const fcl::Transform3d& X,
-                const Solver& solver, const fcl::OBBRSSd& volume) {
+// What FCL's initialize() sets on a mesh–shape node, with the shape's volume given.
+template <typename Node, typename Hierarchy, typename Shape, typename Volume>
+void placeOnBvh(Node& node, const Hierarchy& bvh, const Shape& shape, const fcl::Transform3d& X,
+                const Solver& solver, const Volume& volume) {
   node.model1 = &bvh;
   node.tf1 = fcl::Transform3d::Identity();
   node.model2 = &shape;
@@ -44,27 +44,11 @@ BvhDistance distanceTo(const TriangleBvh& bvh, const Shape& shape, const fcl::Tr
   Solver solver;
   solver.distance_tolerance = request.distance_tolerance;  // as fcl::distance sets it
   fcl::detail::MeshShapeDistanceTraversalNodeOBBRSS<Shape, Solver> node;
+  placeOnBvh(node, bvh, shape, X, solver, volume);
   node.request = request;
   node.result = &result;
-  placeOnBvh(node, bvh, shape, X, solver, volume);
   fcl::detail::distance(&node);
   return {result.min_distance, static_cast<int>(result.b1)};
-}
-
-template <typename Shape>
-bool collidesWith(const TriangleBvh& bvh, const Shape& shape, const fcl::Transform3d& X,
-                  const fcl::OBBRSSd& volume) {
-  const fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  Solver solver;
-  solver.collision_tolerance = request.gjk_tolerance;  // as fcl::collide sets it
-  fcl::detail::MeshShapeCollisionTraversalNodeOBBRSS<Shape, Solver> node;
-  placeOnBvh(node, bvh, shape, X, solver, volume);
-  node.request = request;
-  node.result = &result;
-  node.cost_density = bvh.cost_density * shape.cost_density;
-  fcl::detail::collide(&node);
-  return result.numContacts() > 0;
 }
 
 template <typename Shape>
@@ -73,15 +57,10 @@ bool collidesWith(const TriangleAabbBvh& bvh, const Shape& shape, const fcl::Tra
   fcl::CollisionResultd result;
   Solver solver;
   solver.collision_tolerance = request.gjk_tolerance;  // as fcl::collide sets it
+  fcl::AABBd volume;
+  fcl::computeBV(shape, X, volume);  // closed form for AABBs
   fcl::detail::MeshShapeCollisionTraversalNode<fcl::AABBd, Shape, Solver> node;
-  node.model1 = &bvh;
-  node.tf1 = fcl::Transform3d::Identity();
-  node.model2 = &shape;
-  node.tf2 = X;
-  node.nsolver = &solver;
-  fcl::computeBV(shape, X, node.model2_bv);  // closed form for AABBs
-  node.vertices = bvh.vertices;
-  node.tri_indices = bvh.tri_indices;
+  placeOnBvh(node, bvh, shape, X, solver, volume);
   node.request = request;
   node.result = &result;
   node.cost_density = bvh.cost_density * shape.cost_density;
@@ -93,21 +72,16 @@ bool degenerate(const CapsuleQuery& c) {
   return (c.b - c.a).norm() < kDegenerate;
 }
 
-}  // namespace
-
-fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.translation() = 0.5 * (a + b);
-  const Eigen::Vector3d axis = b - a;
-  if (axis.norm() > 0) {
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
-                     .toRotationMatrix();
-  }
-  return X;
+// f(shape, pose) with FCL's Sphere for a degenerate segment, else its Capsule.
+template <typename F>
+auto onShape(const CapsuleQuery& c, F&& f) {
+  const fcl::Transform3d X = capsulePose(c.a, c.b);
+  if (degenerate(c)) return f(fcl::Sphered(c.radius), X);
+  return f(fcl::Capsuled(c.radius, (c.b - c.a).norm()), X);
 }
 
-fcl::OBBRSSd capsuleVolume(const CapsuleQuery& c) {
-  const fcl::Transform3d X = capsulePose(c.a, c.b);
+// capsuleVolume for the capsule's pose X = capsulePose(c.a, c.b).
+fcl::OBBRSSd volumeAt(const CapsuleQuery& c, const fcl::Transform3d& X) {
   const double half = degenerate(c) ? 0.0 : 0.5 * (c.b - c.a).norm();
   fcl::OBBRSSd v;
   v.obb.axis = X.linear();
@@ -125,22 +99,32 @@ fcl::OBBRSSd capsuleVolume(const CapsuleQuery& c) {
   return v;
 }
 
-BvhDistance distanceToBvh(const TriangleBvh& bvh, const CapsuleQuery& c) {
-  const fcl::Transform3d X = capsulePose(c.a, c.b);
-  if (degenerate(c)) return distanceTo(bvh, fcl::Sphered(c.radius), X, capsuleVolume(c));
-  return distanceTo(bvh, fcl::Capsuled(c.radius, (c.b - c.a).norm()), X, capsuleVolume(c));
+}  // namespace
+
+fcl::Transform3d capsulePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.translation() = 0.5 * (a + b);
+  const Eigen::Vector3d axis = b - a;
+  if (axis.norm() > 0) {
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
+                     .toRotationMatrix();
+  }
+  return X;
 }
 
-bool collidesWithBvh(const TriangleBvh& bvh, const CapsuleQuery& c) {
-  const fcl::Transform3d X = capsulePose(c.a, c.b);
-  if (degenerate(c)) return collidesWith(bvh, fcl::Sphered(c.radius), X, capsuleVolume(c));
-  return collidesWith(bvh, fcl::Capsuled(c.radius, (c.b - c.a).norm()), X, capsuleVolume(c));
+fcl::OBBRSSd capsuleVolume(const CapsuleQuery& c) {
+  return volumeAt(c, capsulePose(c.a, c.b));
+}
+
+BvhDistance distanceToBvh(const TriangleBvh& bvh, const CapsuleQuery& c) {
+  return onShape(c, [&](const auto& shape, const fcl::Transform3d& X) {
+    return distanceTo(bvh, shape, X, volumeAt(c, X));
+  });
 }
 
 bool collidesWithBvh(const TriangleAabbBvh& bvh, const CapsuleQuery& c) {
-  const fcl::Transform3d X = capsulePose(c.a, c.b);
-  if (degenerate(c)) return collidesWith(bvh, fcl::Sphered(c.radius), X);
-  return collidesWith(bvh, fcl::Capsuled(c.radius, (c.b - c.a).norm()), X);
+  return onShape(
+      c, [&](const auto& shape, const fcl::Transform3d& X) { return collidesWith(bvh, shape, X); });
 }
 
 }  // namespace augment

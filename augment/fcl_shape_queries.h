@@ -50,7 +50,6 @@ struct BvhDistance {
 BvhDistance distanceToBvh(const TriangleBvh& bvh, const CapsuleQuery& capsule);
 
 // Whether the capsule touches a triangle of the BVH.
-bool collidesWithBvh(const TriangleBvh& bvh, const CapsuleQuery& capsule);
 bool collidesWithBvh(const TriangleAabbBvh& bvh, const CapsuleQuery& capsule);
 
 }  // namespace augment

@@ -155,6 +155,12 @@ const TriangleMesh& MeshReads::read(const std::filesystem::path& path) {
   return file->second;
 }
 
+TriangleMesh MeshReads::scaled(const std::filesystem::path& path, const Eigen::Vector3d& scale) {
+  TriangleMesh mesh = read(path);
+  for (Eigen::Vector3d& v : mesh.vertices) v = v.cwiseProduct(scale);
+  return mesh;
+}
+
 void saveObj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   const std::filesystem::path tmp =
       path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));

@@ -41,6 +41,8 @@ TriangleMesh loadMesh(const std::filesystem::path& path);
 class MeshReads {
  public:
   const TriangleMesh& read(const std::filesystem::path& path);
+  // The file's mesh with every vertex scaled per axis (a URDF <mesh scale>).
+  TriangleMesh scaled(const std::filesystem::path& path, const Eigen::Vector3d& scale);
 
  private:
   std::map<std::filesystem::path, TriangleMesh> meshes_;

@@ -158,8 +158,7 @@ RobotCollision::RobotCollision(const RobotModel& robot, const EnvironmentGeometr
     TriangleMesh mesh_G;
     switch (g.kind) {
       case VisualGeometry::Kind::kMesh: {
-        mesh_G = reads.read(g.mesh);
-        for (Eigen::Vector3d& v : mesh_G.vertices) v = v.cwiseProduct(g.size);
+        mesh_G = reads.scaled(g.mesh, g.size);
         const WatertightReport report = checkWatertight(mesh_G);
         if (!report.watertight()) {
           throw core::InputError(

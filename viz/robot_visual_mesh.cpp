@@ -4,11 +4,8 @@ namespace viz {
 
 augment::TriangleMesh robotVisualMesh(const augment::VisualGeometry& visual,
                                       augment::MeshReads& reads) {
-  augment::TriangleMesh mesh;
-  if (visual.kind != augment::VisualGeometry::Kind::kMesh) return mesh;
-  mesh = reads.read(visual.mesh);
-  for (Eigen::Vector3d& p : mesh.vertices) p = p.cwiseProduct(visual.size);
-  return mesh;
+  if (visual.kind != augment::VisualGeometry::Kind::kMesh) return {};
+  return reads.scaled(visual.mesh, visual.size);
 }
 
 }  // namespace viz

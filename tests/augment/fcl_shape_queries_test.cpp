@@ -97,8 +97,6 @@ TEST(FclShapeQueries, DistancesAndVerdictsAreFclsOwn) {
       ASSERT_LE(got.distance, 0) << "a " << c.a.transpose() << " b " << c.b.transpose();
       ASSERT_LE(expected.min_distance, 0) << "a " << c.a.transpose() << " b " << c.b.transpose();
     }
-    ASSERT_EQ(collidesWithBvh(bvh, c), collides)
-        << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
     ASSERT_EQ(collidesWithBvh(boxes, c), collides)
         << "a " << c.a.transpose() << " b " << c.b.transpose() << " r " << c.radius;
     ASSERT_GE(got.triangle, 0);

@@ -285,6 +285,15 @@ TEST_F(TempDir, MeshReadsReadsEachFileOnce) {
   EXPECT_EQ(reads.read(b).vertices, augment::loadMesh(b).vertices);
   EXPECT_NE(reads.read(b).vertices, first.vertices);
   EXPECT_THROW(reads.read(dir_ / "missing.obj"), core::InputError);
+  // Scaled per axis, from the same read: the file now on disk is not read again.
+  const TriangleMesh scaled = reads.scaled(a, {2, 3, 0.5});
+  ASSERT_EQ(scaled.vertices.size(), first.vertices.size());
+  ASSERT_FALSE(scaled.vertices.empty());
+  for (size_t i = 0; i < scaled.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = first.vertices[i];
+    EXPECT_EQ(scaled.vertices[i], Eigen::Vector3d(2 * v.x(), 3 * v.y(), 0.5 * v.z()));
+  }
+  EXPECT_EQ(scaled.triangles, first.triangles);
 }
 
 TEST_F(TempDir, SaveIntoMissingFolderThrows) {
