@@ -24,6 +24,7 @@ class CloudExclusion {
                  const RobotModel* robot);
   // The predicate for one state, joints in RobotModel::jointNames order.
   std::function<bool(const Eigen::Vector3d&)> forState(const std::vector<double>& joints) const;
+  const SignedDistanceField* environment() const { return sdf_; }
   int gripperGeometries() const { return static_cast<int>(grippers_.size()); }
 
  private:

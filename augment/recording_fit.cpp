@@ -27,7 +27,8 @@ std::vector<std::string> fitRejections(const RopeFitDiagnostics& d, const FitThr
 }
 
 RopeFitInput ropeFitInput(const Scene& scene, const Points& rope_points,
-                          const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior) {
+                          const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior,
+                          const SignedDistanceField* environment) {
   RopeFitInput in;
   in.cloud = &rope_points;
   in.grippers = grippers;
@@ -35,6 +36,7 @@ RopeFitInput ropeFitInput(const Scene& scene, const Points& rope_points,
   in.length = scene.rope.length;
   in.radius = scene.rope.radius;
   in.prior = prior;
+  in.environment = environment;
   return in;
 }
 
@@ -62,7 +64,8 @@ std::vector<StateFit> fitRecording(const RawRecording& raw, const Scene& scene,
     if (!fits[k].filtered.error.empty()) fail(k, fits[k].filtered.error);
     fits[k].fit =
         fitRope(ropeFitInput(scene, fits[k].filtered.points, raw.example.states[k].grippers,
-                             k > 0 ? &fits[k - 1].fit.rope : nullptr),
+                             k > 0 ? &fits[k - 1].fit.rope : nullptr,
+                             exclusion != nullptr ? exclusion->environment() : nullptr),
                 options.fit);
     if (!fits[k].fit.error.empty()) fail(k, fits[k].fit.error);
     fits[k].rejections = fitRejections(fits[k].fit.diagnostics, scene.fit);

@@ -36,7 +36,8 @@ struct StateFit {
 // The fit of one state's filtered rope points held by grippers, with the scene's rope and the
 // previous state's fit (or null) as prior: fitRope's input as fitRecording gives it.
 RopeFitInput ropeFitInput(const Scene& scene, const Points& rope_points,
-                          const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior);
+                          const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior,
+                          const SignedDistanceField* environment);
 
 // Why a fit's diagnostics pass the scene's thresholds, one phrase each (empty: within them).
 std::vector<std::string> fitRejections(const RopeFitDiagnostics& diagnostics,

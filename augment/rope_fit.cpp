@@ -182,6 +182,18 @@ Points orderedPath(const Points& nodes, const std::array<Vector3d, 2>& grippers)
   return path;
 }
 
+// Moves the chain's interior nodes that lie closer to the environment than the rope's radius out
+// along the field's gradient, to the radius (see the header, step 2).
+void keepOutOfEnvironment(Points& chain, const RopeFitInput& in) {
+  if (in.environment == nullptr) return;
+  for (size_t j = 1; j + 1 < chain.size(); ++j) {
+    Vector3d gradient;
+    const double d = in.environment->value(chain[j], &gradient);
+    const double norm = gradient.norm();
+    if (d < in.radius && norm > 0) chain[j] += ((in.radius - d) / norm) * gradient;
+  }
+}
+
 // Refines a chain of m nodes (ends at the grippers) against the cloud; see the header.
 void refine(Points& chain, const Points& cloud, const RopeFitInput& in, const RopeFitOptions& o) {
   const int m = static_cast<int>(chain.size());
@@ -248,6 +260,7 @@ void refine(Points& chain, const Points& cloud, const RopeFitInput& in, const Ro
     next[0] = in.grippers[0];
     next[m - 1] = in.grippers[1];
     for (int j = 0; j < k; ++j) next[j + 1] = x.row(j).transpose();
+    keepOutOfEnvironment(next, in);
     next = resampleByArcLength(next, m);
     double moved = 0;
     for (int j = 0; j < m; ++j) moved = std::max(moved, (next[j] - chain[j]).norm());

@@ -18,9 +18,12 @@
 //    with x_0 and x_{M-1} fixed at the grippers, τ_j the current unit direction of segment j (the
 //    inextensibility of the rope, linearized), w_b = smoothness · n / M and w_l = length_weight ·
 //    n / M for n points used, and points farther than r + trim from the chain left out. The
-//    normal equations are solved for all three coordinates with one M×M Cholesky, then the chain
-//    is resampled to equal arc-length spacing. Across an occlusion gap the nodes have no points;
-//    the bending and length terms bridge it with a curve of the rope's length.
+//    normal equations are solved for all three coordinates with one M×M Cholesky. Interior nodes
+//    nearer the environment than r (the scene's signed distance, when given) are then moved out
+//    along its gradient g to r: x += (r - sdf(x)) g / |g| (the rope rests on surfaces, it does not
+//    pass through them). Then the chain is resampled to equal arc-length spacing. Across an
+//    occlusion gap the nodes have no points; the bending and length terms bridge it with a curve
+//    of the rope's length, which would cut through a part where the gap wraps over its edge.
 // 3. Placement. The points are walked along the chain from the left gripper, each the first
 //    place on the chain one segment length h (a straight line) from the one before, and likewise
 //    from the right gripper; point i blends the two walks, weighted by (1 - i/(P-1))
@@ -45,6 +48,7 @@
 #include <vector>
 
 #include "augment/example.h"
+#include "augment/sdf.h"
 
 namespace augment {
 
@@ -71,6 +75,7 @@ struct RopeFitInput {
   double length = 0.8;
   double radius = 0.01;
   const Points* prior = nullptr;  // the previous state's fit (points entries), or null
+  const SignedDistanceField* environment = nullptr;  // the scene's field, or null (not used)
 };
 
 struct OccludedSpan {

@@ -92,8 +92,9 @@ augment::StateFit CloudFitter::fit(const augment::Points& cloud,
   augment::StateFit out;
   out.filtered = augment::filterRopeCloud(cloud, options.filter, exclusion_.forState(q));
   if (!out.filtered.error.empty()) throw core::InputError(label + ": " + out.filtered.error);
-  out.fit = augment::fitRope(augment::ropeFitInput(scene, out.filtered.points, grippers, prior),
-                             options.fit);
+  out.fit = augment::fitRope(
+      augment::ropeFitInput(scene, out.filtered.points, grippers, prior, exclusion_.environment()),
+      options.fit);
   if (!out.fit.error.empty()) throw core::InputError(label + ": " + out.fit.error);
   out.rejections = augment::fitRejections(out.fit.diagnostics, scene.fit);
   return out;

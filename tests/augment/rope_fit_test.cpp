@@ -20,6 +20,7 @@
 #include "augment/seeds.h"
 #include "augment/synthetic_cloud.h"
 #include "common/bundled_bay.h"
+#include "common/exact_geometry.h"
 #include "core/input_error.h"
 
 namespace {
@@ -208,21 +209,27 @@ TEST(FitRope, SpacesPointsEquallyBetweenTheGrippers) {
   }
 }
 
+// A cloud of the rope's tube (σ = 2 mm, no outliers) without its points from arc length `from` to
+// `to`: one occluded gap, placed by hand.
+augment::Points cloudWithGap(const augment::Points& rope, double from, double to) {
+  augment::SyntheticCloudOptions o;
+  o.gaps = 0;
+  o.outlier_share = 0;
+  augment::Points cloud = augment::syntheticRopeCloud(rope, 0.01, o, 5);
+  std::erase_if(cloud, [&](const Eigen::Vector3d& q) {
+    const double s = arcLengthAlong(rope, q);
+    return s > from && s < to;
+  });
+  return cloud;
+}
+
 // Occluded spans are where the cloud has its gaps: a cloud with one 8 cm gap in the middle and no
 // outliers reports one span of about that length there.
 TEST(FitRope, ReportsTheOccludedSpan) {
   const augment::Example truth =
       augment::loadExample(sourceDir() / "assets/examples/hanging_free.json");
   const augment::Points& rope = truth.states[0].rope;
-  augment::SyntheticCloudOptions o;
-  o.gaps = 0;
-  o.outlier_share = 0;
-  augment::Points cloud = augment::syntheticRopeCloud(rope, 0.01, o, 5);
-  const auto arc = [&](const Eigen::Vector3d& q) { return arcLengthAlong(rope, q); };
-  std::erase_if(cloud, [&](const Eigen::Vector3d& q) {
-    const double s = arc(q);
-    return s > 0.36 && s < 0.44;
-  });
+  const augment::Points cloud = cloudWithGap(rope, 0.36, 0.44);
   augment::RawRecording raw;
   raw.file = "gap.json";
   raw.example = truth;
@@ -242,6 +249,50 @@ TEST(FitRope, ReportsTheOccludedSpan) {
   EXPECT_GT(longest, 0.08 - 2 * 0.02 - 0.01);
   EXPECT_LT(longest, 0.08 + 0.01);
   EXPECT_NEAR(centre, 0.4, 0.02);
+}
+
+// The deepest the tube reaches into the environment at any of the rope's points, r − the point's
+// exact signed distance over the meshes' triangles (not the field the fit pushes out with). At the
+// points, not along the chords between them: a chord over an edge cuts it even for the true rope.
+double deepestTube(const testing_common::ExactEnvironment& env, const augment::Points& rope,
+                   double radius) {
+  double deepest = -INFINITY;
+  for (const Eigen::Vector3d& p : rope) deepest = std::max(deepest, radius - env.signedDistance(p));
+  return deepest;
+}
+
+// A gap over the engine's edge (draped_engine_seed7 state 0, where the rope leaves the top face
+// and hangs down its side): the bridge of the bending and length terms alone cuts the corner
+// through the engine; with the scene's field the fit stays out, about as far as the true rope.
+TEST(FitRope, BridgesAGapOverAnEdgeOutsideTheEnvironment) {
+  const testing_common::BundledBay& bay = bundledBay();
+  const augment::Example truth =
+      augment::loadExample(sourceDir() / "assets/examples/draped_engine_seed7.json");
+  const augment::Points& rope = truth.states[0].rope;
+  const augment::Points cloud = cloudWithGap(rope, 0.25, 0.33);
+  const double r = bay.scene.rope.radius;
+  const testing_common::ExactEnvironment env =
+      testing_common::ExactEnvironment::fromScene(bay.scene);
+  const double true_depth = deepestTube(env, rope, r);
+  augment::RopeFitInput in =
+      augment::ropeFitInput(bay.scene, cloud, truth.states[0].grippers, nullptr, nullptr);
+  const augment::RopeFit alone = augment::fitRope(in);
+  in.environment = &bay.sdf;
+  const augment::RopeFit kept_out = augment::fitRope(in);
+  ASSERT_TRUE(alone.error.empty()) << alone.error;
+  ASSERT_TRUE(kept_out.error.empty()) << kept_out.error;
+  const double alone_depth = deepestTube(env, alone.rope, r);
+  const double kept_depth = deepestTube(env, kept_out.rope, r);
+  const Errors alone_errors = errors(alone.rope, rope), kept_errors = errors(kept_out.rope, rope);
+  std::printf(
+      "deepest tube: true rope %.2f mm, fitted without the field %.2f mm (max error %.2f mm), "
+      "with it %.2f mm (max error %.2f mm)\n",
+      1e3 * true_depth, 1e3 * alone_depth, 1e3 * alone_errors.max, 1e3 * kept_depth,
+      1e3 * kept_errors.max);
+  EXPECT_GT(alone_depth, true_depth + 0.004);  // the case is one that cuts the corner
+  EXPECT_LE(kept_depth, true_depth + 0.002);   // 2 mm: the field's interpolation error at an edge
+  EXPECT_LT(kept_errors.max, alone_errors.max);
+  EXPECT_LE(kept_errors.max, 0.015);
 }
 
 TEST(FitRope, IsDeterministic) {
