@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "augment/polyline.h"
+#include "augment/rope_sim.h"
 #include "augment/text_format.h"
 #include "core/input_error.h"
 
@@ -388,6 +389,37 @@ Points placePoints(const Points& chain, const std::vector<OccludedSpan>& occlude
   return out;
 }
 
+// Step 4 of the header: the points placed inside an occluded span come to rest under the rope
+// simulation, every other point held where it was placed.
+void settleOccluded(Points& rope, const Points& chain, const std::vector<OccludedSpan>& occluded,
+                    const RopeFitInput& in) {
+  if (in.environment == nullptr || occluded.empty()) return;
+  RopeSimSettings settings;
+  settings.points = in.points;
+  settings.length = in.length;
+  settings.radius = in.radius;
+  RopeSimulator sim(*in.environment, settings, {0, in.points - 1});
+  std::vector<double> s(chain.size(), 0.0);
+  for (size_t i = 1; i < chain.size(); ++i) s[i] = s[i - 1] + (chain[i] - chain[i - 1]).norm();
+  int free = 0;
+  for (int i = 1; i + 1 < in.points; ++i) {
+    const double at = arcLengthOf(chain, s, rope[i]);
+    const bool hidden = std::any_of(occluded.begin(), occluded.end(), [&](const OccludedSpan& o) {
+      return at > o.begin && at < o.end;
+    });
+    if (hidden) {
+      ++free;
+    } else {
+      sim.pin(i);
+    }
+  }
+  if (free == 0) return;
+  sim.reset(rope);
+  sim.settle(settings.min_settle_time, settings.max_settle_time);
+  sim.projectLengths();
+  rope = sim.points();
+}
+
 }  // namespace
 
 RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
@@ -448,6 +480,7 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   const Points& chain = *chosen;
   diagnose(chain, cloud, in, o, fit.diagnostics);
   fit.rope = placePoints(chain, fit.diagnostics.occluded, in.length, in.points, o);
+  if (o.settle_occluded) settleOccluded(fit.rope, chain, fit.diagnostics.occluded, in);
   return fit;
 }
 

@@ -3,7 +3,7 @@
 // P points x_0..x_{P-1}, x_0 at the left gripper and x_{P-1} at the right one (the grippers hold
 // the rope's ends), consecutive points one segment length h = rope length / (P - 1) apart.
 //
-// The curve is a chain of M = k (P - 1) + 1 nodes (k = nodes_per_segment), found in three steps:
+// The curve is a chain of M = k (P - 1) + 1 nodes (k = nodes_per_segment). The fit has four steps:
 // 1. Ordering. The points are voxelized into skeleton nodes, each moved twice to the mean of the
 //    cloud points within contraction_radius (which pulls a tube's surface points onto its axis)
 //    and merged on a grid of node_spacing. The order is the shortest path from the left gripper
@@ -30,6 +30,12 @@
 //    exp(-g_left / walk_gap_scale) and (i/(P-1)) exp(-g_right / walk_gap_scale), g the occluded
 //    chain length a walk crossed to reach it: a walk is trusted until it crosses a gap, whose
 //    true length is unknown.
+// 4. Occluded points settle (with the environment given). The points placed inside an occluded
+//    span are let go under the rope simulation (rope_sim.h, the default settings for this rope:
+//    gravity, stretch and bending constraints, contacts with friction), every other point held
+//    where step 3 placed it, until at rest (at most max_settle_time), then its length pass. Where
+//    the camera saw nothing, the rope is where it would come to rest from the bridge: sagging
+//    under its weight, lying on the surfaces below, of its own length, not the smoothest curve.
 // Temporal prior: given the previous state's fit, its points moved with the grippers (point i by
 // (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower
 // robust residual mean(min(|d - r|, trim)) is kept, the prior on ties. Both keep point i at the
@@ -66,6 +72,7 @@ struct RopeFitOptions {
   double coverage_distance = 0.01;
   double coverage_step = 0.005;
   double max_gripper_distance = 0.1;  // the cloud must come this close to at least one gripper
+  bool settle_occluded = true;        // step 4 (it also needs RopeFitInput::environment)
 };
 
 struct RopeFitInput {
@@ -75,7 +82,8 @@ struct RopeFitInput {
   double length = 0.8;
   double radius = 0.01;
   const Points* prior = nullptr;  // the previous state's fit (points entries), or null
-  const SignedDistanceField* environment = nullptr;  // the scene's field, or null (not used)
+  // The scene's field for steps 2 and 4, or null (then neither pushes out nor settles).
+  const SignedDistanceField* environment = nullptr;
 };
 
 struct OccludedSpan {

@@ -80,6 +80,13 @@ RopeSimulator::RopeSimulator(const SignedDistanceField& sdf, const RopeSimSettin
   grippers_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 }
 
+void RopeSimulator::pin(int i) {
+  AUGSCOPE_CHECK(i >= 0 && i < settings_.points, "pinned index %d out of [0, %d)", i,
+                 settings_.points);
+  w_[i] = 0;
+  std::erase(free_, i);
+}
+
 void RopeSimulator::reset(const Points& rope) {
   AUGSCOPE_CHECK(static_cast<int>(rope.size()) == settings_.points, "rope has %zu points, not %d",
                  rope.size(), settings_.points);

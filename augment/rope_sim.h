@@ -82,6 +82,8 @@ class RopeSimulator {
   RopeSimulator(const SignedDistanceField& sdf, const RopeSimSettings& settings,
                 const std::array<int, 2>& held);
 
+  // Holds point i where it is (reset() keeps it held); for settling only part of a rope.
+  void pin(int i);
   // Starts from the given points (settings.points of them) at rest; the grippers are placed at
   // the held points.
   void reset(const Points& rope);

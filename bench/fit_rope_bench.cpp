@@ -18,6 +18,7 @@
 #include "augment/cloud_exclusion.h"
 #include "augment/cloud_filter.h"
 #include "augment/example.h"
+#include "augment/recording_fit.h"
 #include "augment/robot.h"
 #include "augment/rope_fit.h"
 #include "augment/scene.h"
@@ -106,13 +107,9 @@ void BM_FitRopeState(benchmark::State& state) {
     const BenchState& s = b.states[next++ % b.states.size()];
     ms.push_back(timeMs([&] {
       const augment::FilteredCloud filtered = augment::filterRopeCloud(s.cloud, {}, s.excluded);
-      augment::RopeFitInput in;
-      in.cloud = &filtered.points;
-      in.grippers = s.grippers;
-      in.points = b.scene.rope.points;
-      in.length = b.scene.rope.length;
-      in.radius = b.scene.rope.radius;
-      in.prior = s.prior.empty() ? nullptr : &s.prior;
+      const augment::RopeFitInput in =
+          augment::ropeFitInput(b.scene, filtered.points, s.grippers,
+                                s.prior.empty() ? nullptr : &s.prior, b.exclusion->environment());
       benchmark::DoNotOptimize(augment::fitRope(in).rope.data());
     }));
   }

@@ -72,9 +72,9 @@ augment::RawRecording rawOf(const augment::Example& truth, const augment::Synthe
   return raw;
 }
 
-std::vector<augment::StateFit> fit(const augment::RawRecording& raw) {
+std::vector<augment::StateFit> fit(const augment::RawRecording& raw,
+                                   const augment::RecordingFitOptions& options = {}) {
   const testing_common::BundledBay& bay = bundledBay();
-  const augment::RecordingFitOptions options;
   const augment::CloudExclusion exclusion(&bay.sdf, options.environment_margin, bay.robot.get());
   return augment::fitRecording(raw, bay.scene, &exclusion, robotJoints(raw.example), options);
 }
@@ -293,6 +293,37 @@ TEST(FitRope, BridgesAGapOverAnEdgeOutsideTheEnvironment) {
   EXPECT_LE(kept_depth, true_depth + 0.002);   // 2 mm: the field's interpolation error at an edge
   EXPECT_LT(kept_errors.max, alone_errors.max);
   EXPECT_LE(kept_errors.max, 0.015);
+}
+
+// Two states of other cloud seeds whose gaps hide a bend of a rope lying on a surface, where the
+// bridge of step 2 misses the bend by more than 15 mm: on_platform state 1 of seed 2 (a 6.5 cm gap
+// in a bend of about 100°) and on_platform_push state 3 of seed 5 (the tip of a hook by the right
+// gripper). Settled (step 4), the hidden points come within 10 mm of the truth.
+TEST(FitRope, SettlesTheHiddenPointsOfABend) {
+  const struct {
+    const char* recording;
+    std::uint64_t seed;
+    size_t state;
+  } cases[] = {{"on_platform", 2, 1}, {"on_platform_push", 5, 3}};
+  for (const auto& c : cases) {
+    const augment::Example truth = augment::loadExample(sourceDir() / "assets/examples" /
+                                                        (std::string(c.recording) + ".json"));
+    const augment::RawRecording raw = rawOf(truth, augment::SyntheticCloudOptions{}, c.seed);
+    augment::RecordingFitOptions bridged_only;
+    bridged_only.fit.settle_occluded = false;
+    const auto bridged = fit(raw, bridged_only), settled = fit(raw);
+    ASSERT_GT(bridged.size(), c.state);
+    ASSERT_GT(settled.size(), c.state);
+    const augment::Points& rope = truth.states[c.state].rope;
+    const Errors b = errors(bridged[c.state].fit.rope, rope);
+    const Errors s = errors(settled[c.state].fit.rope, rope);
+    std::printf(
+        "%s seed %d state %zu: bridged mean %.2f max %.2f mm, settled mean %.2f max %.2f mm\n",
+        c.recording, static_cast<int>(c.seed), c.state, 1e3 * b.mean, 1e3 * b.max, 1e3 * s.mean,
+        1e3 * s.max);
+    EXPECT_GT(b.max, 0.015) << c.recording;  // the case still is one the bridge misses
+    EXPECT_LE(s.max, 0.010) << c.recording;
+  }
 }
 
 TEST(FitRope, IsDeterministic) {

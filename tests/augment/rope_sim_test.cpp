@@ -198,6 +198,27 @@ TEST(RopeSim, HeldIndicesFromTheSceneArePinned) {
   EXPECT_LT(maxStrain(rope, 0.8 / 24), 0.05);
 }
 
+// A pinned point stays exactly where it was through settling and the length pass; the points
+// between it and a gripper hang from both.
+TEST(RopeSim, PinnedPointsStayWhereTheyWere) {
+  const SignedDistanceField sdf = floorSdf();
+  const RopeSimSettings settings;
+  RopeSimulator sim(sdf, settings, {0, 24});
+  sim.pin(12);
+  const Points start = straightRope({-0.3, 0, 0.8}, {0.3, 0, 0.8});
+  sim.reset(start);
+  sim.settle(settings.min_settle_time, settings.max_settle_time);
+  sim.projectLengths();
+  const Points& rope = sim.points();
+  EXPECT_EQ(rope[12], start[12]);
+  EXPECT_EQ(rope[0], start[0]);
+  EXPECT_EQ(rope[24], start[24]);
+  // The straight rope was 0.8 m between ends 0.6 m apart: each half sags from its two holds.
+  EXPECT_LT(rope[6].z(), 0.8 - 0.05);
+  EXPECT_LT(rope[18].z(), 0.8 - 0.05);
+  EXPECT_LE(maxStrain(rope, 0.8 / 24), settings.length_tolerance + 1e-12);
+}
+
 TEST(RopeSim, SummaryDefaultSaysNotRun) {
   EXPECT_EQ(RopeSimSummary{}.message(), "rope simulation not run");
 }
