@@ -33,8 +33,9 @@ struct StateFit {
   std::vector<std::string> rejections;  // empty: within the scene's thresholds
 };
 
-// The fit of one state's filtered rope points held by grippers, with the scene's rope and the
-// previous state's fit (or null) as prior: fitRope's input as fitRecording gives it.
+// The fit of one state's filtered rope points held by grippers, with the scene's rope, the
+// previous state's fit (or null) as prior and the scene's field (or null: no push-out, no
+// settling, rope_fit.h steps 2 and 4): fitRope's input as fitRecording gives it.
 RopeFitInput ropeFitInput(const Scene& scene, const Points& rope_points,
                           const std::array<Eigen::Vector3d, 2>& grippers, const Points* prior,
                           const SignedDistanceField* environment);

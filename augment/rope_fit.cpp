@@ -191,7 +191,7 @@ void keepOutOfEnvironment(Points& chain, const RopeFitInput& in) {
     Vector3d gradient;
     const double d = in.environment->value(chain[j], &gradient);
     const double norm = gradient.norm();
-    if (d < in.radius && norm > 0) chain[j] += ((in.radius - d) / norm) * gradient;
+    if (d < in.radius && norm > 1e-9) chain[j] += ((in.radius - d) / norm) * gradient;
   }
 }
 
@@ -364,10 +364,17 @@ double arcLengthOf(const Points& chain, const std::vector<double>& s, const Vect
   return s[p.segment] + p.t * (s[p.segment + 1] - s[p.segment]);
 }
 
-// The rope's points (see the header): walked from the left gripper and from the right one at the
-// rope's segment length, and blended by how much occluded chain each walk crossed to get there.
-Points placePoints(const Points& chain, const std::vector<OccludedSpan>& occluded, double length,
-                   int points, const RopeFitOptions& o) {
+// The rope's points (see the header), and each one's arc length along the chain.
+struct PlacedPoints {
+  Points points;
+  std::vector<double> arc;
+};
+
+// Walked from the left gripper and from the right one at the rope's segment length, and blended
+// by how much occluded chain each walk crossed to get there; a point's arc length is the same
+// blend of the two walks' arc lengths (each walk's point lies on the chain).
+PlacedPoints placePoints(const Points& chain, const std::vector<OccludedSpan>& occluded,
+                         double length, int points, const RopeFitOptions& o) {
   const double step = length / (points - 1);
   const Points left = walk(chain, step, points);
   Points reversed(chain.rbegin(), chain.rend());
@@ -375,49 +382,47 @@ Points placePoints(const Points& chain, const std::vector<OccludedSpan>& occlude
   std::vector<double> s(chain.size(), 0.0);
   for (size_t i = 1; i < chain.size(); ++i) s[i] = s[i - 1] + (chain[i] - chain[i - 1]).norm();
   const double total = s.back(), gaps = occludedBefore(occluded, total);
-  Points out(points);
+  PlacedPoints out{Points(points), std::vector<double>(points)};
   for (int i = 0; i < points; ++i) {
     const Vector3d& l = left[i];
     const Vector3d& r = right[points - 1 - i];
     const double w = static_cast<double>(i) / (points - 1);
-    const double crossed_l = occludedBefore(occluded, arcLengthOf(chain, s, l));
-    const double crossed_r = gaps - occludedBefore(occluded, arcLengthOf(chain, s, r));
-    const double wl = (1 - w) * std::exp(-crossed_l / o.walk_gap_scale);
-    const double wr = w * std::exp(-crossed_r / o.walk_gap_scale);
-    out[i] = wl + wr > 0 ? Vector3d((wl * l + wr * r) / (wl + wr)) : Vector3d((l + r) / 2);
+    const double at_l = arcLengthOf(chain, s, l), at_r = arcLengthOf(chain, s, r);
+    const double crossed_l = occludedBefore(occluded, at_l);
+    const double crossed_r = gaps - occludedBefore(occluded, at_r);
+    double wl = (1 - w) * std::exp(-crossed_l / o.walk_gap_scale);
+    double wr = w * std::exp(-crossed_r / o.walk_gap_scale);
+    if (!(wl + wr > 0)) wl = wr = 1;
+    out.points[i] = (wl * l + wr * r) / (wl + wr);
+    out.arc[i] = (wl * at_l + wr * at_r) / (wl + wr);
   }
   return out;
 }
 
 // Step 4 of the header: the points placed inside an occluded span come to rest under the rope
 // simulation, every other point held where it was placed.
-void settleOccluded(Points& rope, const Points& chain, const std::vector<OccludedSpan>& occluded,
+void settleOccluded(PlacedPoints& placed, const std::vector<OccludedSpan>& occluded,
                     const RopeFitInput& in) {
-  if (in.environment == nullptr || occluded.empty()) return;
+  if (in.environment == nullptr || occluded.empty() || in.points < 3) return;
+  std::vector<int> seen;
+  for (int i = 1; i + 1 < in.points; ++i) {
+    const double at = placed.arc[i];
+    const bool hidden = std::any_of(occluded.begin(), occluded.end(), [&](const OccludedSpan& o) {
+      return at > o.begin && at < o.end;
+    });
+    if (!hidden) seen.push_back(i);
+  }
+  if (static_cast<int>(seen.size()) == in.points - 2) return;  // nothing hidden
   RopeSimSettings settings;
   settings.points = in.points;
   settings.length = in.length;
   settings.radius = in.radius;
   RopeSimulator sim(*in.environment, settings, {0, in.points - 1});
-  std::vector<double> s(chain.size(), 0.0);
-  for (size_t i = 1; i < chain.size(); ++i) s[i] = s[i - 1] + (chain[i] - chain[i - 1]).norm();
-  int free = 0;
-  for (int i = 1; i + 1 < in.points; ++i) {
-    const double at = arcLengthOf(chain, s, rope[i]);
-    const bool hidden = std::any_of(occluded.begin(), occluded.end(), [&](const OccludedSpan& o) {
-      return at > o.begin && at < o.end;
-    });
-    if (hidden) {
-      ++free;
-    } else {
-      sim.pin(i);
-    }
-  }
-  if (free == 0) return;
-  sim.reset(rope);
+  for (const int i : seen) sim.pin(i);
+  sim.reset(placed.points);
   sim.settle(settings.min_settle_time, settings.max_settle_time);
   sim.projectLengths();
-  rope = sim.points();
+  placed.points = sim.points();
 }
 
 }  // namespace
@@ -479,8 +484,9 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   }
   const Points& chain = *chosen;
   diagnose(chain, cloud, in, o, fit.diagnostics);
-  fit.rope = placePoints(chain, fit.diagnostics.occluded, in.length, in.points, o);
-  if (o.settle_occluded) settleOccluded(fit.rope, chain, fit.diagnostics.occluded, in);
+  PlacedPoints placed = placePoints(chain, fit.diagnostics.occluded, in.length, in.points, o);
+  if (o.settle_occluded) settleOccluded(placed, fit.diagnostics.occluded, in);
+  fit.rope = std::move(placed.points);
   return fit;
 }
 

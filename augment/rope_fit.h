@@ -30,12 +30,14 @@
 //    exp(-g_left / walk_gap_scale) and (i/(P-1)) exp(-g_right / walk_gap_scale), g the occluded
 //    chain length a walk crossed to reach it: a walk is trusted until it crosses a gap, whose
 //    true length is unknown.
-// 4. Occluded points settle (with the environment given). The points placed inside an occluded
-//    span are let go under the rope simulation (rope_sim.h, the default settings for this rope:
-//    gravity, stretch and bending constraints, contacts with friction), every other point held
-//    where step 3 placed it, until at rest (at most max_settle_time), then its length pass. Where
-//    the camera saw nothing, the rope is where it would come to rest from the bridge: sagging
-//    under its weight, lying on the surfaces below, of its own length, not the smoothest curve.
+// 4. Occluded points settle (with the environment given). The points whose arc length (the
+//    blend of their two walks' arc lengths) lies inside an occluded span are let go under the
+//    rope simulation (rope_sim.h, the default settings for this rope: gravity, stretch and
+//    bending constraints, contacts with friction), every other point held where step 3 placed it,
+//    until at rest (tested from min_settle_time on, at most max_settle_time), then its length
+//    pass. Where the camera saw nothing, the rope is where it would come to rest from the bridge:
+//    sagging under its weight, lying on the surfaces below, of its own length between the seen
+//    points, not the smoothest curve.
 // Temporal prior: given the previous state's fit, its points moved with the grippers (point i by
 // (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower
 // robust residual mean(min(|d - r|, trim)) is kept, the prior on ties. Both keep point i at the

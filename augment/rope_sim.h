@@ -2,8 +2,9 @@
 // over 0.8 m, radius 1 cm, 0.2 kg) with gravity along -z, stretch constraints between neighbours
 // (rest length L/(N-1)), soft bending constraints between points i and i+2, collision with the
 // environment through its SDF (a point with SDF < radius is pushed out along the SDF gradient and
-// friction damps its tangential motion) and the two held points pinned to the grippers. It produces
-// the bundled recordings and re-simulates augmented examples to test their validity.
+// friction damps its tangential motion) and the two held points pinned to the grippers (pin()
+// holds further points where they are, to settle only part of a rope). It produces the bundled
+// recordings and re-simulates augmented examples to test their validity.
 //
 // Conventions:
 // - Fixed time step and iteration counts, one thread, no randomness: a run is a pure function of
@@ -13,7 +14,8 @@
 //   settles: it steps until every point is slower than rest_speed (checked after min_settle_time)
 //   or max_settle_time has passed.
 // - After settling, a length pass projects the stretch constraints (pins held, collisions kept)
-//   until every segment is within length_tolerance of its rest length or length_iterations ran.
+//   until every segment it can move (one end not held) is within length_tolerance of its rest
+//   length or length_iterations ran.
 // - Rope self-collision is not modelled.
 #pragma once
 
@@ -93,8 +95,8 @@ class RopeSimulator {
   int moveGrippers(const std::array<Eigen::Vector3d, 2>& targets);
   // Steps with the grippers still until at rest (or max_time); returns whether it came to rest.
   bool settle(double min_time, double max_time);
-  // Projects stretch constraints (and collisions) until within length_tolerance; returns the
-  // iterations used. Velocities are zeroed.
+  // Projects stretch constraints (and collisions) until every segment with a point not held is
+  // within length_tolerance; returns the iterations used. Velocities are zeroed.
   int projectLengths();
 
   const Points& points() const { return x_; }
@@ -107,6 +109,9 @@ class RopeSimulator {
   double maxStrain() const;
 
  private:
+  // maxStrain over the segments that the stretch constraints can correct (one end not held):
+  // the length pass's stopping test, which a segment between two held points could never pass.
+  double maxMovableStrain() const;
   void solveStretch(int i);
   void solveBend(int i, double compliance_dt2);
   // Pushes points with SDF < radius out along the gradient; optionally records the push-out for

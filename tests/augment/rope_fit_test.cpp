@@ -276,9 +276,11 @@ TEST(FitRope, BridgesAGapOverAnEdgeOutsideTheEnvironment) {
   const double true_depth = deepestTube(env, rope, r);
   augment::RopeFitInput in =
       augment::ropeFitInput(bay.scene, cloud, truth.states[0].grippers, nullptr, nullptr);
-  const augment::RopeFit alone = augment::fitRope(in);
+  augment::RopeFitOptions step_2_only;  // the settling (step 4) would push the hidden points too
+  step_2_only.settle_occluded = false;
+  const augment::RopeFit alone = augment::fitRope(in, step_2_only);
   in.environment = &bay.sdf;
-  const augment::RopeFit kept_out = augment::fitRope(in);
+  const augment::RopeFit kept_out = augment::fitRope(in, step_2_only);
   ASSERT_TRUE(alone.error.empty()) << alone.error;
   ASSERT_TRUE(kept_out.error.empty()) << kept_out.error;
   const double alone_depth = deepestTube(env, alone.rope, r);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 #include "augment/recording_script.h"
 #include "common/analytic_sdf.h"
@@ -198,25 +199,46 @@ TEST(RopeSim, HeldIndicesFromTheSceneArePinned) {
   EXPECT_LT(maxStrain(rope, 0.8 / 24), 0.05);
 }
 
-// A pinned point stays exactly where it was through settling and the length pass; the points
-// between it and a gripper hang from both.
+// A default 25-point rope held at both ends, with `pinned` held where reset() puts them.
+RopeSimulator pinnedSimulator(const SignedDistanceField& sdf, std::initializer_list<int> pinned) {
+  RopeSimulator sim(sdf, RopeSimSettings{}, {0, 24});
+  for (const int i : pinned) sim.pin(i);
+  return sim;
+}
+
+// A pinned point stays exactly where it was through settling and the length pass, also inside
+// the floor, where the collision pass would push a free point out; the points between it and a
+// gripper hang from both.
 TEST(RopeSim, PinnedPointsStayWhereTheyWere) {
   const SignedDistanceField sdf = floorSdf();
   const RopeSimSettings settings;
-  RopeSimulator sim(sdf, settings, {0, 24});
-  sim.pin(12);
-  const Points start = straightRope({-0.3, 0, 0.8}, {0.3, 0, 0.8});
+  RopeSimulator sim = pinnedSimulator(sdf, {12, 20});
+  // 0.6 m between the ends for a rope of 0.8 m: the rope starts compressed and sags.
+  Points start = straightRope({-0.3, 0, 0.8}, {0.3, 0, 0.8});
+  start[20].z() = 0.4 * settings.radius;  // inside the floor by more than half the radius
   sim.reset(start);
   sim.settle(settings.min_settle_time, settings.max_settle_time);
   sim.projectLengths();
   const Points& rope = sim.points();
   EXPECT_EQ(rope[12], start[12]);
+  EXPECT_EQ(rope[20], start[20]);
   EXPECT_EQ(rope[0], start[0]);
   EXPECT_EQ(rope[24], start[24]);
-  // The straight rope was 0.8 m between ends 0.6 m apart: each half sags from its two holds.
   EXPECT_LT(rope[6].z(), 0.8 - 0.05);
-  EXPECT_LT(rope[18].z(), 0.8 - 0.05);
-  EXPECT_LE(maxStrain(rope, 0.8 / 24), settings.length_tolerance + 1e-12);
+  for (const int i : {3, 9, 15, 22}) EXPECT_GE(rope[i].z(), settings.radius - 1e-3) << i;
+}
+
+// The length pass stops on the segments it can move: a segment between two held points whose
+// length it cannot change does not keep it running to its iteration limit.
+TEST(RopeSim, LengthPassIgnoresSegmentsBetweenHeldPoints) {
+  const SignedDistanceField sdf = floorSdf();
+  RopeSimulator sim = pinnedSimulator(sdf, {10, 11});
+  // Every segment at its rest length but the held one, 20% long.
+  Points start = straightRope({-0.4, 0, 0.8}, {0.4, 0, 0.8});
+  for (int i = 11; i < 25; ++i) start[i].x() += 0.2 * 0.8 / 24;
+  sim.reset(start);
+  EXPECT_EQ(sim.projectLengths(), 0);       // before: RopeSimSettings::length_iterations
+  EXPECT_NEAR(sim.maxStrain(), 0.2, 1e-9);  // the held segment's, reported as it is
 }
 
 TEST(RopeSim, SummaryDefaultSaysNotRun) {
