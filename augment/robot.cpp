@@ -238,6 +238,14 @@ RobotModel RobotModel::load(const RobotSpec& spec) {
   text << in.rdbuf();
   if (!in) throw core::InputError(file, "cannot read URDF file " + file.string());
   const std::string xml = text.str();
+  // urdfdom passes some of the text it fails to parse (numbers, sizes) to printf as the format:
+  // a "%n" there crashes the process, so a '%' anywhere is refused before it gets that far.
+  if (const size_t percent = xml.find('%'); percent != std::string::npos) {
+    const long line = 1 + std::count(xml.begin(), xml.begin() + static_cast<long>(percent), '\n');
+    throw core::InputError(file, "'%' on line " + std::to_string(line) +
+                                     ": not accepted in a URDF (urdfdom would read it as a printf "
+                                     "directive)");
+  }
 
   urdf::ModelInterfaceSharedPtr model;
   std::string parse_error;

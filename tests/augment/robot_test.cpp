@@ -417,5 +417,30 @@ TEST(RobotTest, BadUrdfInputsNameTheFile) {
   expectInputError(spec, "nowhere.obj");
 }
 
+// urdfdom passes the text of some values it cannot parse to printf as the format; with a "%n" in
+// a mass, a box size or an origin the process crashed (a segfault, or glibc's "%n in writable
+// segment" abort) instead of refusing the file.
+TEST(RobotTest, PercentSignsAreRefusedBeforeUrdfdomReadsThem) {
+  RobotSpec spec = testing_common::bundledRobotSpec();
+  const std::string joint =
+      "<joint name='lj' type='revolute'><parent link='base'/><child link='l1'/>"
+      "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+  const std::string base = "<link name='base'/>";
+  const std::string bases[] = {
+      "<link name='base'><inertial><mass value='x%s%s%n'/></inertial></link>",
+      "<link name='base'><visual><geometry><box size='1 %s%s%n 2'/></geometry></visual></link>",
+      "<link name='base'><visual><origin xyz='0 0 %n'/><geometry><sphere radius='1'/>"
+      "</geometry></visual></link>"};
+  int refused = 0;
+  for (const std::string& bad_base : bases) {
+    std::string text = tinyUrdf(joint);
+    text.replace(text.find(base), base.size(), bad_base);
+    spec.urdf = writeTemp("percent_" + std::to_string(refused) + ".urdf", text);
+    expectInputError(spec, "'%' on line 1");
+    ++refused;
+  }
+  EXPECT_EQ(refused, 3);
+}
+
 }  // namespace
 }  // namespace augment
