@@ -51,27 +51,28 @@ inline bool isTemporary(const fs::path& p) {
 }
 
 // Where a run is killed: once the n-th temporary file or folder (a name starting with '.') has
-// appeared under the watched folder and one of them holds at least `min_bytes` (a folder counts at
-// once). A point in the command's progress, not in time: the same on a fast and a slow machine.
+// appeared under the watched folder and the run's log (its stderr) holds at least `log_lines`
+// lines. A point in the command's progress, not in time: the same on a fast and a slow machine.
 struct KillPoint {
   int nth_temporary = 1;
-  uintmax_t min_bytes = 0;
+  int log_lines = 0;
 };
 
 // Whether the run has reached `at`; `seen` collects the temporaries found so far.
-inline bool reached(const fs::path& watch, const KillPoint& at, std::set<fs::path>& seen) {
-  bool big_enough = false;
+inline bool reached(const fs::path& watch, const fs::path& log, const KillPoint& at,
+                    std::set<fs::path>& seen) {
   std::error_code ec;
   // Files come and go while this walks: an error ends this walk, the next one starts afresh.
   for (auto it = fs::recursive_directory_iterator(watch, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (!isTemporary(it->path())) continue;
-    seen.insert(it->path());
-    std::error_code size_ec;
-    const bool folder = it->is_directory(size_ec);
-    big_enough = big_enough || folder || fs::file_size(it->path(), size_ec) >= at.min_bytes;
+    if (isTemporary(it->path())) seen.insert(it->path());
   }
-  return static_cast<int>(seen.size()) >= at.nth_temporary && big_enough;
+  if (static_cast<int>(seen.size()) < at.nth_temporary) return false;
+  if (at.log_lines == 0) return true;
+  std::ifstream in(log);
+  int lines = 0;
+  for (std::string line; lines < at.log_lines && std::getline(in, line);) ++lines;
+  return lines >= at.log_lines;
 }
 
 // Runs the command and SIGKILLs it at `at` under `watch`; true if it was killed there, false if
@@ -84,7 +85,7 @@ inline bool runAndKillAt(const std::vector<std::string>& args, const fs::path& w
   int status = 0;
   for (;;) {
     if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    if (reached(watch, at, seen)) break;
+    if (reached(watch, log, at, seen)) break;
     std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
   kill(pid, SIGKILL);

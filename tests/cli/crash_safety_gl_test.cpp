@@ -1,10 +1,10 @@
 // Crash-safe outputs of the commands that draw: `augment`, `batch` and `video` killed with SIGKILL
-// at points of their progress (the n-th output under a temporary name, a share of the video's
-// bytes) leave no partial file under a final name (every final-named JSON parses, every CSV ends
-// in a full line, every MP4 decodes to its stated frame count, every PNG decodes), and a full disk
-// (a small tmpfs) gives one error line, exit code 2 and no corrupt final-named file from augment,
-// render, video and batch. Under CI=true a tmpfs that cannot be mounted fails the test instead of
-// skipping it.
+// at points of their progress (the n-th output under a temporary name, the n-th line of the
+// video's progress) leave no partial file under a final name (every final-named JSON parses, every
+// CSV ends in a full line, every MP4 decodes to its stated frame count, every PNG decodes), and a
+// full disk (a small tmpfs) gives one error line, exit code 2 and no corrupt final-named file from
+// augment, render, video and batch. Under CI=true a tmpfs that cannot be mounted fails the test
+// instead of skipping it.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
@@ -37,11 +37,11 @@ TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
       "video",   reference.string(),  "--aug", "0",      "--size",
       "320x240", "--frames-per-step", "1",     "--hold", "0.2"};
   ASSERT_EQ(runAugscope(withOut(video_args, root / "reference.mp4")).exit_code, 0);
-  const uintmax_t video_bytes = fs::file_size(root / "reference.mp4");
 
   // Kill points in each command's progress: augment and batch at their first, second, ... output
-  // written under a temporary name; video when its temporary file holds a fifth, two fifths, ...
-  // of the finished video.
+  // written under a temporary name; video, whose temporary MP4 holds only its header until the
+  // encoder's last packets, once its progress (a line per tenth of the frames) has reached 2, 4,
+  // 6 and 8 lines.
   std::map<std::string, int> killed;
   int checked = 0;
   for (int trial = 0; trial < 4; ++trial) {
@@ -57,7 +57,7 @@ TEST(KilledCommands, LeaveNoPartialFileUnderAFinalName) {
                                     {trial + 1, 0}, dir / "batch.log");
     fs::create_directories(dir / "video");
     killed["video"] += runAndKillAt(withOut(video_args, dir / "video" / "aug.mp4"), dir / "video",
-                                    {1, video_bytes * (trial + 1) / 5}, dir / "video.log");
+                                    {1, 2 * (trial + 1)}, dir / "video.log");
     checked += checkFinalFiles(dir / "augment") + checkFinalFiles(dir / "batch") +
                checkFinalFiles(dir / "video");
   }
