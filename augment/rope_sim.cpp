@@ -230,7 +230,7 @@ int RopeSimulator::projectLengths() {
   int it = 0;
   const int n = settings_.points;
   for (; it < settings_.length_iterations; ++it) {
-    if (maxMovableStrain() <= settings_.length_tolerance) break;
+    if (maxStrainOver(true) <= settings_.length_tolerance) break;
     if (it % 2 == 0) {
       for (int i = 0; i + 1 < n; ++i) solveStretch(i);
     } else {
@@ -266,17 +266,13 @@ double RopeSimulator::potentialEnergy() const {
 }
 
 double RopeSimulator::maxStrain() const {
-  double strain = 0;
-  for (int i = 0; i + 1 < settings_.points; ++i) {
-    strain = std::max(strain, std::abs((x_[i + 1] - x_[i]).norm() / rest_ - 1.0));
-  }
-  return strain;
+  return maxStrainOver(false);
 }
 
-double RopeSimulator::maxMovableStrain() const {
+double RopeSimulator::maxStrainOver(bool movable_only) const {
   double strain = 0;
   for (int i = 0; i + 1 < settings_.points; ++i) {
-    if (w_[i] + w_[i + 1] == 0) continue;
+    if (movable_only && w_[i] + w_[i + 1] == 0) continue;
     strain = std::max(strain, std::abs((x_[i + 1] - x_[i]).norm() / rest_ - 1.0));
   }
   return strain;

@@ -109,9 +109,10 @@ class RopeSimulator {
   double maxStrain() const;
 
  private:
-  // maxStrain over the segments that the stretch constraints can correct (one end not held):
-  // the length pass's stopping test, which a segment between two held points could never pass.
-  double maxMovableStrain() const;
+  // maxStrain, over only the segments the stretch constraints can correct (one end not held) when
+  // movable_only: the length pass's stopping test, which a segment between two held points could
+  // never pass.
+  double maxStrainOver(bool movable_only) const;
   void solveStretch(int i);
   void solveBend(int i, double compliance_dt2);
   // Pushes points with SDF < radius out along the gradient; optionally records the push-out for

@@ -237,7 +237,7 @@ TEST(RopeSim, LengthPassIgnoresSegmentsBetweenHeldPoints) {
   Points start = straightRope({-0.4, 0, 0.8}, {0.4, 0, 0.8});
   for (int i = 11; i < 25; ++i) start[i].x() += 0.2 * 0.8 / 24;
   sim.reset(start);
-  EXPECT_EQ(sim.projectLengths(), 0);       // before: RopeSimSettings::length_iterations
+  EXPECT_EQ(sim.projectLengths(), 0);
   EXPECT_NEAR(sim.maxStrain(), 0.2, 1e-9);  // the held segment's, reported as it is
 }
 
