@@ -23,6 +23,11 @@ std::vector<std::string> fitRejections(const RopeFitDiagnostics& d, const FitThr
   if (!(std::abs(d.stretch - 1) <= t.max_stretch))
     out.push_back("stretch " + format("%.4g", d.stretch) + " beyond 1 ± " +
                   format("%.4g", t.max_stretch));
+  if (!(d.walk_disagreement <= t.max_walk_disagreement))
+    out.push_back("the walks from the grippers put the points " +
+                  format("%.4g", d.walk_disagreement) + " m apart > " +
+                  format("%.4g", t.max_walk_disagreement) +
+                  " (the cloud leaves open where some of the rope's length lies)");
   return out;
 }
 
@@ -94,6 +99,7 @@ nlohmann::json fittedRecordingJson(const RawRecording& raw, const std::vector<St
                       {"residual_max", d.residual_max},
                       {"coverage", d.coverage},
                       {"stretch", d.stretch},
+                      {"walk_disagreement", d.walk_disagreement},
                       {"from_prior", d.from_prior},
                       {"occluded", occluded},
                       {"rejections", fits[k].rejections}});

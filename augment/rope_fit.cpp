@@ -368,6 +368,7 @@ double arcLengthOf(const Points& chain, const std::vector<double>& s, const Vect
 struct PlacedPoints {
   Points points;
   std::vector<double> arc;
+  double walk_disagreement = 0;  // the largest distance along the chain between a point's walks
 };
 
 // Walked from the left gripper and from the right one at the rope's segment length, and blended
@@ -395,6 +396,7 @@ PlacedPoints placePoints(const Points& chain, const std::vector<OccludedSpan>& o
     if (!(wl + wr > 0)) wl = wr = 1;
     out.points[i] = (wl * l + wr * r) / (wl + wr);
     out.arc[i] = (wl * at_l + wr * at_r) / (wl + wr);
+    out.walk_disagreement = std::max(out.walk_disagreement, std::abs(at_l - at_r));
   }
   return out;
 }
@@ -423,6 +425,23 @@ void settleOccluded(PlacedPoints& placed, const std::vector<OccludedSpan>& occlu
   sim.settle(settings.min_settle_time, settings.max_settle_time);
   sim.projectLengths();
   placed.points = sim.points();
+}
+
+// A refined chain with its diagnostics, its placed points and its score (see the header).
+struct Candidate {
+  RopeFitDiagnostics diagnostics;
+  PlacedPoints placed;
+  double score = 0;
+};
+
+Candidate placedCandidate(const Points& chain, const Points& cloud, const RopeFitInput& in,
+                          const RopeFitOptions& o) {
+  Candidate c;
+  diagnose(chain, cloud, in, o, c.diagnostics);
+  c.placed = placePoints(chain, c.diagnostics.occluded, in.length, in.points, o);
+  c.score =
+      robustResidual(chain, cloud, in, o) + o.walk_disagreement_weight * c.placed.walk_disagreement;
+  return c;
 }
 
 }  // namespace
@@ -472,21 +491,20 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   }
   Points fresh = resampleByArcLength(orderedPath(nodes, in.grippers), m);
   refine(fresh, cloud, in, o);
-  Points* chosen = &fresh;
-  Points from_prior;
+  Candidate chosen = placedCandidate(fresh, cloud, in, o);
   if (!moved_prior.empty()) {
-    from_prior = moved_prior;
+    Points from_prior = moved_prior;
     refine(from_prior, cloud, in, o);
-    if (robustResidual(from_prior, cloud, in, o) <= robustResidual(fresh, cloud, in, o)) {
-      chosen = &from_prior;
-      fit.diagnostics.from_prior = true;
+    Candidate prior = placedCandidate(from_prior, cloud, in, o);
+    if (prior.score <= chosen.score) {
+      chosen = std::move(prior);
+      chosen.diagnostics.from_prior = true;
     }
   }
-  const Points& chain = *chosen;
-  diagnose(chain, cloud, in, o, fit.diagnostics);
-  PlacedPoints placed = placePoints(chain, fit.diagnostics.occluded, in.length, in.points, o);
-  if (o.settle_occluded) settleOccluded(placed, fit.diagnostics.occluded, in);
-  fit.rope = std::move(placed.points);
+  if (o.settle_occluded) settleOccluded(chosen.placed, chosen.diagnostics.occluded, in);
+  fit.diagnostics = std::move(chosen.diagnostics);
+  fit.diagnostics.walk_disagreement = chosen.placed.walk_disagreement;
+  fit.rope = std::move(chosen.placed.points);
   return fit;
 }
 

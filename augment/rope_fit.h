@@ -39,9 +39,14 @@
 //    sagging under its weight, lying on the surfaces below, of its own length between the seen
 //    points, not the smoothest curve.
 // Temporal prior: given the previous state's fit, its points moved with the grippers (point i by
-// (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower
-// robust residual mean(min(|d - r|, trim)) is kept, the prior on ties. Both keep point i at the
-// same length of rope from the left gripper, the same material point of an inextensible rope.
+// (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower score
+//   mean(min(|d - r|, trim)) + walk_disagreement_weight · max_i |s_left(i) - s_right(i)|
+// is kept, the prior on ties, s_left(i) and s_right(i) the arc lengths at which the two walks of
+// step 3 put point i. A chain that explains the cloud but has the rope's length in the wrong
+// places (a loop whose nodes the ordering took in another order is shorter than the rope) puts
+// the two walks' points apart: the rope's length, which the cloud alone does not show, decides.
+// Both keep point i at the same length of rope from the left gripper, the same material point of
+// an inextensible rope.
 //
 // Diagnostics: residual = |d - r|, d the distance of a cloud point from the chain (its distance
 // to the fitted tube's surface); coverage = the share of chain samples (every coverage_step) that
@@ -69,7 +74,8 @@ struct RopeFitOptions {
   double stop_step = 1e-4;  // refinement stops once no node moves farther than this (metres)
   double smoothness = 0.003;
   double length_weight = 2.0;
-  double walk_gap_scale = 0.01;  // metres of occluded chain that cut a walk's weight by e
+  double walk_gap_scale = 0.01;            // metres of occluded chain that cut a walk's weight by e
+  double walk_disagreement_weight = 0.01;  // residual metres per metre the walks disagree
   double trim = 0.03;
   double coverage_distance = 0.01;
   double coverage_step = 0.005;
@@ -98,8 +104,9 @@ struct RopeFitDiagnostics {
   double coverage = kNotRun;
   double stretch = kNotRun;
   double curve_length = kNotRun;
-  int cloud_points = 0;     // points the fit saw
-  bool from_prior = false;  // the prior's refinement won
+  int cloud_points = 0;                // points the fit saw
+  bool from_prior = false;             // the prior's refinement won
+  double walk_disagreement = kNotRun;  // max_i |s_left(i) - s_right(i)|, metres (see the header)
   std::vector<OccludedSpan> occluded;
 };
 

@@ -118,10 +118,11 @@ struct RopeSpec {
 
 // Thresholds of `augscope fit-rope` (augment/rope_fit.h): a fitted state beyond any is rejected.
 struct FitThresholds {
-  double max_residual_mean = 0.004;  // metres, mean cloud distance to the fitted tube's surface
-  double max_residual_max = 0.04;    // metres, the largest such distance
-  double min_coverage = 0.5;         // share of the fitted curve with cloud points near it
-  double max_stretch = 0.1;          // |fitted length / rope length - 1|
+  double max_residual_mean = 0.004;     // metres, mean cloud distance to the fitted tube's surface
+  double max_residual_max = 0.04;       // metres, the largest such distance
+  double min_coverage = 0.5;            // share of the fitted curve with cloud points near it
+  double max_stretch = 0.1;             // |fitted length / rope length - 1|
+  double max_walk_disagreement = 0.02;  // metres, RopeFitDiagnostics::walk_disagreement
 };
 
 struct CameraPreset {

@@ -115,6 +115,9 @@ std::span<const Field<FitThresholds>> fitFields() {
       {"min_coverage", &S::min_coverage,
        "fit-rope: least share of the fitted curve with cloud points within 1 cm of the tube"},
       {"max_stretch", &S::max_stretch, "fit-rope: largest |fitted length / rope length − 1|"},
+      {"max_walk_disagreement", &S::max_walk_disagreement,
+       "fit-rope: largest distance along the fitted curve between where the walks from the two "
+       "grippers put the same point (m); beyond it, which point is which is uncertain"},
   };
   return fields;
 }

@@ -95,19 +95,20 @@ class RopeFits:
 
     rope [T, P, 3]: the ordered rope points, gripper 0 to gripper 1; residual_mean, residual_max
     [T] (metres, cloud to fitted curve), coverage [T] (share of the curve with cloud points within
-    1 cm), stretch [T] (curve length / rope length), cloud_points and raw_points [T] (points the
-    fit saw, of the cloud's), from_prior [T] (the previous state's fit won); occluded: per state an
-    [K, 2] array of arc-length spans (metres from point 0) with no cloud point near, bridged by the
-    fit; kept: per state the rope's points the filter kept [M, 3]; rejections: per state the
-    scene's fit thresholds it passes (empty: within them); cloud_names: as the raw recording names
-    them; recording: the fitted recording (a dict, scenes/README.md format, diagnostics under
-    "fit"), which Scene.augment takes; recording_json: its text, byte for byte the file
-    `augscope fit-rope --out` writes."""
+    1 cm), stretch [T] (curve length / rope length), walk_disagreement [T] (metres along the curve
+    between where the walks from the two grippers put the same point), cloud_points and
+    raw_points [T] (points the fit saw, of the cloud's), from_prior [T] (the previous state's fit
+    won); occluded: per state an [K, 2] array of arc-length spans (metres from point 0) with no
+    cloud point near, bridged by the fit; kept: per state the rope's points the filter kept
+    [M, 3]; rejections: per state the scene's fit thresholds it passes (empty: within them);
+    cloud_names: as the raw recording names them; recording: the fitted recording (a dict,
+    scenes/README.md format, diagnostics under "fit"), which Scene.augment takes;
+    recording_json: its text, byte for byte the file `augscope fit-rope --out` writes."""
 
     def __init__(self, fields):
         states = fields["states"]
         self.rope = np.stack([s["rope"] for s in states])
-        for key in ("residual_mean", "residual_max", "coverage", "stretch"):
+        for key in ("residual_mean", "residual_max", "coverage", "stretch", "walk_disagreement"):
             setattr(self, key, np.array([s[key] for s in states], dtype=np.float64))
         for key in ("cloud_points", "raw_points"):
             setattr(self, key, np.array([s[key] for s in states], dtype=np.int64))
@@ -248,7 +249,8 @@ class Scene:
         right): the method of fit_rope for one state. joints: the robot's joints in joint_names
         order (default: its home posture), for dropping points on the gripper links; prior: the
         previous frame's fitted points [P, 3]. Returns a dict: rope [P, 3], kept [M, 3],
-        residual_mean, residual_max, coverage, stretch, cloud_points, raw_points, from_prior,
+        residual_mean, residual_max, coverage, stretch, walk_disagreement, cloud_points, raw_points,
+        from_prior,
         occluded [K, 2], rejections."""
         joints = [] if joints is None else [float(q) for q in np.asarray(joints).ravel()]
         prior = None if prior is None else np.asarray(prior, dtype=np.float64)

@@ -60,6 +60,7 @@ py::dict stateDict(const augment::StateFit& s) {
   out["residual_max"] = d.residual_max;
   out["coverage"] = d.coverage;
   out["stretch"] = d.stretch;
+  out["walk_disagreement"] = d.walk_disagreement;
   out["from_prior"] = d.from_prior;
   out["occluded"] = spansOf(d);
   out["rejections"] = py::cast(s.rejections);

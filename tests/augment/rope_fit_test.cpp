@@ -328,6 +328,34 @@ TEST(FitRope, SettlesTheHiddenPointsOfABend) {
   }
 }
 
+// A loop by the right gripper with a gap in it: the fresh ordering takes the loop's nodes in
+// another order and explains the cloud a little better than the previous state's fit does, but
+// its walks from the two grippers put the points 4.7 cm apart; the prior's agree.
+TEST(FitRope, TheRopesLengthPicksTheOrderOfALoop) {
+  const augment::Example truth =
+      augment::loadExample(sourceDir() / "assets/examples/on_platform_push.json");
+  const augment::RawRecording raw = rawOf(truth, augment::SyntheticCloudOptions{}, 9);
+  augment::RecordingFitOptions residual_only;
+  residual_only.fit.walk_disagreement_weight = 0;
+  const auto by_residual = fit(raw, residual_only), by_both = fit(raw);
+  constexpr size_t kState = 2;
+  ASSERT_EQ(by_residual.size(), 4u);
+  ASSERT_EQ(by_both.size(), 4u);
+  const augment::Points& rope = truth.states[kState].rope;
+  const Errors r = errors(by_residual[kState].fit.rope, rope);
+  const Errors b = errors(by_both[kState].fit.rope, rope);
+  const augment::RopeFitDiagnostics& d = by_both[kState].fit.diagnostics;
+  std::printf(
+      "by the residual: mean %.2f max %.2f mm; with the walks: mean %.2f max %.2f mm, "
+      "walks %.1f mm apart\n",
+      1e3 * r.mean, 1e3 * r.max, 1e3 * b.mean, 1e3 * b.max, 1e3 * d.walk_disagreement);
+  EXPECT_GT(r.mean, 0.010);  // the case still is one the residual alone gets wrong
+  EXPECT_TRUE(d.from_prior);
+  EXPECT_LE(b.mean, 0.005);
+  EXPECT_LE(b.max, 0.015);
+  EXPECT_LT(d.walk_disagreement, 0.005);
+}
+
 TEST(FitRope, IsDeterministic) {
   const augment::Example truth =
       augment::loadExample(sourceDir() / "assets/examples/snagged_tank.json");

@@ -141,6 +141,36 @@ TEST_F(FitRopeCommand, RejectsStatesBeyondTheScenesThresholds) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A loop by the right gripper whose gaps hide where 2 to 4 cm of the rope lie (cloud seed 15 of
+// on_platform_push, states 2 and 3): the walks from the grippers disagree, both states are
+// rejected, and the truth says both rejections are right.
+TEST_F(FitRopeCommand, RejectsStatesWhoseWalksDisagree) {
+  const fs::path file = bundled("on_platform_push");
+  const augment::Example truth = augment::loadExample(file);
+  const fs::path raw = augment::writeSyntheticRawRecording(truth, file, dir_ / "raw", 0.01, {}, 15);
+  const fs::path out = dir_ / "out.json";
+  const auto r =
+      runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache", testCacheDir()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(testing_common::lineCount(r.err), 3) << r.err;  // two states and the summary
+  EXPECT_FALSE(fs::exists(out));
+  const auto allowed = runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache",
+                                    testCacheDir(), "--allow-rejected"});
+  ASSERT_EQ(allowed.exit_code, 0) << allowed.err;
+  const augment::Example fitted = augment::loadExample(out);
+  ASSERT_EQ(fitted.states.size(), 4u);
+  for (const int k : {2, 3}) {
+    const std::string line = "states[" + std::to_string(k) + "] (on_platform_push_state_00" +
+                             std::to_string(k) + ".pcd) rejected: the walks from the grippers";
+    EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+    double mean = 0;
+    for (int i = 0; i < 25; ++i)
+      mean += (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm() / 25;
+    std::printf("state %d: mean error %.2f mm\n", k, 1e3 * mean);
+    EXPECT_GT(mean, 0.005) << "state " << k;  // beyond the bound: the fit was wrong
+  }
+}
+
 // A scene of `augscope generate-scene`: every recording, every state, within the bounds.
 TEST_F(FitRopeCommand, FitsAGeneratedScene) {
   const fs::path scene_dir = dir_ / "scene";
