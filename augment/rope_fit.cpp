@@ -270,25 +270,19 @@ void refine(Points& chain, const Points& cloud, const RopeFitInput& in, const Ro
   }
 }
 
-// mean(min(|d - r|, trim)) over the cloud: the score that picks the fresh or the prior fit.
-double robustResidual(const Points& chain, const Points& cloud, const RopeFitInput& in,
-                      const RopeFitOptions& o) {
-  double sum = 0;
-  for (const Vector3d& q : cloud)
-    sum += std::min(std::abs(project(chain, q).distance - in.radius), o.trim);
-  return sum / static_cast<double>(cloud.size());
-}
-
-void diagnose(const Points& chain, const Points& cloud, const RopeFitInput& in,
-              const RopeFitOptions& o, RopeFitDiagnostics& d) {
+// Diagnoses the chain (see the header) and returns the robust residual mean(min(|d - r|, trim))
+// over the cloud, the part of the score that picks the fresh or the prior fit.
+double diagnose(const Points& chain, const Points& cloud, const RopeFitInput& in,
+                const RopeFitOptions& o, RopeFitDiagnostics& d) {
   d.cloud_points = static_cast<int>(cloud.size());
   d.curve_length = polylineLength(chain);
   d.stretch = d.curve_length / in.length;
-  double sum = 0, worst = 0;
+  double sum = 0, worst = 0, robust = 0;
   for (const Vector3d& q : cloud) {
     const double r = std::abs(project(chain, q).distance - in.radius);
     sum += r;
     worst = std::max(worst, r);
+    robust += std::min(r, o.trim);
   }
   d.residual_mean = sum / static_cast<double>(cloud.size());
   d.residual_max = worst;
@@ -319,17 +313,28 @@ void diagnose(const Points& chain, const Points& cloud, const RopeFitInput& in,
     }
   }
   d.coverage = static_cast<double>(covered) / samples;
+  return robust / static_cast<double>(cloud.size());
 }
+
+// A walk's points and each one's arc length along the chain it walked.
+struct Walk {
+  Points points;
+  std::vector<double> arc;
+};
 
 // Walks the chain from its first node: each next point is where the chain (past the previous
 // point's place on it) first comes `step` away from the previous point, in a straight line; the
-// chain's end when it never does. Returns `count` points.
-Points walk(const Points& chain, double step, int count) {
-  Points out{chain.front()};
+// chain's end when it never does. Returns `count` points. Their arc lengths come from where the
+// walk found them, not from a projection, which can land on another branch where the chain
+// passes near itself.
+Walk walk(const Points& chain, double step, int count) {
+  std::vector<double> s(chain.size(), 0.0);
+  for (size_t i = 1; i < chain.size(); ++i) s[i] = s[i - 1] + (chain[i] - chain[i - 1]).norm();
+  Walk out{{chain.front()}, {0.0}};
   size_t seg = 0;  // the previous point lies on segment (seg, seg + 1), at parameter t
   double t = 0;
-  while (static_cast<int>(out.size()) < count) {
-    const Vector3d& p = out.back();
+  while (static_cast<int>(out.points.size()) < count) {
+    const Vector3d& p = out.points.back();
     bool found = false;
     for (; seg + 1 < chain.size() && !found; ++seg, t = 0) {
       const Vector3d a = (1 - t) * chain[seg] + t * chain[seg + 1], b = chain[seg + 1];
@@ -340,12 +345,16 @@ Points walk(const Points& chain, double step, int count) {
       const double u =
           qa > 0 ? (-qb + std::sqrt(std::max(0.0, qb * qb - 4 * qa * qc))) / (2 * qa) : 0.0;
       const double at = t + (1 - t) * std::clamp(u, 0.0, 1.0);
-      out.push_back((1 - at) * chain[seg] + at * chain[seg + 1]);
+      out.points.push_back((1 - at) * chain[seg] + at * chain[seg + 1]);
+      out.arc.push_back(s[seg] + at * (s[seg + 1] - s[seg]));
       t = at;
       found = true;
       break;
     }
-    if (!found) out.push_back(chain.back());
+    if (!found) {
+      out.points.push_back(chain.back());
+      out.arc.push_back(s.back());
+    }
   }
   return out;
 }
@@ -356,12 +365,6 @@ double occludedBefore(const std::vector<OccludedSpan>& spans, double at) {
   for (const OccludedSpan& span : spans)
     sum += std::clamp(at - span.begin, 0.0, span.end - span.begin);
   return sum;
-}
-
-// Arc length along the chain of a point on it (its projection).
-double arcLengthOf(const Points& chain, const std::vector<double>& s, const Vector3d& q) {
-  const Projection p = project(chain, q);
-  return s[p.segment] + p.t * (s[p.segment + 1] - s[p.segment]);
 }
 
 // The rope's points (see the header), and each one's arc length along the chain.
@@ -377,18 +380,17 @@ struct PlacedPoints {
 PlacedPoints placePoints(const Points& chain, const std::vector<OccludedSpan>& occluded,
                          double length, int points, const RopeFitOptions& o) {
   const double step = length / (points - 1);
-  const Points left = walk(chain, step, points);
+  const Walk left = walk(chain, step, points);
   Points reversed(chain.rbegin(), chain.rend());
-  const Points right = walk(reversed, step, points);
-  std::vector<double> s(chain.size(), 0.0);
-  for (size_t i = 1; i < chain.size(); ++i) s[i] = s[i - 1] + (chain[i] - chain[i - 1]).norm();
-  const double total = s.back(), gaps = occludedBefore(occluded, total);
+  const Walk right = walk(reversed, step, points);
+  const double total = polylineLength(chain), gaps = occludedBefore(occluded, total);
   PlacedPoints out{Points(points), std::vector<double>(points)};
   for (int i = 0; i < points; ++i) {
-    const Vector3d& l = left[i];
-    const Vector3d& r = right[points - 1 - i];
+    const Vector3d& l = left.points[i];
+    const Vector3d& r = right.points[points - 1 - i];
     const double w = static_cast<double>(i) / (points - 1);
-    const double at_l = arcLengthOf(chain, s, l), at_r = arcLengthOf(chain, s, r);
+    // The right walk's arc lengths run from the right gripper.
+    const double at_l = left.arc[i], at_r = total - right.arc[points - 1 - i];
     const double crossed_l = occludedBefore(occluded, at_l);
     const double crossed_r = gaps - occludedBefore(occluded, at_r);
     double wl = (1 - w) * std::exp(-crossed_l / o.walk_gap_scale);
@@ -427,7 +429,8 @@ void settleOccluded(PlacedPoints& placed, const std::vector<OccludedSpan>& occlu
   placed.points = sim.points();
 }
 
-// A refined chain with its diagnostics, its placed points and its score (see the header).
+// A refined chain with its diagnostics, its placed points and its score (see the header): the
+// fresh and the prior fit are compared by the points they would give, not by their chains alone.
 struct Candidate {
   RopeFitDiagnostics diagnostics;
   PlacedPoints placed;
@@ -437,10 +440,10 @@ struct Candidate {
 Candidate placedCandidate(const Points& chain, const Points& cloud, const RopeFitInput& in,
                           const RopeFitOptions& o) {
   Candidate c;
-  diagnose(chain, cloud, in, o, c.diagnostics);
+  const double robust_residual = diagnose(chain, cloud, in, o, c.diagnostics);
   c.placed = placePoints(chain, c.diagnostics.occluded, in.length, in.points, o);
-  c.score =
-      robustResidual(chain, cloud, in, o) + o.walk_disagreement_weight * c.placed.walk_disagreement;
+  c.diagnostics.walk_disagreement = c.placed.walk_disagreement;
+  c.score = robust_residual + o.walk_disagreement_weight * c.placed.walk_disagreement;
   return c;
 }
 
@@ -503,7 +506,6 @@ RopeFit fitRope(const RopeFitInput& in, const RopeFitOptions& o) {
   }
   if (o.settle_occluded) settleOccluded(chosen.placed, chosen.diagnostics.occluded, in);
   fit.diagnostics = std::move(chosen.diagnostics);
-  fit.diagnostics.walk_disagreement = chosen.placed.walk_disagreement;
   fit.rope = std::move(chosen.placed.points);
   return fit;
 }

@@ -42,9 +42,9 @@
 // (1 - i/(P-1)) Δleft + i/(P-1) Δright) start a second refinement; the result with the lower score
 //   mean(min(|d - r|, trim)) + walk_disagreement_weight · max_i |s_left(i) - s_right(i)|
 // is kept, the prior on ties, s_left(i) and s_right(i) the arc lengths at which the two walks of
-// step 3 put point i. A chain that explains the cloud but has the rope's length in the wrong
-// places (a loop whose nodes the ordering took in another order is shorter than the rope) puts
-// the two walks' points apart: the rope's length, which the cloud alone does not show, decides.
+// step 3 put point i. On a chain with the rope's length where the rope has it the walks agree; a
+// chain that explains the cloud as well but lacks a loop's length, or takes a loop's nodes in
+// another order (a straight step then skips other arc from either side), puts them apart.
 // Both keep point i at the same length of rope from the left gripper, the same material point of
 // an inextensible rope.
 //

@@ -59,9 +59,9 @@ int runFitRope(const FitRopeOptions& o) {
     const augment::RopeFitDiagnostics& d = fits[k].fit.diagnostics;
     std::printf(
         "state %d (%s): %d of %d points on the rope, residual mean %.4f max %.4f m, "
-        "coverage %.3f, stretch %.4f, walks %.1f mm apart%s\n",
+        "coverage %.3f, stretch %.4f, walks %.4f m apart%s\n",
         k, raw.cloud_names[k].c_str(), d.cloud_points, fits[k].filtered.raw, d.residual_mean,
-        d.residual_max, d.coverage, d.stretch, 1e3 * d.walk_disagreement,
+        d.residual_max, d.coverage, d.stretch, d.walk_disagreement,
         d.from_prior ? ", from the previous state" : "");
     for (const std::string& reason : fits[k].rejections) {
       std::fprintf(stderr, "augscope: fit-rope: %s: states[%d] (%s) rejected: %s\n",

@@ -330,7 +330,7 @@ TEST(FitRope, SettlesTheHiddenPointsOfABend) {
 
 // A loop by the right gripper with a gap in it: the fresh ordering takes the loop's nodes in
 // another order and explains the cloud a little better than the previous state's fit does, but
-// its walks from the two grippers put the points 4.7 cm apart; the prior's agree.
+// its walks from the two grippers put the points centimetres apart; the prior's agree.
 TEST(FitRope, TheRopesLengthPicksTheOrderOfALoop) {
   const augment::Example truth =
       augment::loadExample(sourceDir() / "assets/examples/on_platform_push.json");

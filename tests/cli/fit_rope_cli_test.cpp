@@ -141,10 +141,11 @@ TEST_F(FitRopeCommand, RejectsStatesBeyondTheScenesThresholds) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// A loop by the right gripper whose gaps hide where 2 to 4 cm of the rope lie (cloud seed 15 of
-// on_platform_push, states 2 and 3): the walks from the grippers disagree, both states are
-// rejected, and the truth says both rejections are right.
-TEST_F(FitRopeCommand, RejectsStatesWhoseWalksDisagree) {
+// A loop by the right gripper with a gap in it (cloud seed 15 of on_platform_push): in state 2
+// neither the fresh nor the prior fit has the loop's length where the rope has it, and their walks
+// from the grippers disagree. That state is rejected, and the truth says the rejection is right;
+// the accepted states are within the bounds.
+TEST_F(FitRopeCommand, RejectsAStateWhoseWalksDisagree) {
   const fs::path file = bundled("on_platform_push");
   const augment::Example truth = augment::loadExample(file);
   const fs::path raw = augment::writeSyntheticRawRecording(truth, file, dir_ / "raw", 0.01, {}, 15);
@@ -152,22 +153,31 @@ TEST_F(FitRopeCommand, RejectsStatesWhoseWalksDisagree) {
   const auto r =
       runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache", testCacheDir()});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(testing_common::lineCount(r.err), 3) << r.err;  // two states and the summary
+  EXPECT_EQ(testing_common::lineCount(r.err), 2) << r.err;  // the state and the summary
+  EXPECT_NE(r.err.find("states[2] (on_platform_push_state_002.pcd) rejected: the walks from the "
+                       "grippers put the points"),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(out));
   const auto allowed = runAugscope({"fit-rope", raw.string(), "--out", out.string(), "--cache",
                                     testCacheDir(), "--allow-rejected"});
   ASSERT_EQ(allowed.exit_code, 0) << allowed.err;
   const augment::Example fitted = augment::loadExample(out);
   ASSERT_EQ(fitted.states.size(), 4u);
-  for (const int k : {2, 3}) {
-    const std::string line = "states[" + std::to_string(k) + "] (on_platform_push_state_00" +
-                             std::to_string(k) + ".pcd) rejected: the walks from the grippers";
-    EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
-    double mean = 0;
-    for (int i = 0; i < 25; ++i)
-      mean += (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm() / 25;
-    std::printf("state %d: mean error %.2f mm\n", k, 1e3 * mean);
-    EXPECT_GT(mean, 0.005) << "state " << k;  // beyond the bound: the fit was wrong
+  for (size_t k = 0; k < 4; ++k) {
+    double mean = 0, max = 0;
+    for (int i = 0; i < 25; ++i) {
+      const double d = (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm();
+      mean += d / 25;
+      max = std::max(max, d);
+    }
+    std::printf("state %zu: mean %.2f max %.2f mm\n", k, 1e3 * mean, 1e3 * max);
+    if (k == 2) {
+      EXPECT_GT(mean, 0.010);  // the rejected state: wrong by twice the mean bound
+    } else {
+      EXPECT_LE(mean, 0.005) << "state " << k;
+      EXPECT_LE(max, 0.015) << "state " << k;
+    }
   }
 }
 
