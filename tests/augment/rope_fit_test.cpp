@@ -21,6 +21,7 @@
 #include "augment/synthetic_cloud.h"
 #include "common/bundled_bay.h"
 #include "common/exact_geometry.h"
+#include "common/test_scale.h"
 #include "core/input_error.h"
 
 namespace {
@@ -328,32 +329,41 @@ TEST(FitRope, SettlesTheHiddenPointsOfABend) {
   }
 }
 
-// A loop by the right gripper with a gap in it: the fresh ordering takes the loop's nodes in
-// another order and explains the cloud a little better than the previous state's fit does, but
-// its walks from the two grippers put the points centimetres apart; the prior's agree.
-TEST(FitRope, TheRopesLengthPicksTheOrderOfALoop) {
+// A loop by a gripper with a gap in it: the fresh ordering can take the loop's nodes in another
+// order and explain the cloud a little better than the previous state's fit does, the points then
+// a centimetre or more off along the rope. Which cloud seeds do that is chaotic (it differs between
+// compilers), so every seed is tried: wherever the residual alone picks a fit more than 10 mm off
+// on average, the walks from the grippers must pick one within the bounds or reject the state.
+TEST(FitRope, AMisorderedLoopIsFixedOrRejected) {
   const augment::Example truth =
       augment::loadExample(sourceDir() / "assets/examples/on_platform_push.json");
-  const augment::RawRecording raw = rawOf(truth, augment::SyntheticCloudOptions{}, 9);
   augment::RecordingFitOptions residual_only;
   residual_only.fit.walk_disagreement_weight = 0;
-  const auto by_residual = fit(raw, residual_only), by_both = fit(raw);
-  constexpr size_t kState = 2;
-  ASSERT_EQ(by_residual.size(), 4u);
-  ASSERT_EQ(by_both.size(), 4u);
-  const augment::Points& rope = truth.states[kState].rope;
-  const Errors r = errors(by_residual[kState].fit.rope, rope);
-  const Errors b = errors(by_both[kState].fit.rope, rope);
-  const augment::RopeFitDiagnostics& d = by_both[kState].fit.diagnostics;
-  std::printf(
-      "by the residual: mean %.2f max %.2f mm; with the walks: mean %.2f max %.2f mm, "
-      "walks %.1f mm apart\n",
-      1e3 * r.mean, 1e3 * r.max, 1e3 * b.mean, 1e3 * b.max, 1e3 * d.walk_disagreement);
-  EXPECT_GT(r.mean, 0.010);  // the case still is one the residual alone gets wrong
-  EXPECT_TRUE(d.from_prior);
-  EXPECT_LE(b.mean, 0.005);
-  EXPECT_LE(b.max, 0.015);
-  EXPECT_LT(d.walk_disagreement, 0.005);
+  int cases = 0, fixed = 0;
+  const int seeds = testing_common::testScale(20, 5);
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
+    const augment::RawRecording raw = rawOf(truth, augment::SyntheticCloudOptions{}, seed);
+    const auto by_residual = fit(raw, residual_only), by_both = fit(raw);
+    ASSERT_EQ(by_residual.size(), truth.states.size());
+    ASSERT_EQ(by_both.size(), truth.states.size());
+    for (size_t k = 0; k < truth.states.size(); ++k) {
+      const Errors r = errors(by_residual[k].fit.rope, truth.states[k].rope);
+      if (r.mean <= 0.010) continue;
+      ++cases;
+      const Errors b = errors(by_both[k].fit.rope, truth.states[k].rope);
+      const bool rejected = !by_both[k].rejections.empty();
+      const bool within = b.mean <= 0.005 && b.max <= 0.015;
+      fixed += within;
+      std::printf(
+          "seed %d state %zu: by the residual mean %.2f mm; with the walks mean %.2f max "
+          "%.2f mm, walks %.1f mm apart%s\n",
+          static_cast<int>(seed), k, 1e3 * r.mean, 1e3 * b.mean, 1e3 * b.max,
+          1e3 * by_both[k].fit.diagnostics.walk_disagreement, rejected ? ", rejected" : "");
+      EXPECT_TRUE(within || rejected) << "seed " << seed << " state " << k;
+    }
+  }
+  EXPECT_GE(cases, 1) << "no seed misorders a loop: the property was not tried";
+  EXPECT_GE(fixed, 1) << "the score fixed none: only the threshold acted";
 }
 
 TEST(FitRope, IsDeterministic) {
