@@ -42,6 +42,10 @@ def test_fit_rope_writes_the_commands_bytes_and_recovers_the_true_rope(scene, ra
     assert error.mean(axis=1).max() <= 0.005 and error.max() <= 0.015, error
     assert np.all(fits.coverage > 0.8) and np.all(np.abs(fits.stretch - 1) < 0.05)
     assert not fits.from_prior[0]  # the first state has no previous fit
+    # The walks from the two grippers agree within the scene's threshold, as the recording says.
+    assert fits.walk_disagreement.shape == (4,) and np.all(fits.walk_disagreement < 0.02)
+    assert fits.walk_disagreement.tolist() == \
+        [s["walk_disagreement"] for s in fits.recording["fit"]["states"]]
     assert all(o.ndim == 2 and o.shape[1] == 2 for o in fits.occluded)
     assert sum(len(o) for o in fits.occluded) >= 1  # the clouds have gaps of 4 to 8 cm
     assert all(len(k) == n for k, n in zip(fits.kept, fits.cloud_points))
