@@ -37,19 +37,27 @@ struct Errors {
   int states = 0;
 };
 
+// One state's errors: the mean and the largest distance from fitted point i to true point i.
+Errors stateErrors(const augment::Points& fitted, const augment::Points& truth) {
+  Errors e;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double d = (fitted[i] - truth[i]).norm();
+    e.mean += d / static_cast<double>(truth.size());
+    e.max = std::max(e.max, d);
+  }
+  e.states = 1;
+  return e;
+}
+
 Errors errorsAgainst(const fs::path& fitted_file, const fs::path& truth_file, int points = 25) {
   const augment::Example fitted = augment::loadExample(fitted_file, points);
   const augment::Example truth = augment::loadExample(truth_file, points);
   Errors e;
   EXPECT_EQ(fitted.states.size(), truth.states.size());
   for (size_t k = 0; k < std::min(fitted.states.size(), truth.states.size()); ++k) {
-    double mean = 0;
-    for (size_t i = 0; i < truth.states[k].rope.size(); ++i) {
-      const double d = (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm();
-      mean += d / static_cast<double>(truth.states[k].rope.size());
-      e.max = std::max(e.max, d);
-    }
-    e.mean = std::max(e.mean, mean);
+    const Errors state = stateErrors(fitted.states[k].rope, truth.states[k].rope);
+    e.mean = std::max(e.mean, state.mean);
+    e.max = std::max(e.max, state.max);
     ++e.states;
   }
   return e;
@@ -164,24 +172,19 @@ TEST_F(FitRopeCommand, RejectsAStateWhoseWalksDisagree) {
   ASSERT_EQ(doc.at("fit").at("states").size(), 4u);
   int rejected = 0, rejected_beyond = 0;
   for (size_t k = 0; k < 4; ++k) {
-    double mean = 0, max = 0;
-    for (int i = 0; i < 25; ++i) {
-      const double d = (fitted.states[k].rope[i] - truth.states[k].rope[i]).norm();
-      mean += d / 25;
-      max = std::max(max, d);
-    }
+    const Errors e = stateErrors(fitted.states[k].rope, truth.states[k].rope);
     const bool is_rejected = !doc["fit"]["states"][k].at("rejections").empty();
-    std::printf("state %zu: mean %.2f max %.2f mm%s\n", k, 1e3 * mean, 1e3 * max,
+    std::printf("state %zu: mean %.2f max %.2f mm%s\n", k, 1e3 * e.mean, 1e3 * e.max,
                 is_rejected ? ", rejected" : "");
     if (is_rejected) {
       ++rejected;
-      rejected_beyond += mean > 0.005 || max > 0.015;
+      rejected_beyond += e.mean > 0.005 || e.max > 0.015;
       const std::string line = "states[" + std::to_string(k) + "] (on_platform_push_state_00" +
                                std::to_string(k) + ".pcd) rejected: the walks from the grippers";
       EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
     } else {
-      EXPECT_LE(mean, 0.005) << "state " << k;
-      EXPECT_LE(max, 0.015) << "state " << k;
+      EXPECT_LE(e.mean, 0.005) << "state " << k;
+      EXPECT_LE(e.max, 0.015) << "state " << k;
     }
   }
   EXPECT_EQ(testing_common::lineCount(r.err), rejected + 1) << r.err;  // and the summary
